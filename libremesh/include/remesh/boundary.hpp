@@ -1,0 +1,47 @@
+#pragma once
+/// @file boundary.hpp
+/// @brief Boundary classification (reference §3.2.4): every boundary vertex
+/// becomes a facet, segment or corner vertex with the plane or line it may
+/// move on; boundary vertices also get their Garland-Heckbert quadric and
+/// home position (§3.2.5).
+
+#include <remesh/tet_mesh.hpp>
+
+namespace remesh {
+
+struct BoundaryOptions {
+    /// Two boundary faces sharing a vertex are coplanar when they are exactly
+    /// coplanar (exact orient3d), or when the angle between their normals is
+    /// below this many radians. The default only absorbs floating-point noise
+    /// in coordinates of nominally flat faces (e.g. a rotated cube); set 0 for
+    /// exact coplanarity only. The same tolerance (as a sine) decides whether
+    /// two ridge edges through a vertex are collinear.
+    double coplanar_tolerance = 1e-9;
+    /// Faces with different markers are never merged into one facet, so the
+    /// ridge between two marked regions is a segment even when flat.
+    bool respect_markers = true;
+};
+
+/// Counts of the classification.
+struct BoundaryClassification {
+    long boundary_faces = 0;
+    long boundary_vertices = 0;
+    long facet_vertices = 0;
+    long segment_vertices = 0;
+    long corner_vertices = 0;
+};
+
+/// Classifies every boundary vertex, resetting kind/dir/quadric/home of all
+/// vertices (interior vertices get kind interior). The `fixed` flag and the
+/// point marker are kept.
+BoundaryClassification classify_boundary(TetMesh& mesh, const BoundaryOptions& options = {});
+
+/// True if boundary faces (t0,f0) and (t1,f1) are coplanar in the sense of
+/// BoundaryOptions (markers not considered).
+bool boundary_faces_coplanar(const TetMesh& mesh, TetId t0, int f0, TetId t1, int f1,
+                             double coplanar_tolerance = 1e-9);
+
+/// Quadric (sum of squared distances) of the plane through a triangle (§3.2.5, eq. 3.3).
+Quadric triangle_plane_quadric(const Vec3& a, const Vec3& b, const Vec3& c);
+
+}  // namespace remesh

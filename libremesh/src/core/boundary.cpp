@@ -1,0 +1,163 @@
+// Boundary classification, §3.2.4 (facet / segment / corner) and §3.2.5
+// (per-vertex quadrics of the original boundary faces).
+#include <remesh/boundary.hpp>
+#include <remesh/predicates.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace remesh {
+
+namespace {
+
+struct BFace {
+    TetId t;
+    int f;
+    std::array<VertexId, 3> v;
+    Vec3 normal;  // unit outward normal (zero for a degenerate face)
+    int marker;
+};
+
+Vec3 unit_normal(const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 n = (b - a).cross(c - a);
+    const double len = n.norm();
+    return len > 0 ? Vec3(n / len) : Vec3::Zero();
+}
+
+bool coplanar_faces(const TetMesh& m, const BFace& x, const BFace& y, double tol) {
+    const Vec3& a = m.point(x.v[0]);
+    const Vec3& b = m.point(x.v[1]);
+    const Vec3& c = m.point(x.v[2]);
+    bool exact = true;
+    for (VertexId w : y.v)
+        if (orient3d(a, b, c, m.point(w)) != 0) {
+            exact = false;
+            break;
+        }
+    if (exact) return true;
+    if (tol <= 0) return false;
+    // Outward normals of adjacent faces of a flat region agree; sin of the angle.
+    return x.normal.dot(y.normal) > 0 && x.normal.cross(y.normal).norm() < tol;
+}
+
+bool nearly_collinear(const Vec3& p, const Vec3& v, const Vec3& q, double tol) {
+    if (collinear(p, v, q)) return (p - v).dot(q - v) < 0;  // v between p and q
+    if (tol <= 0) return false;
+    const Vec3 d1 = (v - p).normalized(), d2 = (q - v).normalized();
+    return d1.dot(d2) > 0 && d1.cross(d2).norm() < tol;
+}
+
+}  // namespace
+
+Quadric triangle_plane_quadric(const Vec3& a, const Vec3& b, const Vec3& c) {
+    Quadric q;
+    const Vec3 n = unit_normal(a, b, c);
+    const double delta = -n.dot(a);
+    q.A = n * n.transpose();
+    q.b = delta * n;
+    q.c = delta * delta;
+    return q;
+}
+
+bool boundary_faces_coplanar(const TetMesh& mesh, TetId t0, int f0, TetId t1, int f1, double tol) {
+    auto make = [&](TetId t, int f) {
+        auto v = mesh.face_vertices(t, f);
+        return BFace{t, f, v, unit_normal(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2])), mesh.face_marker(t, f)};
+    };
+    return coplanar_faces(mesh, make(t0, f0), make(t1, f1), tol);
+}
+
+BoundaryClassification classify_boundary(TetMesh& mesh, const BoundaryOptions& opt) {
+    BoundaryClassification out;
+    // Collect boundary faces per vertex (CSR layout).
+    std::vector<BFace> faces;
+    for (TetId t = 0; t < mesh.tet_capacity(); ++t) {
+        if (!mesh.tet_alive(t)) continue;
+        for (int f = 0; f < 4; ++f)
+            if (mesh.is_boundary_face(t, f)) {
+                auto v = mesh.face_vertices(t, f);
+                faces.push_back({t, f, v, unit_normal(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2])),
+                                 mesh.face_marker(t, f)});
+            }
+    }
+    out.boundary_faces = static_cast<long>(faces.size());
+    const int nv = mesh.vertex_capacity();
+    std::vector<int> start(nv + 1, 0);
+    for (const auto& bf : faces)
+        for (VertexId v : bf.v) ++start[v + 1];
+    for (int i = 0; i < nv; ++i) start[i + 1] += start[i];
+    std::vector<int> incident(start[nv]);
+    {
+        std::vector<int> fill(start.begin(), start.end() - 1);
+        for (int i = 0; i < static_cast<int>(faces.size()); ++i)
+            for (VertexId v : faces[i].v) incident[fill[v]++] = i;
+    }
+
+    std::vector<int> group_of;
+    for (VertexId v = 0; v < nv; ++v) {
+        if (!mesh.vertex_alive(v)) continue;
+        VertexData d = mesh.vertex_data(v);
+        d.kind = VertexKind::interior;
+        d.dir = Vec3::Zero();
+        d.quadric = Quadric{};
+        d.home = mesh.point(v);
+        const int b = start[v], e = start[v + 1];
+        if (b == e) {
+            mesh.set_vertex_data(v, d);
+            continue;
+        }
+        ++out.boundary_vertices;
+        // Group incident faces into planar regions (same marker, coplanar).
+        std::vector<int> reps;
+        group_of.assign(e - b, -1);
+        for (int i = b; i < e; ++i) {
+            const BFace& x = faces[incident[i]];
+            d.quadric += triangle_plane_quadric(mesh.point(x.v[0]), mesh.point(x.v[1]), mesh.point(x.v[2]));
+            for (size_t g = 0; g < reps.size(); ++g) {
+                const BFace& r = faces[incident[reps[g]]];
+                if ((!opt.respect_markers || r.marker == x.marker) && coplanar_faces(mesh, r, x, opt.coplanar_tolerance)) {
+                    group_of[i - b] = static_cast<int>(g);
+                    break;
+                }
+            }
+            if (group_of[i - b] < 0) {
+                group_of[i - b] = static_cast<int>(reps.size());
+                reps.push_back(i);
+            }
+        }
+        if (reps.size() == 1) {
+            d.kind = VertexKind::facet;
+            d.dir = faces[incident[reps[0]]].normal;
+        } else if (reps.size() == 2) {
+            // Ridge edges at v: boundary edges (v,w) whose two faces lie in different groups.
+            std::vector<VertexId> ridge;
+            for (int i = b; i < e; ++i)
+                for (VertexId w : faces[incident[i]].v) {
+                    if (w == v) continue;
+                    for (int k = i + 1; k < e; ++k) {
+                        const auto& fv = faces[incident[k]].v;
+                        if (std::find(fv.begin(), fv.end(), w) != fv.end() && group_of[i - b] != group_of[k - b])
+                            ridge.push_back(w);
+                    }
+                }
+            if (ridge.size() == 2 &&
+                nearly_collinear(mesh.point(ridge[0]), mesh.point(v), mesh.point(ridge[1]), opt.coplanar_tolerance)) {
+                d.kind = VertexKind::segment;
+                d.dir = (mesh.point(ridge[1]) - mesh.point(ridge[0])).normalized();
+            } else {
+                d.kind = VertexKind::corner;
+            }
+        } else {
+            d.kind = VertexKind::corner;
+        }
+        switch (d.kind) {
+            case VertexKind::facet: ++out.facet_vertices; break;
+            case VertexKind::segment: ++out.segment_vertices; break;
+            default: ++out.corner_vertices; break;
+        }
+        mesh.set_vertex_data(v, d);
+    }
+    return out;
+}
+
+}  // namespace remesh

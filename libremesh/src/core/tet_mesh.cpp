@@ -1,0 +1,663 @@
+// TetMesh: flat arrays, adjacency, stars/rings, and the journal (§3, §4.2:
+// every operation is a transaction over these arrays).
+#include <remesh/boundary.hpp>
+#include <remesh/error.hpp>
+#include <remesh/predicates.hpp>
+#include <remesh/tet_mesh.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace remesh {
+
+namespace {
+
+struct FaceKey {
+    std::array<VertexId, 3> v;
+    bool operator<(const FaceKey& o) const { return v < o.v; }
+    bool operator==(const FaceKey& o) const { return v == o.v; }
+};
+
+FaceKey sorted_key(VertexId a, VertexId b, VertexId c) {
+    FaceKey k{{a, b, c}};
+    std::sort(k.v.begin(), k.v.end());
+    return k;
+}
+
+// Parity of the permutation taking (0,1,2,3) to p (true = even).
+bool even_permutation(std::array<int, 4> p) {
+    int swaps = 0;
+    for (int i = 0; i < 4; ++i)
+        while (p[i] != i) {
+            std::swap(p[i], p[p[i]]);
+            ++swaps;
+        }
+    return swaps % 2 == 0;
+}
+
+std::string tet_name(TetId t, const TetVertices& v) {
+    return "tet " + std::to_string(t) + " (" + std::to_string(v[0]) + " " + std::to_string(v[1]) + " " +
+           std::to_string(v[2]) + " " + std::to_string(v[3]) + ")";
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- build ----
+
+TetMesh TetMesh::from_data(const MeshData& data, BuildReport* report) {
+    BuildReport local;
+    BuildReport& rep = report ? *report : local;
+    rep = BuildReport{};
+    const auto nv = static_cast<long>(data.points.size());
+    if (nv == 0) throw InvalidMeshError("mesh has no vertices");
+    if (data.tets.empty()) throw InvalidMeshError("mesh has no tetrahedra");
+    if (!data.tet_labels.empty() && data.tet_labels.size() != data.tets.size())
+        throw InvalidMeshError("tet label count does not match tet count");
+    if (!data.point_markers.empty() && static_cast<long>(data.point_markers.size()) != nv)
+        throw InvalidMeshError("point marker count does not match vertex count");
+
+    TetMesh m;
+    m.m_vertices.resize(nv);
+    for (long i = 0; i < nv; ++i) {
+        const Vec3& p = data.points[i];
+        if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
+            throw InvalidMeshError("vertex " + std::to_string(i) + " has a non-finite coordinate");
+        m.m_vertices[i].p = p;
+        m.m_vertices[i].alive = true;
+        if (!data.point_markers.empty()) m.m_vertices[i].data.marker = data.point_markers[i];
+    }
+    m.m_tets.resize(data.tets.size());
+    for (size_t t = 0; t < data.tets.size(); ++t) {
+        TetVertices v = data.tets[t];
+        for (int k = 0; k < 4; ++k)
+            if (v[k] < 0 || v[k] >= nv)
+                throw InvalidMeshError(tet_name(static_cast<TetId>(t), v) + " has an out-of-range vertex index");
+        for (int i = 0; i < 4; ++i)
+            for (int j = i + 1; j < 4; ++j)
+                if (v[i] == v[j]) throw InvalidMeshError(tet_name(static_cast<TetId>(t), v) + " repeats a vertex");
+        const int o = orient3d(data.points[v[0]], data.points[v[1]], data.points[v[2]], data.points[v[3]]);
+        if (o == 0) throw InvalidMeshError(tet_name(static_cast<TetId>(t), v) + " is degenerate (zero volume)");
+        if (o < 0) {
+            std::swap(v[0], v[1]);
+            ++rep.reoriented_tets;
+        }
+        auto& r = m.m_tets[t];
+        r.v = v;
+        r.alive = true;
+        r.label = data.tet_labels.empty() ? 0 : data.tet_labels[t];
+    }
+    m.build_adjacency();
+
+    // Boundary face markers from the file.
+    if (!data.faces.empty()) {
+        std::vector<std::pair<FaceKey, std::int32_t>> bfaces;
+        for (TetId t = 0; t < m.tet_capacity(); ++t)
+            for (int f = 0; f < 4; ++f)
+                if (m.m_tets[t].adj[f] < 0) {
+                    auto fv = m.face_vertices(t, f);
+                    bfaces.push_back({sorted_key(fv[0], fv[1], fv[2]), t * 4 + f});
+                }
+        std::sort(bfaces.begin(), bfaces.end(), [](auto& x, auto& y) { return x.first < y.first; });
+        for (const auto& mf : data.faces) {
+            FaceKey k = sorted_key(mf.v[0], mf.v[1], mf.v[2]);
+            auto it = std::lower_bound(bfaces.begin(), bfaces.end(), k,
+                                       [](const auto& x, const FaceKey& key) { return x.first < key; });
+            if (it == bfaces.end() || !(it->first == k)) {
+                ++rep.ignored_faces;  // interior or foreign triangle: not a boundary face
+                continue;
+            }
+            m.m_tets[it->second >> 2].marker[it->second & 3] = mf.marker;
+        }
+    }
+    for (VertexId v = 0; v < m.vertex_capacity(); ++v)
+        if (m.m_vertices[v].tet == kNone) ++rep.isolated_vertices;
+    classify_boundary(m);
+    return m;
+}
+
+void TetMesh::build_adjacency() {
+    // Sort all faces by their vertex set; pairs are interior faces.
+    struct F {
+        FaceKey key;
+        std::int32_t code;
+    };
+    std::vector<F> faces;
+    faces.reserve(m_tets.size() * 4);
+    for (TetId t = 0; t < tet_capacity(); ++t) {
+        if (!m_tets[t].alive) continue;
+        for (int f = 0; f < 4; ++f) {
+            auto fv = face_vertices(t, f);
+            faces.push_back({sorted_key(fv[0], fv[1], fv[2]), t * 4 + f});
+        }
+    }
+    std::sort(faces.begin(), faces.end(), [](const F& a, const F& b) {
+        return a.key < b.key || (a.key == b.key && a.code < b.code);
+    });
+    for (size_t i = 0; i < faces.size();) {
+        size_t j = i + 1;
+        while (j < faces.size() && faces[j].key == faces[i].key) ++j;
+        const size_t n = j - i;
+        auto face_name = [&](const FaceKey& k) {
+            return "face (" + std::to_string(k.v[0]) + " " + std::to_string(k.v[1]) + " " + std::to_string(k.v[2]) + ")";
+        };
+        if (n > 2) {
+            std::string msg = face_name(faces[i].key) + " is shared by " + std::to_string(n) + " tets:";
+            for (size_t k = i; k < j && k < i + 4; ++k) msg += " " + std::to_string(faces[k].code >> 2);
+            throw InvalidMeshError(msg);
+        }
+        if (n == 2) {
+            const TetId t0 = faces[i].code >> 2, t1 = faces[i + 1].code >> 2;
+            const int f0 = faces[i].code & 3, f1 = faces[i + 1].code & 3;
+            const auto& v0 = m_tets[t0].v;
+            const auto& v1 = m_tets[t1].v;
+            if (std::is_permutation(v0.begin(), v0.end(), v1.begin()))
+                throw InvalidMeshError("duplicate tets " + tet_name(t0, v0) + " and " + tet_name(t1, v1));
+            // Both positively oriented: a conforming pair sees the shared face with
+            // opposite induced orientations, i.e. the apexes are on opposite sides.
+            auto fv = face_vertices(t0, f0);
+            const int s = orient3d(m_vertices[fv[0]].p, m_vertices[fv[1]].p, m_vertices[fv[2]].p,
+                                   m_vertices[v1[f1]].p);
+            if (s <= 0)
+                throw InvalidMeshError("fold: " + tet_name(t0, v0) + " and " + tet_name(t1, v1) +
+                                       " lie on the same side of their shared " + face_name(faces[i].key));
+            m_tets[t0].adj[f0] = t1 * 4 + f1;
+            m_tets[t1].adj[f1] = t0 * 4 + f0;
+        }
+        i = j;
+    }
+    for (auto& vr : m_vertices) vr.tet = kNone;
+    for (TetId t = 0; t < tet_capacity(); ++t)
+        if (m_tets[t].alive)
+            for (VertexId v : m_tets[t].v)
+                if (m_vertices[v].tet == kNone) m_vertices[v].tet = t;
+
+    // Manifoldness: every vertex's tets form one face-connected fan (stars are
+    // walked through adjacency), and every boundary edge has two boundary faces.
+    std::vector<int> incident(m_vertices.size(), 0);
+    for (TetId t = 0; t < tet_capacity(); ++t)
+        if (m_tets[t].alive)
+            for (VertexId v : m_tets[t].v) ++incident[v];
+    std::vector<TetId> star;
+    for (VertexId v = 0; v < vertex_capacity(); ++v) {
+        if (m_vertices[v].tet == kNone) continue;
+        vertex_star(v, star);
+        if (static_cast<int>(star.size()) != incident[v])
+            throw InvalidMeshError("non-manifold vertex " + std::to_string(v) + ": its " + std::to_string(incident[v]) +
+                                   " tets form more than one fan (only " + std::to_string(star.size()) +
+                                   " reachable through faces)");
+    }
+    std::vector<std::pair<VertexId, VertexId>> bedges;
+    for (TetId t = 0; t < tet_capacity(); ++t)
+        if (m_tets[t].alive)
+            for (int f = 0; f < 4; ++f)
+                if (m_tets[t].adj[f] < 0) {
+                    auto fv = face_vertices(t, f);
+                    for (int e = 0; e < 3; ++e)
+                        bedges.emplace_back(std::min(fv[e], fv[(e + 1) % 3]), std::max(fv[e], fv[(e + 1) % 3]));
+                }
+    std::sort(bedges.begin(), bedges.end());
+    for (size_t i = 0; i < bedges.size();) {
+        size_t j = i + 1;
+        while (j < bedges.size() && bedges[j] == bedges[i]) ++j;
+        if (j - i != 2)
+            throw InvalidMeshError("non-manifold boundary edge (" + std::to_string(bedges[i].first) + " " +
+                                   std::to_string(bedges[i].second) + ") lies on " + std::to_string(j - i) +
+                                   " boundary faces");
+        i = j;
+    }
+}
+
+MeshData TetMesh::to_data(std::vector<VertexId>* vertex_map) const {
+    MeshData d;
+    std::vector<VertexId> map(m_vertices.size(), kNone);
+    for (VertexId v = 0; v < vertex_capacity(); ++v)
+        if (m_vertices[v].alive) {
+            map[v] = static_cast<VertexId>(d.points.size());
+            d.points.push_back(m_vertices[v].p);
+            d.point_markers.push_back(m_vertices[v].data.marker);
+        }
+    bool any_label = false, any_marker = false;
+    for (TetId t = 0; t < tet_capacity(); ++t)
+        if (m_tets[t].alive) {
+            const auto& r = m_tets[t];
+            d.tets.push_back({map[r.v[0]], map[r.v[1]], map[r.v[2]], map[r.v[3]]});
+            d.tet_labels.push_back(r.label);
+            any_label |= r.label != 0;
+            for (int f = 0; f < 4; ++f)
+                if (r.adj[f] < 0) {
+                    auto fv = face_vertices(t, f);
+                    d.faces.push_back({{map[fv[0]], map[fv[1]], map[fv[2]]}, r.marker[f]});
+                    any_marker |= r.marker[f] != 0;
+                }
+        }
+    if (!any_label) d.tet_labels.clear();
+    if (!any_marker) d.faces.clear();
+    if (std::all_of(d.point_markers.begin(), d.point_markers.end(), [](int x) { return x == 0; }))
+        d.point_markers.clear();
+    if (vertex_map) *vertex_map = std::move(map);
+    return d;
+}
+
+// ----------------------------------------------------------- navigation ----
+
+int TetMesh::local_index(TetId t, VertexId v) const {
+    const auto& tv = m_tets[t].v;
+    for (int i = 0; i < 4; ++i)
+        if (tv[i] == v) return i;
+    return -1;
+}
+
+std::array<VertexId, 3> TetMesh::face_vertices(TetId t, int f) const {
+    const auto& tv = m_tets[t].v;
+    return {tv[kFaceVertex[f][0]], tv[kFaceVertex[f][1]], tv[kFaceVertex[f][2]]};
+}
+
+void TetMesh::vertex_star(VertexId v, std::vector<TetId>& out) const {
+    out.clear();
+    const TetId start = m_vertices[v].tet;
+    if (start == kNone) return;
+    out.push_back(start);
+    // Breadth-first over the faces that contain v (face f contains v unless f is v's own index).
+    for (size_t i = 0; i < out.size(); ++i) {
+        const TetId t = out[i];
+        const int lv = local_index(t, v);
+        for (int f = 0; f < 4; ++f) {
+            if (f == lv) continue;
+            const std::int32_t code = m_tets[t].adj[f];
+            if (code < 0) continue;
+            const TetId n = code >> 2;
+            if (std::find(out.begin(), out.end(), n) == out.end()) out.push_back(n);
+        }
+    }
+}
+
+void TetMesh::vertex_neighbors(VertexId v, std::vector<VertexId>& out) const {
+    std::vector<TetId> star;
+    vertex_star(v, star);
+    out.clear();
+    for (TetId t : star)
+        for (VertexId w : m_tets[t].v)
+            if (w != v) out.push_back(w);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
+TetId TetMesh::find_edge_tet(VertexId a, VertexId b) const {
+    if (a < 0 || b < 0 || a >= vertex_capacity() || b >= vertex_capacity() || a == b) return kNone;
+    if (!m_vertices[a].alive || !m_vertices[b].alive) return kNone;
+    std::vector<TetId> star;
+    vertex_star(a, star);
+    for (TetId t : star)
+        if (local_index(t, b) >= 0) return t;
+    return kNone;
+}
+
+bool TetMesh::edge_ring(VertexId a, VertexId b, EdgeRing& out) const {
+    out.a = a;
+    out.b = b;
+    out.tets.clear();
+    out.ring.clear();
+    out.boundary = false;
+    const TetId t0 = find_edge_tet(a, b);
+    if (t0 == kNone) return false;
+    // In tet t with edge ab and the other two vertices {c, d} ordered so that
+    // orient(a,b,c,d) > 0, the next tet around ab is across the face abd
+    // (opposite c), and the previous one across abc (opposite d).
+    auto orient_pair = [&](TetId t, VertexId& c, VertexId& d, int& lc, int& ld) {
+        const int la = local_index(t, a), lb = local_index(t, b);
+        int o[2], k = 0;
+        for (int i = 0; i < 4; ++i)
+            if (i != la && i != lb) o[k++] = i;
+        if (!even_permutation({la, lb, o[0], o[1]})) std::swap(o[0], o[1]);
+        lc = o[0];
+        ld = o[1];
+        c = m_tets[t].v[lc];
+        d = m_tets[t].v[ld];
+    };
+    // Walk backwards to a boundary face (or all the way round).
+    TetId start = t0;
+    for (;;) {
+        VertexId c, d;
+        int lc, ld;
+        orient_pair(start, c, d, lc, ld);
+        const std::int32_t code = m_tets[start].adj[ld];
+        if (code < 0) {
+            out.boundary = true;
+            break;
+        }
+        start = code >> 2;
+        if (start == t0) break;
+    }
+    TetId t = start;
+    for (;;) {
+        VertexId c, d;
+        int lc, ld;
+        orient_pair(t, c, d, lc, ld);
+        out.tets.push_back(t);
+        out.ring.push_back(c);
+        const std::int32_t code = m_tets[t].adj[lc];
+        if (code < 0) {
+            out.ring.push_back(d);
+            break;
+        }
+        t = code >> 2;
+        if (t == start) break;
+        if (out.tets.size() > m_tets.size()) throw std::logic_error("edge_ring: corrupt adjacency");
+    }
+    return true;
+}
+
+double TetMesh::volume(TetId t) const {
+    const auto& v = m_tets[t].v;
+    const Vec3& a = m_vertices[v[0]].p;
+    return (m_vertices[v[1]].p - a).cross(m_vertices[v[2]].p - a).dot(m_vertices[v[3]].p - a) / 6.0;
+}
+
+double TetMesh::bbox_diagonal() const {
+    Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+    for (const auto& vr : m_vertices)
+        if (vr.alive) {
+            lo = lo.cwiseMin(vr.p);
+            hi = hi.cwiseMax(vr.p);
+        }
+    return lo.x() <= hi.x() ? (hi - lo).norm() : 0.0;
+}
+
+namespace {
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+bool same_bits(const Vec3& a, const Vec3& b) {
+    return same_bits(a.x(), b.x()) && same_bits(a.y(), b.y()) && same_bits(a.z(), b.z());
+}
+bool same_data(const VertexData& a, const VertexData& b) {
+    bool eq = a.kind == b.kind && a.fixed == b.fixed && a.marker == b.marker && same_bits(a.dir, b.dir) &&
+              same_bits(a.home, b.home) && same_bits(a.quadric.b, b.quadric.b) && same_bits(a.quadric.c, b.quadric.c);
+    for (int i = 0; i < 9 && eq; ++i) eq = same_bits(a.quadric.A.data()[i], b.quadric.A.data()[i]);
+    return eq;
+}
+}  // namespace
+
+bool TetMesh::bit_identical(const TetMesh& o) const {
+    if (m_tets.size() != o.m_tets.size() || m_vertices.size() != o.m_vertices.size() ||
+        m_free_tets != o.m_free_tets || m_free_vertices != o.m_free_vertices)
+        return false;
+    for (size_t t = 0; t < m_tets.size(); ++t) {
+        const auto &x = m_tets[t], &y = o.m_tets[t];
+        if (x.alive != y.alive || x.v != y.v || x.adj != y.adj || x.marker != y.marker || x.label != y.label)
+            return false;
+    }
+    for (size_t v = 0; v < m_vertices.size(); ++v) {
+        const auto &x = m_vertices[v], &y = o.m_vertices[v];
+        if (x.alive != y.alive || x.tet != y.tet || !same_bits(x.p, y.p) || !same_data(x.data, y.data)) return false;
+    }
+    return true;
+}
+
+// -------------------------------------------------------------- journal ----
+
+void TetMesh::save_tet(TetId t) {
+    if (!journaling()) return;
+    m_log.push_back({Op::tet_saved, t, static_cast<std::int32_t>(m_saved_tets.size())});
+    m_saved_tets.push_back(m_tets[t]);
+}
+
+void TetMesh::save_vertex(VertexId v) {
+    if (!journaling()) return;
+    m_log.push_back({Op::vertex_saved, v, static_cast<std::int32_t>(m_saved_vertices.size())});
+    m_saved_vertices.push_back(m_vertices[v]);
+}
+
+void TetMesh::save_point(VertexId v) {
+    if (!journaling()) return;
+    m_log.push_back({Op::point_saved, v, static_cast<std::int32_t>(m_saved_points.size())});
+    m_saved_points.push_back(m_vertices[v].p);
+}
+
+Checkpoint TetMesh::checkpoint() {
+    ++m_depth;
+    return {m_log.size(), m_depth};
+}
+
+void TetMesh::commit(const Checkpoint& cp) {
+    if (cp.depth != m_depth) throw std::logic_error("TetMesh::commit: checkpoints must close innermost first");
+    --m_depth;
+    if (m_depth == 0) {
+        m_log.clear();
+        m_saved_tets.clear();
+        m_saved_vertices.clear();
+        m_saved_points.clear();
+    }
+}
+
+void TetMesh::rollback(const Checkpoint& cp) {
+    if (cp.depth != m_depth) throw std::logic_error("TetMesh::rollback: checkpoints must close innermost first");
+    while (m_log.size() > cp.position) {
+        const Entry e = m_log.back();
+        m_log.pop_back();
+        switch (e.op) {
+            case Op::tet_saved:
+                m_tets[e.index] = m_saved_tets[e.slot];
+                m_saved_tets.pop_back();
+                break;
+            case Op::vertex_saved:
+                m_vertices[e.index] = m_saved_vertices[e.slot];
+                m_saved_vertices.pop_back();
+                break;
+            case Op::point_saved:
+                m_vertices[e.index].p = m_saved_points[e.slot];
+                m_saved_points.pop_back();
+                break;
+            case Op::tet_pushed: m_tets.pop_back(); break;
+            case Op::vertex_pushed: m_vertices.pop_back(); break;
+            case Op::free_tet_popped: m_free_tets.push_back(e.index); break;
+            case Op::free_tet_pushed: m_free_tets.pop_back(); break;
+            case Op::free_vertex_popped: m_free_vertices.push_back(e.index); break;
+            case Op::free_vertex_pushed: m_free_vertices.pop_back(); break;
+        }
+    }
+    --m_depth;
+    if (m_depth == 0) {
+        m_log.clear();
+        m_saved_tets.clear();
+        m_saved_vertices.clear();
+        m_saved_points.clear();
+    }
+}
+
+// ------------------------------------------------------------- mutation ----
+
+VertexId TetMesh::add_vertex(const Vec3& p, const VertexData& data) {
+    VertexId v;
+    if (!m_free_vertices.empty()) {
+        v = m_free_vertices.back();
+        m_free_vertices.pop_back();
+        if (journaling()) m_log.push_back({Op::free_vertex_popped, v, 0});
+        save_vertex(v);
+    } else {
+        v = vertex_capacity();
+        m_vertices.emplace_back();
+        if (journaling()) m_log.push_back({Op::vertex_pushed, v, 0});
+    }
+    auto& r = m_vertices[v];
+    r.p = p;
+    r.tet = kNone;
+    r.data = data;
+    r.alive = true;
+    return v;
+}
+
+void TetMesh::remove_vertex(VertexId v) {
+    save_vertex(v);
+    m_vertices[v].alive = false;
+    m_vertices[v].tet = kNone;
+    m_free_vertices.push_back(v);
+    if (journaling()) m_log.push_back({Op::free_vertex_pushed, v, 0});
+}
+
+void TetMesh::move_vertex(VertexId v, const Vec3& p) {
+    save_point(v);
+    m_vertices[v].p = p;
+}
+
+void TetMesh::set_vertex_data(VertexId v, const VertexData& data) {
+    save_vertex(v);
+    m_vertices[v].data = data;
+}
+
+void TetMesh::set_fixed(VertexId v, bool fixed) {
+    save_vertex(v);
+    m_vertices[v].data.fixed = fixed;
+}
+
+TetId TetMesh::allocate_tet() {
+    TetId t;
+    if (!m_free_tets.empty()) {
+        t = m_free_tets.back();
+        m_free_tets.pop_back();
+        if (journaling()) m_log.push_back({Op::free_tet_popped, t, 0});
+        save_tet(t);
+    } else {
+        t = tet_capacity();
+        m_tets.emplace_back();
+        if (journaling()) m_log.push_back({Op::tet_pushed, t, 0});
+    }
+    return t;
+}
+
+void TetMesh::free_tet(TetId t) {
+    save_tet(t);
+    m_tets[t] = TetRecord{};
+    m_free_tets.push_back(t);
+    if (journaling()) m_log.push_back({Op::free_tet_pushed, t, 0});
+}
+
+void TetMesh::set_adj(TetId t, int f, std::int32_t code) {
+    if (m_tets[t].adj[f] == code) return;
+    save_tet(t);
+    m_tets[t].adj[f] = code;
+}
+
+void TetMesh::replace_tets(const std::vector<TetId>& old_tets, const std::vector<TetVertices>& new_tets,
+                           std::vector<TetId>* created) {
+    // Faces of the cavity: outer faces of old tets (glued to the outside or the
+    // boundary) and all faces of the new tets; matching them by vertex set
+    // tells which new faces are glued to what.
+    struct CavityFace {
+        FaceKey key;
+        std::int32_t code;  // old: outside neighbour code (-1 boundary); new: index*4+f
+        std::int32_t marker;
+        bool is_new;
+    };
+    auto in_old = [&](TetId t) { return std::find(old_tets.begin(), old_tets.end(), t) != old_tets.end(); };
+    std::vector<CavityFace> faces;
+    faces.reserve(old_tets.size() * 2 + new_tets.size() * 4);
+    for (TetId t : old_tets)
+        for (int f = 0; f < 4; ++f) {
+            const std::int32_t code = m_tets[t].adj[f];
+            if (code >= 0 && in_old(code >> 2)) continue;
+            auto fv = face_vertices(t, f);
+            faces.push_back({sorted_key(fv[0], fv[1], fv[2]), code, m_tets[t].marker[f], false});
+        }
+    for (size_t i = 0; i < new_tets.size(); ++i)
+        for (int f = 0; f < 4; ++f) {
+            const auto& tv = new_tets[i];
+            faces.push_back({sorted_key(tv[kFaceVertex[f][0]], tv[kFaceVertex[f][1]], tv[kFaceVertex[f][2]]),
+                             static_cast<std::int32_t>(i * 4 + f), 0, true});
+        }
+    std::sort(faces.begin(), faces.end(), [](const CavityFace& a, const CavityFace& b) {
+        return a.key < b.key || (a.key == b.key && a.is_new < b.is_new);
+    });
+
+    // Validate the matching before touching the mesh.
+    struct Glue {
+        std::int32_t new_code;
+        std::int32_t other;   // outside neighbour code, other new code, or -1 (boundary)
+        bool other_is_new;
+        std::int32_t marker;  // for boundary faces
+        bool fresh_boundary;  // boundary face that did not exist before
+    };
+    std::vector<Glue> glue;
+    glue.reserve(new_tets.size() * 4);
+    std::vector<const CavityFace*> vanished_boundary;
+    for (size_t i = 0; i < faces.size();) {
+        size_t j = i + 1;
+        while (j < faces.size() && faces[j].key == faces[i].key) ++j;
+        const size_t n = j - i;
+        const CavityFace& x = faces[i];
+        if (n == 1 && !x.is_new) {
+            if (x.code >= 0) throw std::logic_error("replace_tets: new tets leave a cavity face uncovered");
+            vanished_boundary.push_back(&x);
+        } else if (n == 1) {
+            glue.push_back({x.code, -1, false, 0, true});
+        } else if (n == 2 && !x.is_new && faces[i + 1].is_new) {
+            glue.push_back({faces[i + 1].code, x.code, false, x.marker, false});
+        } else if (n == 2 && x.is_new && faces[i + 1].is_new) {
+            glue.push_back({x.code, faces[i + 1].code, true, 0, false});
+            glue.push_back({faces[i + 1].code, x.code, true, 0, false});
+        } else {
+            throw std::logic_error("replace_tets: a face is covered more than twice");
+        }
+        i = j;
+    }
+
+    const std::int32_t label = old_tets.empty() ? 0 : m_tets[old_tets.front()].label;
+    std::vector<VertexId> touched;
+    for (TetId t : old_tets)
+        for (VertexId v : m_tets[t].v) touched.push_back(v);
+    for (TetId t : old_tets) free_tet(t);
+    std::vector<TetId> ids(new_tets.size());
+    for (size_t i = 0; i < new_tets.size(); ++i) {
+        ids[i] = allocate_tet();
+        auto& r = m_tets[ids[i]];
+        r.v = new_tets[i];
+        r.adj = {-1, -1, -1, -1};
+        r.marker = {0, 0, 0, 0};
+        r.label = label;
+        r.alive = true;
+        for (VertexId v : r.v) touched.push_back(v);
+    }
+    for (const Glue& g : glue) {
+        const TetId t = ids[g.new_code >> 2];
+        const int f = g.new_code & 3;
+        if (g.other_is_new) {
+            m_tets[t].adj[f] = ids[g.other >> 2] * 4 + (g.other & 3);
+        } else if (g.other >= 0) {
+            m_tets[t].adj[f] = g.other;
+            set_adj(g.other >> 2, g.other & 3, t * 4 + f);
+        } else if (!g.fresh_boundary) {
+            m_tets[t].marker[f] = g.marker;
+        } else {
+            // A new boundary face (2-2 flip, boundary edge removal): inherit the
+            // marker of a vanished boundary face sharing an edge with it.
+            auto fv = face_vertices(t, f);
+            for (const CavityFace* vb : vanished_boundary) {
+                int shared = 0;
+                for (VertexId a : fv)
+                    shared += std::count(vb->key.v.begin(), vb->key.v.end(), a) > 0;
+                if (shared >= 2) {
+                    m_tets[t].marker[f] = vb->marker;
+                    break;
+                }
+            }
+        }
+    }
+    std::sort(touched.begin(), touched.end());
+    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    for (VertexId v : touched) {
+        const TetId cur = m_vertices[v].tet;
+        if (cur != kNone && m_tets[cur].alive && local_index(cur, v) >= 0) continue;
+        TetId found = kNone;
+        for (TetId t : ids)
+            if (local_index(t, v) >= 0) {
+                found = t;
+                break;
+            }
+        save_vertex(v);
+        m_vertices[v].tet = found;
+    }
+    if (created) *created = std::move(ids);
+}
+
+}  // namespace remesh

@@ -1,0 +1,40 @@
+#include "support/test_support.hpp"
+
+#include <remesh/predicates.hpp>
+
+#include <filesystem>
+
+namespace remesh::test {
+
+std::string data_path(const std::string& name) { return std::string(REMESH_TEST_DATA_DIR) + "/" + name; }
+std::string shared_mesh_path(const std::string& name) { return std::string(REMESH_SHARED_MESH_DIR) + "/" + name; }
+bool have_shared_meshes() { return std::filesystem::is_directory(REMESH_SHARED_MESH_DIR); }
+std::vector<std::string> small_corpus() { return {"cube1k", "rand1", "octopus", "knight_delaunay", "lshape_delaunay"}; }
+
+MeshData kuhn_cube(int n) {
+    MeshData d;
+    auto id = [n](int i, int j, int k) { return (k * (n + 1) + j) * (n + 1) + i; };
+    for (int k = 0; k <= n; ++k)
+        for (int j = 0; j <= n; ++j)
+            for (int i = 0; i <= n; ++i) d.points.emplace_back(double(i) / n, double(j) / n, double(k) / n);
+    // Kuhn: the 6 paths from corner 000 to 111 through the cube's vertices.
+    const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i)
+                for (const auto& p : perms) {
+                    int c[3] = {i, j, k};
+                    TetVertices t;
+                    t[0] = id(c[0], c[1], c[2]);
+                    for (int s = 0; s < 3; ++s) {
+                        c[p[s]] += 1;
+                        t[s + 1] = id(c[0], c[1], c[2]);
+                    }
+                    const auto& P = d.points;
+                    if (orient3d(P[t[0]], P[t[1]], P[t[2]], P[t[3]]) < 0) std::swap(t[0], t[1]);
+                    d.tets.push_back(t);
+                }
+    return d;
+}
+
+}  // namespace remesh::test

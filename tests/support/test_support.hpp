@@ -1,0 +1,23 @@
+#pragma once
+// Shared helpers for the test suite: data paths and small hand-built meshes.
+#include <remesh/tet_mesh.hpp>
+
+#include <string>
+#include <vector>
+
+namespace remesh::test {
+
+/// tests/data/<name>
+std::string data_path(const std::string& name);
+/// ../shared/meshes/<name> (may not exist in a plain clone).
+std::string shared_mesh_path(const std::string& name);
+/// True if ../shared/meshes exists (extended tests run only then).
+bool have_shared_meshes();
+/// Names (without extension) of the corpus meshes in tests/data.
+std::vector<std::string> small_corpus();
+
+/// A mesh of the unit cube split into 6 tets (Kuhn triangulation) per cell,
+/// n x n x n cells; all tets positive.
+MeshData kuhn_cube(int n);
+
+}  // namespace remesh::test

@@ -1,0 +1,6 @@
+# The remesh command: a thin CLI11 shell over the library.
+file(GLOB REMESH_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/remesh/*.cpp)
+add_executable(remesh_cli ${REMESH_CLI_SOURCES})
+set_target_properties(remesh_cli PROPERTIES OUTPUT_NAME remesh)
+target_link_libraries(remesh_cli PRIVATE remesh::remesh)
+target_include_directories(remesh_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/remesh)
