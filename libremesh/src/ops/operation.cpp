@@ -1,0 +1,41 @@
+#include "ops/operation.hpp"
+
+#include <remesh/predicates.hpp>
+
+namespace remesh {
+
+const char* op_kind_name(OpKind k) {
+    switch (k) {
+        case OpKind::edge_removal: return "edge_removal";
+        case OpKind::boundary_edge_removal: return "boundary_edge_removal";
+        case OpKind::face_removal: return "face_removal";
+        case OpKind::multi_face_removal: return "multi_face_removal";
+        case OpKind::flip_22: return "flip_22";
+        case OpKind::smoothing: return "smoothing";
+        case OpKind::contraction: return "contraction";
+        case OpKind::insertion: return "insertion";
+        default: return "unknown";
+    }
+}
+
+OpStatistics& OpStatistics::operator+=(const OpStatistics& o) {
+    for (size_t i = 0; i < ops.size(); ++i) {
+        ops[i].attempts += o.ops[i].attempts;
+        ops[i].successes += o.ops[i].successes;
+        ops[i].seconds += o.ops[i].seconds;
+    }
+    ring_limit_hits += o.ring_limit_hits;
+    return *this;
+}
+
+double tet_quality(const TetMesh& mesh, const TetVertices& v, const QualityOptions& q) {
+    return tet_quality(q, mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
+}
+
+double tet_quality(const TetMesh& mesh, TetId t, const QualityOptions& q) { return tet_quality(mesh, mesh.tet(t), q); }
+
+bool positively_oriented(const TetMesh& mesh, const TetVertices& v) {
+    return orient3d(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3])) > 0;
+}
+
+}  // namespace remesh

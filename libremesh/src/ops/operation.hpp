@@ -1,0 +1,80 @@
+#pragma once
+// Shared vocabulary of local operations (internal header).
+//
+// Every operation is a transaction on the TetMesh journal: check what can be
+// checked on virtual positions, apply while journalling, verify the
+// invariants of the OpContext (kept outside the operations), then commit or
+// roll back. Each reports the tets it removed and created so that passes can
+// maintain their working set K -> K' (Listings 4.1-4.4) and the dynamic
+// schedule can account remeshed volume and build transfer maps.
+#include <remesh/log.hpp>
+#include <remesh/quality.hpp>
+#include <remesh/tet_mesh.hpp>
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace remesh {
+
+/// Kinds of local operations, for statistics (Tables 5.8-5.10).
+enum class OpKind : int {
+    edge_removal = 0,      ///< interior edge removal incl. 3-2 and 4-4 flips (§3.1.1)
+    boundary_edge_removal, ///< flat boundary edge removal, creates 2m-2 tets
+    face_removal,          ///< 2-3 flip (single face removal)
+    multi_face_removal,    ///< m-face removal, m >= 2 (§3.1.2)
+    flip_22,               ///< 2-2 flip on a flat boundary
+    smoothing,             ///< optimization-based vertex smoothing (§3.2)
+    contraction,           ///< edge contraction (§3.3)
+    insertion,             ///< vertex insertion (§3.4)
+    count
+};
+const char* op_kind_name(OpKind k);
+
+/// Attempt/success counters and time for one kind of operation.
+struct OpCounter {
+    long attempts = 0;
+    long successes = 0;
+    double seconds = 0.0;
+};
+
+/// Counters for every kind of operation plus notable events.
+struct OpStatistics {
+    std::array<OpCounter, static_cast<int>(OpKind::count)> ops{};
+    long ring_limit_hits = 0;  ///< edges skipped because their ring exceeded the limit
+    OpCounter& operator[](OpKind k) { return ops[static_cast<int>(k)]; }
+    const OpCounter& operator[](OpKind k) const { return ops[static_cast<int>(k)]; }
+    OpStatistics& operator+=(const OpStatistics& o);
+};
+
+/// What an operation did. Handles in `removed` are dead after a successful
+/// operation (their slots may already be reused by `created`).
+struct OpOutcome {
+    bool changed = false;
+    std::vector<TetId> removed;
+    std::vector<TetId> created;
+};
+
+/// Everything an operation needs besides the mesh.
+struct OpContext {
+    QualityOptions quality{};
+    /// If true (default), an operation is performed only if the worst new tet
+    /// is better than the worst deleted tet. Size control may switch this off;
+    /// the validity check (no inverted or degenerate tet) is never switched off.
+    bool require_improvement = true;
+    /// Extra invariant checked on the created tets after applying an operation
+    /// (edge-length limits, frozen regions, ...). Returning false rolls back.
+    std::function<bool(const TetMesh&, const std::vector<TetId>& created)> accept;
+    OpStatistics* stats = nullptr;  ///< may be null
+    const Logger* logger = nullptr; ///< may be null
+};
+
+/// Quality of tet t under ctx.quality.
+double tet_quality(const TetMesh& mesh, TetId t, const QualityOptions& q);
+/// Quality of a candidate tet given by vertex ids (need not exist).
+double tet_quality(const TetMesh& mesh, const TetVertices& v, const QualityOptions& q);
+/// Exact positive orientation of a candidate tet.
+bool positively_oriented(const TetMesh& mesh, const TetVertices& v);
+
+}  // namespace remesh

@@ -1,0 +1,31 @@
+#include "cli.hpp"
+
+#include <remesh/error.hpp>
+
+#include <iostream>
+#include <new>
+
+namespace remesh::cli {
+
+int guarded(const std::function<int()>& fn) {
+    try {
+        return fn();
+    } catch (const remesh::IoError& e) {
+        std::cerr << "remesh: error: " << e.what() << "\n";
+        return kBadInput;
+    } catch (const remesh::InvalidMeshError& e) {
+        std::cerr << "remesh: error: invalid mesh: " << e.what() << "\n";
+        return kBadInput;
+    } catch (const remesh::OptionError& e) {
+        std::cerr << "remesh: error: " << e.what() << "\n";
+        return kBadInput;
+    } catch (const std::bad_alloc&) {
+        std::cerr << "remesh: error: out of memory\n";
+        return kInternal;
+    } catch (const std::exception& e) {
+        std::cerr << "remesh: internal error: " << e.what() << "\n";
+        return kInternal;
+    }
+}
+
+}  // namespace remesh::cli

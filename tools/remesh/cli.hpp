@@ -1,0 +1,27 @@
+#pragma once
+// Shared pieces of the remesh command. The CLI is a thin shell: parse
+// options, call the library, print, map exceptions to exit codes.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+namespace remesh::cli {
+
+/// Exit codes: 0 success, 1 internal error, 2 bad input or options.
+enum ExitCode { kOk = 0, kInternal = 1, kBadInput = 2 };
+
+/// A subcommand: registered on the app, run when selected.
+struct Command {
+    CLI::App* app = nullptr;
+    std::function<int()> run;
+};
+
+Command register_quality(CLI::App& app);
+Command register_convert(CLI::App& app);
+
+/// Runs fn, turning library exceptions into one "remesh: error: ..." line on
+/// stderr and the matching exit code.
+int guarded(const std::function<int()>& fn);
+
+}  // namespace remesh::cli

@@ -1,0 +1,50 @@
+// remesh quality MESH [--json] [--measure M] [--bias B]
+#include "cli.hpp"
+
+#include <remesh/mesh_io.hpp>
+#include <remesh/mesh_quality.hpp>
+
+#include <iostream>
+#include <memory>
+
+namespace remesh::cli {
+
+namespace {
+struct QualityArgs {
+    std::string input;
+    bool json = false;
+    std::string measure = "biasedminsine";
+    double bias = 0.7;
+};
+}  // namespace
+
+Command register_quality(CLI::App& app) {
+    auto args = std::make_shared<QualityArgs>();
+    CLI::App* sub = app.add_subcommand("quality", "Report mesh quality: counts, dihedral angles, worst measures, histogram");
+    sub->add_option("mesh", args->input, "Input mesh (.node/.ele, .mesh, .vtu, .vtk)")->required();
+    sub->add_flag("--json", args->json, "Print one JSON object instead of a text report");
+    sub->add_option("--measure", args->measure,
+                    "Measure for the thresholded means: minsine|biasedminsine|vlrms3|radiusratio|sqrtradiusratio")
+        ->capture_default_str();
+    sub->add_option("--bias", args->bias, "Factor on obtuse-angle sines for biasedminsine")->capture_default_str();
+    return {sub, [args]() {
+                QualityOptions q;
+                q.measure = parse_measure(args->measure);
+                q.obtuse_bias = args->bias;
+                BuildReport report;
+                TetMesh mesh = load_mesh(args->input, &report);
+                QualitySummary s = summarize_quality(mesh, q);
+                if (args->json) {
+                    std::cout << summary_to_json(s) << "\n";
+                } else {
+                    std::cout << args->input << "\n" << summary_to_text(s);
+                    if (report.reoriented_tets)
+                        std::cout << "note: " << report.reoriented_tets << " tets were listed with negative orientation and reoriented\n";
+                    if (report.isolated_vertices)
+                        std::cout << "note: " << report.isolated_vertices << " vertices are used by no tet\n";
+                }
+                return 0;
+            }};
+}
+
+}  // namespace remesh::cli
