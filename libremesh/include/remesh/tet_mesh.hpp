@@ -86,7 +86,7 @@ public:
     bool tet_alive(TetId t) const { return m_tets[t].alive; }
 
     // ---- geometry and connectivity -----------------------------------------
-    const Vec3& point(VertexId v) const { return m_vertices[v].p; }
+    const Vec3& point(VertexId v) const { return m_points[v]; }
     const TetVertices& tet(TetId t) const { return m_tets[t].v; }
     const VertexData& vertex_data(VertexId v) const { return m_vertices[v].data; }
     /// Tet across local face f of t, or kNone on the boundary.
@@ -168,14 +168,15 @@ private:
         std::int32_t label = 0;
         bool alive = false;
     };
+    // Positions live in their own array (m_points): quality and smoothing loops
+    // read only them, and VertexData is large.
     struct VertexRecord {
-        Vec3 p = Vec3::Zero();
         TetId tet = kNone;
         VertexData data;
         bool alive = false;
     };
     enum class Op : std::uint8_t {
-        tet_saved, vertex_saved, point_saved, tet_pushed, vertex_pushed,
+        tet_saved, vertex_saved, point_saved, tet_pushed, vertex_pushed,  // vertex_pushed covers m_points too
         free_tet_popped, free_tet_pushed, free_vertex_popped, free_vertex_pushed
     };
     struct Entry {
@@ -195,6 +196,7 @@ private:
 
     std::vector<TetRecord> m_tets;
     std::vector<VertexRecord> m_vertices;
+    std::vector<Vec3> m_points;
     std::vector<TetId> m_free_tets;
     std::vector<VertexId> m_free_vertices;
 

@@ -61,11 +61,12 @@ TetMesh TetMesh::from_data(const MeshData& data, BuildReport* report) {
 
     TetMesh m;
     m.m_vertices.resize(nv);
+    m.m_points.resize(nv);
     for (long i = 0; i < nv; ++i) {
         const Vec3& p = data.points[i];
         if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
             throw InvalidMeshError("vertex " + std::to_string(i) + " has a non-finite coordinate");
-        m.m_vertices[i].p = p;
+        m.m_points[i] = p;
         m.m_vertices[i].alive = true;
         if (!data.point_markers.empty()) m.m_vertices[i].data.marker = data.point_markers[i];
     }
@@ -158,8 +159,8 @@ void TetMesh::build_adjacency() {
             // Both positively oriented: a conforming pair sees the shared face with
             // opposite induced orientations, i.e. the apexes are on opposite sides.
             auto fv = face_vertices(t0, f0);
-            const int s = orient3d(m_vertices[fv[0]].p, m_vertices[fv[1]].p, m_vertices[fv[2]].p,
-                                   m_vertices[v1[f1]].p);
+            const int s = orient3d(m_points[fv[0]], m_points[fv[1]], m_points[fv[2]],
+                                   m_points[v1[f1]]);
             if (s <= 0)
                 throw InvalidMeshError("fold: " + tet_name(t0, v0) + " and " + tet_name(t1, v1) +
                                        " lie on the same side of their shared " + face_name(faces[i].key));
@@ -216,7 +217,7 @@ MeshData TetMesh::to_data(std::vector<VertexId>* vertex_map) const {
     for (VertexId v = 0; v < vertex_capacity(); ++v)
         if (m_vertices[v].alive) {
             map[v] = static_cast<VertexId>(d.points.size());
-            d.points.push_back(m_vertices[v].p);
+            d.points.push_back(m_points[v]);
             d.point_markers.push_back(m_vertices[v].data.marker);
         }
     bool any_label = false, any_marker = false;
@@ -352,16 +353,16 @@ bool TetMesh::edge_ring(VertexId a, VertexId b, EdgeRing& out) const {
 
 double TetMesh::volume(TetId t) const {
     const auto& v = m_tets[t].v;
-    const Vec3& a = m_vertices[v[0]].p;
-    return (m_vertices[v[1]].p - a).cross(m_vertices[v[2]].p - a).dot(m_vertices[v[3]].p - a) / 6.0;
+    const Vec3& a = m_points[v[0]];
+    return (m_points[v[1]] - a).cross(m_points[v[2]] - a).dot(m_points[v[3]] - a) / 6.0;
 }
 
 double TetMesh::bbox_diagonal() const {
     Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
-    for (const auto& vr : m_vertices)
-        if (vr.alive) {
-            lo = lo.cwiseMin(vr.p);
-            hi = hi.cwiseMax(vr.p);
+    for (size_t v = 0; v < m_vertices.size(); ++v)
+        if (m_vertices[v].alive) {
+            lo = lo.cwiseMin(m_points[v]);
+            hi = hi.cwiseMax(m_points[v]);
         }
     return lo.x() <= hi.x() ? (hi - lo).norm() : 0.0;
 }
@@ -390,7 +391,8 @@ bool TetMesh::bit_identical(const TetMesh& o) const {
     }
     for (size_t v = 0; v < m_vertices.size(); ++v) {
         const auto &x = m_vertices[v], &y = o.m_vertices[v];
-        if (x.alive != y.alive || x.tet != y.tet || !same_bits(x.p, y.p) || !same_data(x.data, y.data)) return false;
+        if (x.alive != y.alive || x.tet != y.tet || !same_bits(m_points[v], o.m_points[v]) || !same_data(x.data, y.data))
+            return false;
     }
     return true;
 }
@@ -412,7 +414,7 @@ void TetMesh::save_vertex(VertexId v) {
 void TetMesh::save_point(VertexId v) {
     if (!journaling()) return;
     m_log.push_back({Op::point_saved, v, static_cast<std::int32_t>(m_saved_points.size())});
-    m_saved_points.push_back(m_vertices[v].p);
+    m_saved_points.push_back(m_points[v]);
 }
 
 Checkpoint TetMesh::checkpoint() {
@@ -446,11 +448,14 @@ void TetMesh::rollback(const Checkpoint& cp) {
                 m_saved_vertices.pop_back();
                 break;
             case Op::point_saved:
-                m_vertices[e.index].p = m_saved_points[e.slot];
+                m_points[e.index] = m_saved_points[e.slot];
                 m_saved_points.pop_back();
                 break;
             case Op::tet_pushed: m_tets.pop_back(); break;
-            case Op::vertex_pushed: m_vertices.pop_back(); break;
+            case Op::vertex_pushed:
+                m_vertices.pop_back();
+                m_points.pop_back();
+                break;
             case Op::free_tet_popped: m_free_tets.push_back(e.index); break;
             case Op::free_tet_pushed: m_free_tets.pop_back(); break;
             case Op::free_vertex_popped: m_free_vertices.push_back(e.index); break;
@@ -475,13 +480,15 @@ VertexId TetMesh::add_vertex(const Vec3& p, const VertexData& data) {
         m_free_vertices.pop_back();
         if (journaling()) m_log.push_back({Op::free_vertex_popped, v, 0});
         save_vertex(v);
+        save_point(v);
     } else {
         v = vertex_capacity();
         m_vertices.emplace_back();
+        m_points.emplace_back();
         if (journaling()) m_log.push_back({Op::vertex_pushed, v, 0});
     }
+    m_points[v] = p;
     auto& r = m_vertices[v];
-    r.p = p;
     r.tet = kNone;
     r.data = data;
     r.alive = true;
@@ -498,7 +505,7 @@ void TetMesh::remove_vertex(VertexId v) {
 
 void TetMesh::move_vertex(VertexId v, const Vec3& p) {
     save_point(v);
-    m_vertices[v].p = p;
+    m_points[v] = p;
 }
 
 void TetMesh::set_vertex_data(VertexId v, const VertexData& data) {

@@ -1,0 +1,361 @@
+// Tetrahedron quality measures and their gradients with respect to the fourth
+// vertex d (reference chapter 2: Table 2.1 for the measures, Table 2.2 for the
+// quantities V, A_k, ℓ, ℓrms, Z and their gradients).
+//
+// Sign convention: the library orients tets so that (b-a)x(c-a).(d-a) > 0,
+// which is the mirror image of the convention of Table 2.2 (there
+// V = det[t u v]/6 with t=a-d, u=b-d, v=c-d, which is minus ours). All
+// formulas below are written for our convention; the gradients are those of
+// Table 2.2 with the sign of V (and of ∇V) flipped.
+#include <remesh/quality.hpp>
+
+#include <remesh/error.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <limits>
+
+namespace remesh {
+namespace {
+
+constexpr double kSqrt2 = 1.4142135623730950488;
+constexpr double kSqrt3 = 1.7320508075688772935;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kObtuseTolerance = 1e-12;
+
+/// The two faces containing edge e (kEdgeVertex order): the faces opposite the
+/// two vertices not on the edge.
+constexpr int kEdgeFaces[6][2] = {{2, 3}, {1, 3}, {1, 2}, {0, 3}, {0, 2}, {0, 1}};
+
+/// Quantities of Figure 2.3 / Table 2.2 shared by all measures.
+struct Geometry {
+    Vec3 e01, e02, e03, e12, e13, e23;  // edge vectors e_ij = p_j - p_i
+    Vec3 n[4];                          // outward face normals, |n_k| = 2 A_k (kFaceVertex order)
+    double area[4];                     // A_k, face opposite vertex k
+    double len[6];                      // ℓ_e, kEdgeVertex order
+    double volume;                      // signed volume V
+};
+
+inline void compute_geometry(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, Geometry& g) {
+    g.e01 = b - a;
+    g.e02 = c - a;
+    g.e03 = d - a;
+    g.e12 = c - b;
+    g.e13 = d - b;
+    g.e23 = d - c;
+    // Outward normals following kFaceVertex: face 0 = (1,2,3), 1 = (0,3,2),
+    // 2 = (0,1,3), 3 = (0,2,1).
+    g.n[0] = g.e12.cross(g.e13);
+    g.n[1] = g.e03.cross(g.e02);
+    g.n[2] = g.e01.cross(g.e03);
+    g.n[3] = g.e02.cross(g.e01);
+    for (int k = 0; k < 4; ++k) g.area[k] = 0.5 * g.n[k].norm();
+    g.len[0] = g.e01.norm();
+    g.len[1] = g.e02.norm();
+    g.len[2] = g.e03.norm();
+    g.len[3] = g.e12.norm();
+    g.len[4] = g.e13.norm();
+    g.len[5] = g.e23.norm();
+    // V = (b-a)x(c-a).(d-a)/6 = -n3.(d-a)/6.
+    g.volume = -g.n[3].dot(g.e03) / 6.0;
+}
+
+/// Signed sine of the dihedral angle at edge e (Table 2.1): 3V/2 · ℓ_e/(A_k A_l).
+inline double edge_sine(const Geometry& g, int e) {
+    const double aa = g.area[kEdgeFaces[e][0]] * g.area[kEdgeFaces[e][1]];
+    if (!(aa > 0.0)) return 0.0;
+    return 1.5 * g.volume * g.len[e] / aa;
+}
+
+/// True if the dihedral angle at edge e is obtuse: the outward normals of the
+/// two faces make an acute angle (cos θ = -n_k.n_l / |n_k||n_l| < 0). A
+/// relative tolerance of 1e-12 on cos θ keeps right angles computed with
+/// rounding error (e.g. in a Kuhn mesh with coordinates i/3) acute.
+inline bool edge_obtuse(const Geometry& g, int e) {
+    const int k = kEdgeFaces[e][0], l = kEdgeFaces[e][1];
+    return g.n[k].dot(g.n[l]) > kObtuseTolerance * (4.0 * g.area[k] * g.area[l]);
+}
+
+inline double edge_angle(const Geometry& g, int e) {
+    const Vec3& nk = g.n[kEdgeFaces[e][0]];
+    const Vec3& nl = g.n[kEdgeFaces[e][1]];
+    const double s = nk.cross(nl).norm();
+    const double c = -nk.dot(nl);
+    if (s == 0.0 && c == 0.0) return 0.0;  // a zero-area face
+    return std::atan2(s, c);
+}
+
+inline double edge_cos(const Geometry& g, int e) {
+    const int k = kEdgeFaces[e][0], l = kEdgeFaces[e][1];
+    const double aa = 4.0 * g.area[k] * g.area[l];
+    if (!(aa > 0.0)) return 1.0;  // a zero-area face: angle 0 as in edge_angle
+    return std::clamp(-g.n[k].dot(g.n[l]) / aa, -1.0, 1.0);
+}
+
+inline double lrms2(const Geometry& g) {
+    double s = 0.0;
+    for (double l : g.len) s += l * l;
+    return s / 6.0;
+}
+
+/// 6√2 V / ℓrms³ (§2.1.3).
+inline double volume_length_value(const Geometry& g) {
+    const double l2 = lrms2(g);
+    if (!(l2 > 0.0)) return 0.0;
+    return 6.0 * kSqrt2 * g.volume / (l2 * std::sqrt(l2));
+}
+
+/// W with Z = |W| (Table 2.2), in terms of t = a-d = -e03, u = b-d = -e13,
+/// v = c-d = -e23: W = |t|² u×v + |u|² v×t + |v|² t×u. R_circ = Z / (12|V|).
+inline Vec3 circum_w(const Geometry& g) {
+    return (g.len[2] * g.len[2]) * g.e13.cross(g.e23) + (g.len[4] * g.len[4]) * g.e23.cross(g.e03) +
+           (g.len[5] * g.len[5]) * g.e03.cross(g.e13);
+}
+
+inline double area_sum(const Geometry& g) { return g.area[0] + g.area[1] + g.area[2] + g.area[3]; }
+
+/// 3 r_in / R_circ = 108 V|V| / (Z ΣA) (r_in = 3|V|/ΣA, R = Z/(12|V|)), signed.
+inline double radius_ratio_value(const Geometry& g, double z) {
+    const double zs = z * area_sum(g);
+    if (!(zs > 0.0)) return 0.0;
+    return 108.0 * g.volume * std::abs(g.volume) / zs;
+}
+
+/// 6√3 V / sqrt(Z ΣA) (Table 2.1) = sign(V) sqrt(|radius ratio|).
+inline double sqrt_radius_ratio_value(const Geometry& g, double z) {
+    const double zs = z * area_sum(g);
+    if (!(zs > 0.0)) return 0.0;
+    return 6.0 * kSqrt3 * g.volume / std::sqrt(zs);
+}
+
+// ---- gradients with respect to d (Table 2.2) ------------------------------
+
+/// ∇V = (b-a)x(c-a)/6 = -n3/6.
+inline Vec3 grad_volume(const Geometry& g) { return g.n[3] * (-1.0 / 6.0); }
+
+/// Gradient of the area of triangle (p, q, d) with respect to d, where
+/// w = d - p and e = q - p: (|e|² w - (w.e) e) / (4A) (Table 2.2, A_a..A_c).
+inline Vec3 grad_triangle_area(const Vec3& w, const Vec3& e, double area) {
+    if (!(area > 0.0)) return Vec3::Zero();
+    return (e.squaredNorm() * w - w.dot(e) * e) / (4.0 * area);
+}
+
+/// ∇A_k for k = 0..3 (A_3 does not depend on d).
+inline void grad_areas(const Geometry& g, Vec3 ga[4]) {
+    ga[0] = grad_triangle_area(g.e13, g.e12, g.area[0]);  // face b c d
+    ga[1] = grad_triangle_area(g.e03, g.e02, g.area[1]);  // face a c d
+    ga[2] = grad_triangle_area(g.e03, g.e01, g.area[2]);  // face a b d
+    ga[3] = Vec3::Zero();
+}
+
+/// ∇ℓ_e: (d - p)/ℓ for the three edges ending at d, zero for the others.
+inline Vec3 grad_length(const Geometry& g, int e) {
+    switch (e) {
+        case 2: return g.len[2] > 0.0 ? Vec3(g.e03 / g.len[2]) : Vec3::Zero();
+        case 4: return g.len[4] > 0.0 ? Vec3(g.e13 / g.len[4]) : Vec3::Zero();
+        case 5: return g.len[5] > 0.0 ? Vec3(g.e23 / g.len[5]) : Vec3::Zero();
+        default: return Vec3::Zero();
+    }
+}
+
+/// Gradient of the signed sine at edge e (Table 2.1):
+/// 3/2 [A_k A_l (∇V ℓ + V ∇ℓ) - V ℓ (∇A_k A_l + A_k ∇A_l)] / (A_k A_l)².
+inline Vec3 grad_edge_sine(const Geometry& g, int e, const Vec3& gv, const Vec3 ga[4]) {
+    const int k = kEdgeFaces[e][0], l = kEdgeFaces[e][1];
+    const double ak = g.area[k], al = g.area[l];
+    if (!(ak > 0.0 && al > 0.0)) return Vec3::Zero();
+    const double ell = g.len[e], v = g.volume;
+    return (1.5 / (ak * al)) * (gv * ell + v * grad_length(g, e) - (v * ell) * (ga[k] / ak + ga[l] / al));
+}
+
+inline Vec3 grad_volume_length(const Geometry& g, const Vec3& gv) {
+    const double l2 = lrms2(g);
+    if (!(l2 > 0.0)) return Vec3::Zero();
+    // ∇ℓrms² = (1/3)((d-a)+(d-b)+(d-c)); q = 6√2 V (ℓrms²)^(-3/2).
+    const Vec3 gl2 = (g.e03 + g.e13 + g.e23) / 3.0;
+    const double l3 = l2 * std::sqrt(l2);
+    return 6.0 * kSqrt2 * (gv / l3 - (1.5 * g.volume / (l3 * l2)) * gl2);
+}
+
+/// ∇Z = (1/Z) Σ_cyc [ -2 ((u×v).W) t + |t|² (u-v)×W ] over (t,u,v) cyclic.
+/// With t=-e03, u=-e13, v=-e23.
+inline Vec3 grad_z(const Geometry& g, const Vec3& w, double z) {
+    if (!(z > 0.0)) return Vec3::Zero();
+    const Vec3 t = -g.e03, u = -g.e13, v = -g.e23;
+    const double tt = g.len[2] * g.len[2], uu = g.len[4] * g.len[4], vv = g.len[5] * g.len[5];
+    const Vec3 r = -2.0 * (u.cross(v).dot(w) * t + v.cross(t).dot(w) * u + t.cross(u).dot(w) * v) +
+                   (tt * (u - v) + uu * (v - t) + vv * (t - u)).cross(w);
+    return r / z;
+}
+
+inline Vec3 grad_radius_ratio(const Geometry& g, const Vec3& gv, const Vec3 ga[4], const Vec3& w, double z,
+                              bool square_root) {
+    const double s = area_sum(g);
+    const double zs = z * s;
+    if (!(zs > 0.0)) return Vec3::Zero();
+    const Vec3 gzs = grad_z(g, w, z) * s + z * (ga[0] + ga[1] + ga[2]);
+    const double v = g.volume;
+    if (square_root) {
+        // q = 6√3 V (ZS)^(-1/2)
+        const double r = 1.0 / std::sqrt(zs);
+        return 6.0 * kSqrt3 * (gv * r - (0.5 * v * r / zs) * gzs);
+    }
+    // q = 108 V|V| / (ZS)
+    return 108.0 * ((2.0 * std::abs(v) / zs) * gv - (v * std::abs(v) / (zs * zs)) * gzs);
+}
+
+inline double min_sine_value(const Geometry& g, bool biased, double bias) {
+    double q = std::numeric_limits<double>::infinity();
+    for (int e = 0; e < 6; ++e) {
+        double s = edge_sine(g, e);
+        if (biased && edge_obtuse(g, e)) s *= bias;
+        q = std::min(q, s);
+    }
+    return q;
+}
+
+}  // namespace
+
+const char* measure_name(Measure m) {
+    switch (m) {
+        case Measure::min_sine: return "minsine";
+        case Measure::biased_min_sine: return "biasedminsine";
+        case Measure::volume_length: return "vlrms3";
+        case Measure::radius_ratio: return "radiusratio";
+        case Measure::sqrt_radius_ratio: return "sqrtradiusratio";
+    }
+    return "unknown";
+}
+
+Measure parse_measure(const std::string& name) {
+    std::string lower(name);
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char ch) { return std::tolower(ch); });
+    for (Measure m : {Measure::min_sine, Measure::biased_min_sine, Measure::volume_length, Measure::radius_ratio,
+                      Measure::sqrt_radius_ratio})
+        if (lower == measure_name(m)) return m;
+    throw OptionError("unknown quality measure '" + name +
+                      "' (valid: minsine, biasedminsine, vlrms3, radiusratio, sqrtradiusratio)");
+}
+
+double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    return (b - a).cross(c - a).dot(d - a) / 6.0;
+}
+
+std::array<double, 6> dihedral_angles(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    Geometry g;
+    compute_geometry(a, b, c, d, g);
+    std::array<double, 6> out;
+    for (int e = 0; e < 6; ++e) out[e] = edge_angle(g, e);
+    return out;
+}
+
+double tet_quality(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    Geometry g;
+    compute_geometry(a, b, c, d, g);
+    switch (opt.measure) {
+        case Measure::min_sine: return min_sine_value(g, false, 1.0);
+        case Measure::biased_min_sine: return min_sine_value(g, true, opt.obtuse_bias);
+        case Measure::volume_length: return volume_length_value(g);
+        case Measure::radius_ratio: return radius_ratio_value(g, circum_w(g).norm());
+        case Measure::sqrt_radius_ratio: return sqrt_radius_ratio_value(g, circum_w(g).norm());
+    }
+    return 0.0;
+}
+
+int quality_functions(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+                      double values[6], Vec3 gradients[6]) {
+    Geometry g;
+    compute_geometry(a, b, c, d, g);
+    const Vec3 gv = grad_volume(g);
+    switch (opt.measure) {
+        case Measure::min_sine:
+        case Measure::biased_min_sine: {
+            Vec3 ga[4];
+            grad_areas(g, ga);
+            const bool biased = opt.measure == Measure::biased_min_sine;
+            for (int e = 0; e < 6; ++e) {
+                values[e] = edge_sine(g, e);
+                gradients[e] = grad_edge_sine(g, e, gv, ga);
+                if (biased && edge_obtuse(g, e)) {  // §2.1.2
+                    values[e] *= opt.obtuse_bias;
+                    gradients[e] *= opt.obtuse_bias;
+                }
+            }
+            return 6;
+        }
+        case Measure::volume_length:
+            values[0] = volume_length_value(g);
+            gradients[0] = grad_volume_length(g, gv);
+            return 1;
+        case Measure::radius_ratio:
+        case Measure::sqrt_radius_ratio: {
+            Vec3 ga[4];
+            grad_areas(g, ga);
+            const Vec3 w = circum_w(g);
+            const double z = w.norm();
+            const bool root = opt.measure == Measure::sqrt_radius_ratio;
+            values[0] = root ? sqrt_radius_ratio_value(g, z) : radius_ratio_value(g, z);
+            gradients[0] = grad_radius_ratio(g, gv, ga, w, z, root);
+            return 1;
+        }
+    }
+    return 0;
+}
+
+Vec3 tet_quality_gradient(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    double values[6];
+    Vec3 gradients[6];
+    const int n = quality_functions(opt, a, b, c, d, values, gradients);
+    int best = 0;
+    for (int i = 1; i < n; ++i)
+        if (values[i] < values[best]) best = i;
+    return gradients[best];
+}
+
+double TetMeasures::get(Measure m) const {
+    switch (m) {
+        case Measure::min_sine: return min_sine;
+        case Measure::biased_min_sine: return biased_min_sine;
+        case Measure::volume_length: return volume_length;
+        case Measure::radius_ratio: return radius_ratio;
+        case Measure::sqrt_radius_ratio: return sqrt_radius_ratio;
+    }
+    return 0.0;
+}
+
+TetMeasures tet_measures(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, double obtuse_bias,
+                         bool with_angles) {
+    Geometry g;
+    compute_geometry(a, b, c, d, g);
+    TetMeasures m;
+    m.volume = g.volume;
+    double ms = std::numeric_limits<double>::infinity(), bs = ms;
+    for (int e = 0; e < 6; ++e) {
+        const double s = edge_sine(g, e);
+        ms = std::min(ms, s);
+        bs = std::min(bs, edge_obtuse(g, e) ? s * obtuse_bias : s);
+        m.dihedral_cos[e] = edge_cos(g, e);
+        if (with_angles) m.dihedral[e] = edge_angle(g, e);
+    }
+    m.min_sine = ms;
+    m.biased_min_sine = bs;
+    m.volume_length = volume_length_value(g);
+    const double z = circum_w(g).norm();
+    m.radius_ratio = radius_ratio_value(g, z);
+    m.sqrt_radius_ratio = sqrt_radius_ratio_value(g, z);
+    return m;
+}
+
+std::array<double, 7> thresholded_mean_thresholds(Measure m) {
+    // Table 4.1 (§4.3).
+    if (m == Measure::min_sine || m == Measure::biased_min_sine) {
+        const double deg[7] = {1, 5, 10, 15, 25, 35, 45};
+        std::array<double, 7> t;
+        for (int i = 0; i < 7; ++i) t[i] = std::sin(deg[i] * kPi / 180.0);
+        return t;
+    }
+    return {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7};
+}
+
+}  // namespace remesh
