@@ -1,0 +1,144 @@
+// Edge contraction, §3.3; EdgeContractPass, Listing 4.3.
+#include "ops/edge_contraction.hpp"
+
+#include "ops/link_condition.hpp"
+
+#include <remesh/predicates.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace remesh {
+
+namespace {
+
+double worst_quality(const TetMesh& m, const std::vector<TetId>& tets, const QualityOptions& q) {
+    double w = INFINITY;
+    for (TetId t : tets) w = std::min(w, tet_quality(m, t, q));
+    return w;
+}
+
+// Does removing r into s keep the domain? (§3.3 boundary rules)
+bool domain_preserved(const TetMesh& m, VertexId s, VertexId r, BoundaryMode mode) {
+    const VertexData& dr = m.vertex_data(r);
+    const VertexData& ds = m.vertex_data(s);
+    if (dr.fixed || dr.kind == VertexKind::corner) return false;
+    if (dr.kind == VertexKind::interior) return true;
+    if (ds.kind == VertexKind::interior || mode == BoundaryMode::quadric || mode == BoundaryMode::fixed) return false;
+    const Vec3 e = m.point(s) - m.point(r);
+    const double len = e.norm();
+    if (dr.kind == VertexKind::facet) return std::abs(dr.dir.dot(e)) <= 1e-12 * len;
+    // Segment: slide along the ridge line only.
+    return (ds.kind == VertexKind::segment || ds.kind == VertexKind::corner) && dr.dir.cross(e).norm() <= 1e-12 * len;
+}
+
+double total_volume(const TetMesh& m, const std::vector<TetId>& tets) {
+    double v = 0;
+    for (TetId t : tets) v += m.volume(t);
+    return v;
+}
+
+OpOutcome try_contract(TetMesh& m, VertexId s, VertexId r, const ContractionOptions& opt, const OpContext& ctx) {
+    OpOutcome out;
+    std::vector<TetId> star_r, star_s;
+    m.vertex_star(r, star_r);
+    m.vertex_star(s, star_s);
+    // New tets: r replaced by s in every tet of r's star that does not contain s.
+    std::vector<TetVertices> fresh;
+    for (TetId t : star_r) {
+        if (m.local_index(t, s) >= 0) continue;
+        TetVertices v = m.tet(t);
+        v[m.local_index(t, r)] = s;
+        if (!positively_oriented(m, v)) return out;
+        fresh.push_back(v);
+    }
+    if (!link_condition_holds(m, s, r)) return out;
+    std::vector<TetId> before = star_r;
+    before.insert(before.end(), star_s.begin(), star_s.end());
+    std::sort(before.begin(), before.end());
+    before.erase(std::unique(before.begin(), before.end()), before.end());
+    const double q_before = worst_quality(m, before, ctx.quality);
+    const double vol_before = total_volume(m, star_r);
+
+    Checkpoint cp = m.checkpoint();
+    std::vector<TetId> created;
+    m.replace_tets(star_r, fresh, &created);
+    if (m.is_boundary_vertex(r)) {
+        // Guard: the region covered must not change (flat boundary rules).
+        if (std::abs(total_volume(m, created) - vol_before) > 1e-12 * std::abs(vol_before)) {
+            m.rollback(cp);
+            return out;
+        }
+    }
+    VertexData ds = m.vertex_data(s);
+    ds.quadric += m.vertex_data(r).quadric;
+    m.set_vertex_data(s, ds);
+    m.remove_vertex(r);
+    if (opt.smooth_merged_vertex) {
+        OpContext inner = ctx;
+        inner.require_improvement = true;  // smoothing itself only ever improves
+        smooth_vertex(m, s, opt.smoothing, inner);
+    }
+    m.vertex_star(s, star_s);
+    const double q_after = worst_quality(m, star_s, ctx.quality);
+    const bool ok = (!ctx.require_improvement || q_after > q_before) && (!ctx.accept || ctx.accept(m, star_s));
+    if (!ok) {
+        m.rollback(cp);
+        return out;
+    }
+    m.commit(cp);
+    out.changed = true;
+    out.removed = std::move(star_r);
+    out.created = std::move(star_s);
+    return out;
+}
+
+}  // namespace
+
+OpOutcome contract_edge(TetMesh& mesh, VertexId a, VertexId b, const ContractionOptions& opt, const OpContext& ctx) {
+    const auto t0 = std::chrono::steady_clock::now();
+    OpOutcome out;
+    if (mesh.find_edge_tet(a, b) != kNone) {
+        const BoundaryMode mode = opt.smoothing.boundary;
+        // Try keeping a (removing b), then keeping b.
+        for (auto [s, r] : {std::pair{a, b}, std::pair{b, a}}) {
+            if (!domain_preserved(mesh, s, r, mode)) continue;
+            out = try_contract(mesh, s, r, opt, ctx);
+            if (out.changed) break;
+        }
+    }
+    if (ctx.stats) {
+        auto& c = (*ctx.stats)[OpKind::contraction];
+        ++c.attempts;
+        c.successes += out.changed;
+        c.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    return out;
+}
+
+std::vector<TetId> edge_contraction_pass(TetMesh& mesh, const std::vector<TetId>& K, const ContractionOptions& opt,
+                                         const OpContext& ctx) {
+    std::vector<std::pair<VertexId, VertexId>> edges;
+    for (TetId t : K) {
+        if (!mesh.tet_alive(t)) continue;
+        const auto& v = mesh.tet(t);
+        for (const auto& e : kEdgeVertex) edges.emplace_back(std::min(v[e[0]], v[e[1]]), std::max(v[e[0]], v[e[1]]));
+    }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    std::vector<TetId> result(K.begin(), K.end());
+    for (const auto& [a, b] : edges) {
+        if (!mesh.vertex_alive(a) || !mesh.vertex_alive(b)) continue;
+        OpOutcome o = contract_edge(mesh, a, b, opt, ctx);
+        if (o.changed) result.insert(result.end(), o.created.begin(), o.created.end());
+    }
+    // K': surviving tets (handles may have been reused by created ones; dedupe).
+    std::sort(result.begin(), result.end());
+    result.erase(std::unique(result.begin(), result.end()), result.end());
+    result.erase(std::remove_if(result.begin(), result.end(), [&](TetId t) { return !mesh.tet_alive(t); }),
+                 result.end());
+    return result;
+}
+
+}  // namespace remesh

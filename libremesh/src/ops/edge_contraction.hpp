@@ -1,0 +1,30 @@
+#pragma once
+// Edge contraction (reference §3.3) and EdgeContractPass (Listing 4.3).
+#include "ops/operation.hpp"
+#include "ops/smoothing.hpp"
+
+#include <vector>
+
+namespace remesh {
+
+struct ContractionOptions {
+    SmoothingOptions smoothing{};  ///< smoothing of the merged vertex; its boundary mode also sets the boundary rules
+    bool smooth_merged_vertex = true;
+};
+
+/// Contracts edge (a,b) onto a or b (§3.3): the surviving vertex stays at its
+/// own position, then is smoothed; accepted only if the worst tet incident to
+/// it afterwards beats the worst tet incident to a or b before (when
+/// ctx.require_improvement). Boundary rules: a boundary endpoint is the
+/// survivor; two boundary endpoints only along a boundary edge of one flat
+/// facet or one straight segment (never in quadric mode); corners and fixed
+/// vertices are never removed. The link condition keeps the mesh manifold.
+/// On failure the mesh is unchanged.
+OpOutcome contract_edge(TetMesh& mesh, VertexId a, VertexId b, const ContractionOptions& opt, const OpContext& ctx);
+
+/// EdgeContractPass (Listing 4.3): attempts each distinct edge of K once;
+/// returns K' (surviving tets of K plus every created or changed tet).
+std::vector<TetId> edge_contraction_pass(TetMesh& mesh, const std::vector<TetId>& K, const ContractionOptions& opt,
+                                         const OpContext& ctx);
+
+}  // namespace remesh
