@@ -36,6 +36,11 @@ struct BoundaryClassification {
 /// point marker are kept.
 BoundaryClassification classify_boundary(TetMesh& mesh, const BoundaryOptions& options = {});
 
+/// Kind of one vertex from its current incident boundary faces (used for
+/// vertices created on the boundary); `dir` receives the plane normal or line
+/// direction.
+VertexKind classify_vertex(const TetMesh& mesh, VertexId v, Vec3& dir, const BoundaryOptions& options = {});
+
 /// True if boundary faces (t0,f0) and (t1,f1) are coplanar in the sense of
 /// BoundaryOptions (markers not considered).
 bool boundary_faces_coplanar(const TetMesh& mesh, TetId t0, int f0, TetId t1, int f1,

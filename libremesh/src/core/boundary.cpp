@@ -47,6 +47,50 @@ bool nearly_collinear(const Vec3& p, const Vec3& v, const Vec3& q, double tol) {
     return d1.dot(d2) > 0 && d1.cross(d2).norm() < tol;
 }
 
+// §3.2.4: group the boundary faces at v into planar regions (same marker,
+// coplanar); one region = facet, two meeting along a straight ridge through
+// v = segment, anything else = corner.
+VertexKind kind_from_faces(const TetMesh& mesh, VertexId v, const std::vector<const BFace*>& at_v,
+                           const BoundaryOptions& opt, Vec3& dir) {
+    if (at_v.empty()) return VertexKind::interior;
+    std::vector<int> reps, group_of(at_v.size(), -1);
+    for (size_t i = 0; i < at_v.size(); ++i) {
+        const BFace& x = *at_v[i];
+        for (size_t g = 0; g < reps.size(); ++g) {
+            const BFace& r = *at_v[reps[g]];
+            if ((!opt.respect_markers || r.marker == x.marker) && coplanar_faces(mesh, r, x, opt.coplanar_tolerance)) {
+                group_of[i] = static_cast<int>(g);
+                break;
+            }
+        }
+        if (group_of[i] < 0) {
+            group_of[i] = static_cast<int>(reps.size());
+            reps.push_back(static_cast<int>(i));
+        }
+    }
+    if (reps.size() == 1) {
+        dir = at_v[reps[0]]->normal;
+        return VertexKind::facet;
+    }
+    if (reps.size() != 2) return VertexKind::corner;
+    // Ridge edges at v: boundary edges (v,w) whose two faces lie in different groups.
+    std::vector<VertexId> ridge;
+    for (size_t i = 0; i < at_v.size(); ++i)
+        for (VertexId w : at_v[i]->v) {
+            if (w == v) continue;
+            for (size_t k = i + 1; k < at_v.size(); ++k) {
+                const auto& fv = at_v[k]->v;
+                if (std::find(fv.begin(), fv.end(), w) != fv.end() && group_of[i] != group_of[k]) ridge.push_back(w);
+            }
+        }
+    if (ridge.size() == 2 &&
+        nearly_collinear(mesh.point(ridge[0]), mesh.point(v), mesh.point(ridge[1]), opt.coplanar_tolerance)) {
+        dir = (mesh.point(ridge[1]) - mesh.point(ridge[0])).normalized();
+        return VertexKind::segment;
+    }
+    return VertexKind::corner;
+}
+
 }  // namespace
 
 Quadric triangle_plane_quadric(const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -93,71 +137,45 @@ BoundaryClassification classify_boundary(TetMesh& mesh, const BoundaryOptions& o
             for (VertexId v : faces[i].v) incident[fill[v]++] = i;
     }
 
-    std::vector<int> group_of;
+    std::vector<const BFace*> at_v;
     for (VertexId v = 0; v < nv; ++v) {
         if (!mesh.vertex_alive(v)) continue;
         VertexData d = mesh.vertex_data(v);
-        d.kind = VertexKind::interior;
         d.dir = Vec3::Zero();
         d.quadric = Quadric{};
         d.home = mesh.point(v);
-        const int b = start[v], e = start[v + 1];
-        if (b == e) {
-            mesh.set_vertex_data(v, d);
-            continue;
-        }
-        ++out.boundary_vertices;
-        // Group incident faces into planar regions (same marker, coplanar).
-        std::vector<int> reps;
-        group_of.assign(e - b, -1);
-        for (int i = b; i < e; ++i) {
-            const BFace& x = faces[incident[i]];
-            d.quadric += triangle_plane_quadric(mesh.point(x.v[0]), mesh.point(x.v[1]), mesh.point(x.v[2]));
-            for (size_t g = 0; g < reps.size(); ++g) {
-                const BFace& r = faces[incident[reps[g]]];
-                if ((!opt.respect_markers || r.marker == x.marker) && coplanar_faces(mesh, r, x, opt.coplanar_tolerance)) {
-                    group_of[i - b] = static_cast<int>(g);
-                    break;
-                }
-            }
-            if (group_of[i - b] < 0) {
-                group_of[i - b] = static_cast<int>(reps.size());
-                reps.push_back(i);
-            }
-        }
-        if (reps.size() == 1) {
-            d.kind = VertexKind::facet;
-            d.dir = faces[incident[reps[0]]].normal;
-        } else if (reps.size() == 2) {
-            // Ridge edges at v: boundary edges (v,w) whose two faces lie in different groups.
-            std::vector<VertexId> ridge;
-            for (int i = b; i < e; ++i)
-                for (VertexId w : faces[incident[i]].v) {
-                    if (w == v) continue;
-                    for (int k = i + 1; k < e; ++k) {
-                        const auto& fv = faces[incident[k]].v;
-                        if (std::find(fv.begin(), fv.end(), w) != fv.end() && group_of[i - b] != group_of[k - b])
-                            ridge.push_back(w);
-                    }
-                }
-            if (ridge.size() == 2 &&
-                nearly_collinear(mesh.point(ridge[0]), mesh.point(v), mesh.point(ridge[1]), opt.coplanar_tolerance)) {
-                d.kind = VertexKind::segment;
-                d.dir = (mesh.point(ridge[1]) - mesh.point(ridge[0])).normalized();
-            } else {
-                d.kind = VertexKind::corner;
-            }
-        } else {
-            d.kind = VertexKind::corner;
-        }
+        at_v.clear();
+        for (int i = start[v]; i < start[v + 1]; ++i) at_v.push_back(&faces[incident[i]]);
+        for (const BFace* x : at_v)
+            d.quadric += triangle_plane_quadric(mesh.point(x->v[0]), mesh.point(x->v[1]), mesh.point(x->v[2]));
+        d.kind = kind_from_faces(mesh, v, at_v, opt, d.dir);
         switch (d.kind) {
+            case VertexKind::interior: break;
             case VertexKind::facet: ++out.facet_vertices; break;
             case VertexKind::segment: ++out.segment_vertices; break;
             default: ++out.corner_vertices; break;
         }
+        out.boundary_vertices += d.kind != VertexKind::interior;
         mesh.set_vertex_data(v, d);
     }
     return out;
+}
+
+VertexKind classify_vertex(const TetMesh& mesh, VertexId v, Vec3& dir, const BoundaryOptions& opt) {
+    std::vector<TetId> star;
+    mesh.vertex_star(v, star);
+    std::vector<BFace> faces;
+    for (TetId t : star)
+        for (int f = 0; f < 4; ++f)
+            if (mesh.tet(t)[f] != v && mesh.is_boundary_face(t, f)) {
+                auto fv = mesh.face_vertices(t, f);
+                faces.push_back({t, f, fv, unit_normal(mesh.point(fv[0]), mesh.point(fv[1]), mesh.point(fv[2])),
+                                 mesh.face_marker(t, f)});
+            }
+    std::vector<const BFace*> at_v;
+    for (const auto& f : faces) at_v.push_back(&f);
+    dir = Vec3::Zero();
+    return kind_from_faces(mesh, v, at_v, opt, dir);
 }
 
 }  // namespace remesh

@@ -1,0 +1,168 @@
+// Vertex insertion, §3.4 and §4.2.4.
+#include "ops/vertex_insertion.hpp"
+
+#include "ops/smoothing_pass.hpp"
+
+#include <remesh/predicates.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace remesh {
+
+namespace {
+
+double worst_quality(const TetMesh& m, const std::vector<TetId>& tets, const QualityOptions& q) {
+    double w = INFINITY;
+    for (TetId t : tets)
+        if (m.tet_alive(t)) w = std::min(w, tet_quality(m, t, q));
+    return w;
+}
+
+void keep_alive(const TetMesh& m, std::vector<TetId>& k) {
+    std::sort(k.begin(), k.end());
+    k.erase(std::unique(k.begin(), k.end()), k.end());
+    k.erase(std::remove_if(k.begin(), k.end(), [&](TetId t) { return !m.tet_alive(t); }), k.end());
+}
+
+// §4.2.4: a new boundary vertex gets its kind from its new boundary faces and
+// a quadric built from those faces with every vertex at its home position.
+void setup_boundary_vertex(TetMesh& m, VertexId v, const Vec3& home, const BoundaryOptions& bo) {
+    VertexData d;
+    d.kind = classify_vertex(m, v, d.dir, bo);
+    d.home = home;
+    std::vector<TetId> star;
+    m.vertex_star(v, star);
+    for (TetId t : star)
+        for (int f = 0; f < 4; ++f)
+            if (m.tet(t)[f] != v && m.is_boundary_face(t, f)) {
+                auto fv = m.face_vertices(t, f);
+                Vec3 x[3];
+                for (int i = 0; i < 3; ++i) x[i] = fv[i] == v ? home : m.vertex_data(fv[i]).home;
+                d.quadric += triangle_plane_quadric(x[0], x[1], x[2]);
+            }
+    m.set_vertex_data(v, d);
+}
+
+// ImproveCavity, Listing 3.2. Returns q_K, the worst quality in K.
+double improve_cavity(TetMesh& m, VertexId p, std::vector<TetId>& K, const InsertionOptions& opt,
+                      const OpContext& ctx) {
+    int attempts = opt.improve_attempts;
+    double qk = 0, qk2 = worst_quality(m, K, ctx.quality);
+    do {
+        qk = qk2;
+        OpOutcome s = smooth_vertex(m, p, opt.smoothing, ctx);
+        if (s.changed) K.insert(K.end(), s.created.begin(), s.created.end());
+        keep_alive(m, K);
+        K = topological_pass(m, K, ctx, opt.topological);
+        keep_alive(m, K);
+        qk2 = worst_quality(m, K, ctx.quality);
+    } while (--attempts > 0 && qk2 > qk);
+    do {
+        qk = qk2;
+        SmoothingPassResult r = smoothing_pass(m, K, opt.smoothing, ctx);
+        K = std::move(r.tets);
+        keep_alive(m, K);
+        qk2 = worst_quality(m, K, ctx.quality);
+    } while (--attempts > 0 && qk2 > qk && static_cast<int>(K.size()) < opt.max_improve_tets);
+    return qk2;
+}
+
+}  // namespace
+
+OpOutcome attempt_insert(TetMesh& m, const Vec3& p, const Vec3& home, const std::vector<TetId>& roots,
+                         const std::vector<FaceRef>& split, const InsertionOptions& opt, const OpContext& ctx) {
+    const auto t0 = std::chrono::steady_clock::now();
+    OpOutcome out;
+    auto record = [&]() {
+        if (!ctx.stats) return;
+        auto& c = (*ctx.stats)[OpKind::insertion];
+        ++c.attempts;
+        c.successes += out.changed;
+        c.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    Cavity cav;
+    if (!find_optimal_cavity(m, p, roots, split, ctx.quality, opt.cavity, cav)) return record(), out;
+    // Exact validity of every coned tet before touching the mesh.
+    for (const auto& t : cav.new_tets) {
+        Vec3 x[4];
+        for (int i = 0; i < 4; ++i) x[i] = t[i] == kNone ? p : m.point(t[i]);
+        if (orient3d(x[0], x[1], x[2], x[3]) <= 0) return record(), out;
+    }
+    const double q_i = worst_quality(m, cav.tets, ctx.quality);
+    const bool on_boundary = !split.empty();
+
+    Checkpoint cp = m.checkpoint();
+    VertexData data;
+    data.home = home;
+    const VertexId v = m.add_vertex(p, data);
+    std::vector<TetVertices> fresh = cav.new_tets;
+    for (auto& t : fresh)
+        for (auto& x : t)
+            if (x == kNone) x = v;
+    std::vector<TetId> K;
+    m.replace_tets(cav.tets, fresh, &K);
+    if (on_boundary) setup_boundary_vertex(m, v, home, opt.classification);
+    const double q_k = improve_cavity(m, v, K, opt, ctx);
+    const bool ok = (!ctx.require_improvement || q_k > q_i) && (!ctx.accept || ctx.accept(m, K));
+    if (!ok) {
+        m.rollback(cp);
+        return record(), out;
+    }
+    m.commit(cp);
+    out.changed = true;
+    out.removed = std::move(cav.tets);
+    out.created = std::move(K);
+    return record(), out;
+}
+
+std::vector<TetId> insertion_pass(TetMesh& m, const std::vector<TetId>& K, const InsertionOptions& opt,
+                                  const OpContext& ctx) {
+    std::vector<TetId> result(K.begin(), K.end());
+    auto home_of = [&](std::initializer_list<VertexId> vs) {
+        Vec3 h = Vec3::Zero();
+        for (VertexId x : vs) h += m.vertex_data(x).home;
+        return Vec3(h / static_cast<double>(vs.size()));
+    };
+    for (TetId t : K) {
+        if (!m.tet_alive(t)) continue;
+        const TetVertices tv = m.tet(t);
+        auto try_at = [&](const Vec3& p, const Vec3& home, const std::vector<TetId>& roots,
+                          const std::vector<FaceRef>& split) {
+            OpOutcome o = attempt_insert(m, p, home, roots, split, opt, ctx);
+            if (o.changed) result.insert(result.end(), o.created.begin(), o.created.end());
+            return o.changed;
+        };
+        bool done = false;
+        // 1. Barycenters of boundary faces (§4.2.4).
+        for (int f = 0; f < 4 && !done && opt.boundary_insertion; ++f) {
+            if (!m.is_boundary_face(t, f)) continue;
+            auto fv = m.face_vertices(t, f);
+            const Vec3 p = (m.point(fv[0]) + m.point(fv[1]) + m.point(fv[2])) / 3.0;
+            done = try_at(p, home_of({fv[0], fv[1], fv[2]}), {t}, {{t, f}});
+        }
+        // 2. The tet's barycenter.
+        if (!done) {
+            const Vec3 p = (m.point(tv[0]) + m.point(tv[1]) + m.point(tv[2]) + m.point(tv[3])) / 4.0;
+            done = try_at(p, p, {t}, {});
+        }
+        // 3. Midpoints of boundary edges.
+        for (int e = 0; e < 6 && !done && opt.boundary_insertion; ++e) {
+            const VertexId a = tv[kEdgeVertex[e][0]], b = tv[kEdgeVertex[e][1]];
+            if (!m.tet_alive(t) || !m.is_boundary_vertex(a) || !m.is_boundary_vertex(b)) continue;
+            EdgeRing ring;
+            if (!m.edge_ring(a, b, ring) || !ring.boundary) continue;
+            // The two boundary faces of the edge: in the first and last ring tets,
+            // opposite the ring's end vertices.
+            const TetId t_first = ring.tets.front(), t_last = ring.tets.back();
+            const std::vector<FaceRef> split = {{t_first, m.local_index(t_first, ring.ring[1])},
+                                                {t_last, m.local_index(t_last, ring.ring[ring.ring.size() - 2])}};
+            done = try_at((m.point(a) + m.point(b)) / 2.0, home_of({a, b}), ring.tets, split);
+        }
+    }
+    keep_alive(m, result);
+    return result;
+}
+
+}  // namespace remesh

@@ -1,0 +1,39 @@
+#pragma once
+// Vertex insertion with the optimal cavity and cavity improvement (reference
+// §3.4, Listings 3.2-3.3) and InsertionPass (§4.2.4, Listing 4.4).
+#include "ops/operation.hpp"
+#include "ops/optimal_cavity.hpp"
+#include "ops/smoothing.hpp"
+#include "ops/topological_pass.hpp"
+
+#include <remesh/boundary.hpp>
+
+#include <vector>
+
+namespace remesh {
+
+struct InsertionOptions {
+    CavityOptions cavity{};
+    SmoothingOptions smoothing{};         ///< used by cavity improvement
+    TopologicalPassOptions topological{}; ///< used by cavity improvement
+    bool boundary_insertion = true;       ///< also try boundary-face barycenters and boundary-edge midpoints
+    int improve_attempts = 8;             ///< Listing 3.2
+    int max_improve_tets = 250;           ///< Listing 3.2: stop smoothing once |K| reaches this
+    BoundaryOptions classification{};     ///< for classifying new boundary vertices
+};
+
+/// AttemptInsert (Listing 3.3): insert a vertex at p, whose containing tets
+/// are `roots`, into the optimal cavity, improve the cavity, and keep the
+/// result only if the worst tet of K beats the worst deleted tet (§3.4.3).
+/// `home` is the vertex's home position for quadric smoothing (== p inside).
+/// `split` lists the boundary faces p lies on (empty for an interior point).
+OpOutcome attempt_insert(TetMesh& mesh, const Vec3& p, const Vec3& home, const std::vector<TetId>& roots,
+                         const std::vector<FaceRef>& split, const InsertionOptions& opt, const OpContext& ctx);
+
+/// InsertionPass (Listing 4.4): for each tet of K still alive, try its
+/// boundary-face barycenters, then its barycenter, then its boundary-edge
+/// midpoints, stopping at the first success. Returns K'.
+std::vector<TetId> insertion_pass(TetMesh& mesh, const std::vector<TetId>& K, const InsertionOptions& opt,
+                                  const OpContext& ctx);
+
+}  // namespace remesh
