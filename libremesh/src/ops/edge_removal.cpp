@@ -1,0 +1,235 @@
+// Edge removal by Klincsek's dynamic program (§3.1.1), flat boundary edge
+// removal, and the helpers shared by the topological operations.
+#include "ops/edge_removal.hpp"
+
+#include <remesh/predicates.hpp>
+
+#include <algorithm>
+#include <limits>
+#include <utility>
+
+namespace remesh {
+
+namespace {
+
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+constexpr double kPosInf = std::numeric_limits<double>::infinity();
+
+// Parity of the permutation taking (0,1,2,3) to p (true = even).
+bool even_permutation(std::array<int, 4> p) {
+    int swaps = 0;
+    for (int i = 0; i < 4; ++i)
+        while (p[i] != i) {
+            std::swap(p[i], p[p[i]]);
+            ++swaps;
+        }
+    return swaps % 2 == 0;
+}
+
+// Local indices (lc, ld) of the two vertices of t other than a and b, ordered
+// so that orient3d(a, b, c, d) > 0 (t is positively oriented).
+void other_pair(const TetMesh& mesh, TetId t, VertexId a, VertexId b, int& lc, int& ld) {
+    const int la = mesh.local_index(t, a), lb = mesh.local_index(t, b);
+    int o[2], k = 0;
+    for (int i = 0; i < 4; ++i)
+        if (i != la && i != lb) o[k++] = i;
+    if (!even_permutation({la, lb, o[0], o[1]})) std::swap(o[0], o[1]);
+    lc = o[0];
+    ld = o[1];
+}
+
+// Value of triangle (r_i, r_j, r_k), i < j < k, in the DP: the worse of its two
+// tets, or -inf if one is not positively oriented or not above the threshold.
+double triangle_value(const std::vector<Vec3>& r, int i, int j, int k, const Vec3& a, const Vec3& b,
+                      const QualityOptions& q, double threshold) {
+    const double qb = tet_quality(q, r[i], r[j], r[k], b);
+    if (!(qb > threshold)) return kNegInf;
+    const double qa = tet_quality(q, r[i], r[k], r[j], a);
+    if (!(qa > threshold)) return kNegInf;
+    if (orient3d(r[i], r[j], r[k], b) <= 0 || orient3d(r[i], r[k], r[j], a) <= 0) return kNegInf;
+    return std::min(qa, qb);
+}
+
+// Walks the split table of the DP to list the triangles of the optimum.
+void collect_triangles(const std::vector<int>& split, int n, RingTriangulation& out) {
+    std::vector<std::pair<int, int>> stack{{0, n - 1}};
+    while (!stack.empty()) {
+        const auto [i, j] = stack.back();
+        stack.pop_back();
+        if (j - i < 2) continue;
+        const int k = split[i * n + j];
+        out.triangles.push_back({i, k, j});
+        stack.push_back({i, k});
+        stack.push_back({k, j});
+    }
+}
+
+}  // namespace
+
+// §3.1.1, Klincsek [31]: Q(i,j) is the best worst-quality over triangulations
+// of the sub-polygon r_i..r_j (with chord r_i r_j); Q(i,i+1) = +inf and
+// Q(i,j) = max_{i<k<j} min(Q(i,k), Q(k,j), value(i,k,j)). The answer is
+// Q(0,n-1): every triangulation of the closed polygon has one triangle on the
+// polygon edge (n-1, 0).
+RingTriangulation optimal_ring_triangulation(const std::vector<Vec3>& ring, const Vec3& a, const Vec3& b,
+                                             const QualityOptions& q, double threshold) {
+    RingTriangulation out;
+    const int n = static_cast<int>(ring.size());
+    if (n < 3) return out;
+    std::vector<double> Q(static_cast<size_t>(n) * n, kNegInf);
+    std::vector<int> split(static_cast<size_t>(n) * n, -1);
+    for (int i = 0; i + 1 < n; ++i) Q[i * n + i + 1] = kPosInf;
+    for (int len = 2; len < n; ++len)
+        for (int i = 0; i + len < n; ++i) {
+            const int j = i + len;
+            double best = kNegInf;
+            for (int k = i + 1; k < j; ++k) {
+                double v = std::min(Q[i * n + k], Q[k * n + j]);
+                if (v <= best) continue;  // cannot beat the best split: skip the geometry
+                v = std::min(v, triangle_value(ring, i, k, j, a, b, q, threshold));
+                if (v > best) {
+                    best = v;
+                    split[i * n + j] = k;
+                }
+            }
+            Q[i * n + j] = best;
+        }
+    out.quality = Q[n - 1];
+    if (out.valid()) collect_triangles(split, n, out);
+    return out;
+}
+
+namespace detail {
+
+void ring_from_tet(const TetMesh& mesh, TetId t0, VertexId a, VertexId b, EdgeRing& out) {
+    out.a = a;
+    out.b = b;
+    out.tets.clear();
+    out.ring.clear();
+    out.boundary = false;
+    // Tet (a,b,c,d) with orient(a,b,c,d) > 0: the next tet around ab is across
+    // face abd (opposite c), the previous one across abc (opposite d).
+    TetId start = t0;
+    for (;;) {
+        int lc, ld;
+        other_pair(mesh, start, a, b, lc, ld);
+        const TetId prev = mesh.neighbor(start, ld);
+        if (prev == kNone) {
+            out.boundary = true;
+            break;
+        }
+        start = prev;
+        if (start == t0) break;
+    }
+    TetId t = start;
+    for (;;) {
+        int lc, ld;
+        other_pair(mesh, t, a, b, lc, ld);
+        out.tets.push_back(t);
+        out.ring.push_back(mesh.tet(t)[lc]);
+        const TetId next = mesh.neighbor(t, lc);
+        if (next == kNone) {
+            out.ring.push_back(mesh.tet(t)[ld]);
+            break;
+        }
+        t = next;
+        if (t == start) break;
+    }
+}
+
+bool flat_boundary_ring(const TetMesh& mesh, const EdgeRing& ring) {
+    const size_t m = ring.tets.size();
+    if (!ring.boundary || m < 2) return false;
+    // Boundary face (a,b,r_0) of the first tet is opposite r_1; face (a,b,r_m)
+    // of the last tet is opposite r_{m-1}.
+    const TetId t0 = ring.tets.front(), t1 = ring.tets.back();
+    const int f0 = mesh.local_index(t0, ring.ring[1]);
+    const int f1 = mesh.local_index(t1, ring.ring[m - 1]);
+    if (!mesh.is_boundary_face(t0, f0) || !mesh.is_boundary_face(t1, f1)) return false;
+    if (mesh.face_marker(t0, f0) != mesh.face_marker(t1, f1)) return false;
+    const Vec3 &pa = mesh.point(ring.a), &pb = mesh.point(ring.b);
+    const Vec3 &r0 = mesh.point(ring.ring.front()), &rm = mesh.point(ring.ring.back());
+    // Exactly coplanar, and r_0, r_m on opposite sides of line ab: 180°.
+    return orient3d(pa, pb, r0, rm) == 0 && coplanar_side(pa, pb, r0, rm) < 0;
+}
+
+bool same_label(const TetMesh& mesh, const std::vector<TetId>& tets) {
+    for (TetId t : tets)
+        if (mesh.tet_label(t) != mesh.tet_label(tets.front())) return false;
+    return true;
+}
+
+double worst_quality(const TetMesh& mesh, const std::vector<TetId>& tets, const QualityOptions& q) {
+    double w = kPosInf;
+    for (TetId t : tets) w = std::min(w, tet_quality(mesh, t, q));
+    return w;
+}
+
+bool apply_replacement(TetMesh& mesh, const std::vector<TetId>& old_tets, const std::vector<TetVertices>& new_tets,
+                       const OpContext& ctx, OpOutcome& out) {
+    const Checkpoint cp = mesh.checkpoint();
+    std::vector<TetId> created;
+    mesh.replace_tets(old_tets, new_tets, &created);
+    if (ctx.accept && !ctx.accept(mesh, created)) {
+        mesh.rollback(cp);
+        out = OpOutcome{};
+        return false;
+    }
+    mesh.commit(cp);
+    out.changed = true;
+    out.removed = old_tets;
+    out.created = std::move(created);
+    return true;
+}
+
+OpOutcome remove_edge_ring(TetMesh& mesh, const EdgeRing& ring, const OpContext& ctx, OpKind kind) {
+    OpTimer timer(ctx, kind);
+    OpOutcome out;
+    if (!same_label(mesh, ring.tets)) return out;  // an interface edge between regions
+    const double old_worst = worst_quality(mesh, ring.tets, ctx.quality);
+    const double threshold = ctx.require_improvement ? old_worst : kNegInf;
+    std::vector<Vec3> pts;
+    pts.reserve(ring.ring.size());
+    for (VertexId v : ring.ring) pts.push_back(mesh.point(v));
+    const RingTriangulation tri =
+        optimal_ring_triangulation(pts, mesh.point(ring.a), mesh.point(ring.b), ctx.quality, threshold);
+    if (!tri.valid()) return out;
+    std::vector<TetVertices> new_tets;
+    new_tets.reserve(tri.triangles.size() * 2);
+    for (const auto& t : tri.triangles) {
+        const VertexId ri = ring.ring[t[0]], rj = ring.ring[t[1]], rk = ring.ring[t[2]];
+        new_tets.push_back({ri, rj, rk, ring.b});
+        new_tets.push_back({ri, rk, rj, ring.a});
+    }
+    if (apply_replacement(mesh, ring.tets, new_tets, ctx, out)) timer.success();
+    return out;
+}
+
+}  // namespace detail
+
+OpOutcome remove_edge(TetMesh& mesh, TetId t, VertexId a, VertexId b, const OpContext& ctx,
+                      const EdgeRemovalOptions& opt) {
+    if (a == b || mesh.local_index(t, a) < 0 || mesh.local_index(t, b) < 0) return {};
+    EdgeRing ring;
+    detail::ring_from_tet(mesh, t, a, b, ring);
+    const int m = static_cast<int>(ring.tets.size());
+    if (ring.boundary) {
+        if (!opt.boundary || !detail::flat_boundary_ring(mesh, ring)) return {};
+    } else if (!opt.interior) {
+        return {};
+    }
+    if (m > opt.max_ring) {
+        if (ctx.stats) ++ctx.stats->ring_limit_hits;
+        return {};
+    }
+    return detail::remove_edge_ring(mesh, ring, ctx,
+                                    ring.boundary ? OpKind::boundary_edge_removal : OpKind::edge_removal);
+}
+
+OpOutcome remove_edge(TetMesh& mesh, VertexId a, VertexId b, const OpContext& ctx, const EdgeRemovalOptions& opt) {
+    const TetId t = mesh.find_edge_tet(a, b);
+    if (t == kNone) return {};
+    return remove_edge(mesh, t, a, b, ctx, opt);
+}
+
+}  // namespace remesh

@@ -1,0 +1,156 @@
+// TopologicalPass (§4.2.2, Listing 4.2).
+#include "ops/topological_pass.hpp"
+
+#include "ops/edge_removal.hpp"
+#include "ops/face_removal.hpp"
+
+#include <algorithm>
+#include <array>
+
+namespace remesh {
+
+namespace {
+
+struct EdgeItem {
+    VertexId a, b;
+    TetId hint;  // a tet of K that had the edge
+};
+
+struct FaceItem {
+    std::array<VertexId, 3> v;  // sorted
+    TetId hint;
+};
+
+// Membership flags for the working set K -> K' (Listing 4.2, line 9).
+class TetSet {
+public:
+    void insert(TetId t) {
+        if (t >= static_cast<TetId>(m_in.size())) m_in.resize(t + 1, 0);
+        m_in[t] = 1;
+    }
+    void update(const OpOutcome& o) {
+        for (TetId t : o.removed)
+            if (t < static_cast<TetId>(m_in.size())) m_in[t] = 0;
+        for (TetId t : o.created) insert(t);  // after the removals: slots are reused
+    }
+    std::vector<TetId> members(const TetMesh& mesh) const {
+        std::vector<TetId> out;
+        for (TetId t = 0; t < static_cast<TetId>(m_in.size()); ++t)
+            if (m_in[t] && t < mesh.tet_capacity() && mesh.tet_alive(t)) out.push_back(t);
+        return out;
+    }
+
+private:
+    std::vector<char> m_in;
+};
+
+bool contains(const TetMesh& mesh, TetId t, VertexId v) { return mesh.local_index(t, v) >= 0; }
+
+std::vector<EdgeItem> collect_edges(const TetMesh& mesh, const std::vector<TetId>& K) {
+    std::vector<EdgeItem> edges;
+    for (TetId t : K) {
+        if (!mesh.tet_alive(t)) continue;
+        const auto& v = mesh.tet(t);
+        for (const auto& e : kEdgeVertex)
+            edges.push_back({std::min(v[e[0]], v[e[1]]), std::max(v[e[0]], v[e[1]]), t});
+    }
+    auto key_less = [](const EdgeItem& x, const EdgeItem& y) { return x.a < y.a || (x.a == y.a && x.b < y.b); };
+    std::sort(edges.begin(), edges.end(), key_less);
+    edges.erase(std::unique(edges.begin(), edges.end(),
+                            [](const EdgeItem& x, const EdgeItem& y) { return x.a == y.a && x.b == y.b; }),
+                edges.end());
+    return edges;
+}
+
+std::vector<FaceItem> collect_faces(const TetMesh& mesh, const std::vector<TetId>& K) {
+    std::vector<FaceItem> faces;
+    for (TetId t : K) {
+        if (!mesh.tet_alive(t)) continue;
+        for (int f = 0; f < 4; ++f) {
+            auto fv = mesh.face_vertices(t, f);
+            std::sort(fv.begin(), fv.end());
+            faces.push_back({fv, t});
+        }
+    }
+    std::sort(faces.begin(), faces.end(), [](const FaceItem& x, const FaceItem& y) { return x.v < y.v; });
+    faces.erase(std::unique(faces.begin(), faces.end(), [](const FaceItem& x, const FaceItem& y) { return x.v == y.v; }),
+                faces.end());
+    return faces;
+}
+
+// A tet containing edge (a, b), or kNone if the edge no longer exists.
+TetId locate_edge(const TetMesh& mesh, const EdgeItem& e) {
+    if (mesh.tet_alive(e.hint) && contains(mesh, e.hint, e.a) && contains(mesh, e.hint, e.b)) return e.hint;
+    return mesh.find_edge_tet(e.a, e.b);
+}
+
+// A tet t and local face f equal to the face, or false if it no longer exists.
+bool locate_face(const TetMesh& mesh, const FaceItem& face, TetId& t, int& f) {
+    auto local_face = [&](TetId x) {
+        for (int i = 0; i < 4; ++i)
+            if (!std::count(face.v.begin(), face.v.end(), mesh.tet(x)[i])) return i;
+        return -1;
+    };
+    auto has_face = [&](TetId x) {
+        return contains(mesh, x, face.v[0]) && contains(mesh, x, face.v[1]) && contains(mesh, x, face.v[2]);
+    };
+    t = kNone;
+    if (mesh.tet_alive(face.hint) && has_face(face.hint)) {
+        t = face.hint;
+    } else {
+        const TetId t0 = mesh.find_edge_tet(face.v[0], face.v[1]);
+        if (t0 == kNone) return false;
+        EdgeRing ring;
+        detail::ring_from_tet(mesh, t0, face.v[0], face.v[1], ring);
+        for (TetId x : ring.tets)
+            if (has_face(x)) {
+                t = x;
+                break;
+            }
+    }
+    if (t == kNone) return false;
+    f = local_face(t);
+    return true;
+}
+
+}  // namespace
+
+std::vector<TetId> topological_pass(TetMesh& mesh, const std::vector<TetId>& K, const OpContext& ctx,
+                                    const TopologicalPassOptions& opt) {
+    TetSet set;
+    for (TetId t : K)
+        if (t >= 0 && t < mesh.tet_capacity() && mesh.tet_alive(t)) set.insert(t);
+    const std::vector<TetId> alive = set.members(mesh);
+    const std::vector<EdgeItem> edges = collect_edges(mesh, alive);  // Listing 4.2, line 1
+    const std::vector<FaceItem> faces = collect_faces(mesh, alive);  // line 2
+
+    if (opt.edge_removal || opt.boundary_edge_removal) {
+        EdgeRemovalOptions eopt;
+        eopt.max_ring = opt.max_ring;
+        eopt.interior = opt.edge_removal;
+        eopt.boundary = opt.boundary_edge_removal;
+        for (const EdgeItem& e : edges) {
+            const TetId t = locate_edge(mesh, e);
+            if (t == kNone) continue;  // the edge is gone
+            const OpOutcome out = remove_edge(mesh, t, e.a, e.b, ctx, eopt);
+            if (out.changed) set.update(out);
+        }
+    }
+    if (opt.face_removal || opt.flip_22) {
+        FaceRemovalOptions fopt;
+        fopt.flip_23 = opt.face_removal;
+        fopt.multi_face = opt.face_removal && opt.multi_face_removal;
+        fopt.flip_22 = opt.flip_22;
+        fopt.max_faces = opt.max_sandwiched_faces;
+        for (const FaceItem& face : faces) {
+            TetId t;
+            int f;
+            if (!locate_face(mesh, face, t, f) || mesh.is_boundary_face(t, f)) continue;
+            const OpOutcome out = remove_face(mesh, t, f, ctx, fopt);
+            if (out.changed) set.update(out);
+        }
+    }
+    return set.members(mesh);
+}
+
+}  // namespace remesh
