@@ -58,7 +58,7 @@ NAME=degenerate; node "5 3 0 0" "0 0 0 0" "1 1 0 0" "2 0 1 0" "3 0.3 0.3 0" "4 0
 expect_error degenerate "degenerate" quality "$tmp/degenerate.node"
 
 NAME=duptet; node "${GOOD_NODE[@]}"; ele "3 4 0" "0 0 1 2 4" "1 0 2 1 3" "2 1 0 2 4"
-expect_error duplicate-tet "duptet" quality "$tmp/duptet.node"
+expect_error duplicate-tet "duplicate tets" quality "$tmp/duptet.node"
 
 expect_error missing-file "nosuchfile" quality "$tmp/nosuchfile.node"
 expect_error unknown-extension "mesh.xyz" quality "$tmp/mesh.xyz"

@@ -90,6 +90,19 @@ TetMesh TetMesh::from_data(const MeshData& data, BuildReport* report) {
         r.alive = true;
         r.label = data.tet_labels.empty() ? 0 : data.tet_labels[t];
     }
+    // Duplicates first: they would otherwise surface as faces shared by 3+ tets.
+    {
+        std::vector<std::pair<TetVertices, TetId>> sorted(m.m_tets.size());
+        for (size_t t = 0; t < m.m_tets.size(); ++t) {
+            sorted[t] = {m.m_tets[t].v, static_cast<TetId>(t)};
+            std::sort(sorted[t].first.begin(), sorted[t].first.end());
+        }
+        std::sort(sorted.begin(), sorted.end());
+        for (size_t i = 1; i < sorted.size(); ++i)
+            if (sorted[i].first == sorted[i - 1].first)
+                throw InvalidMeshError("duplicate tets " + tet_name(sorted[i - 1].second, data.tets[sorted[i - 1].second]) +
+                                       " and " + tet_name(sorted[i].second, data.tets[sorted[i].second]));
+    }
     m.build_adjacency();
 
     // Boundary face markers from the file.
