@@ -9,6 +9,13 @@
 
 namespace remesh {
 
+/// How smoothing may move boundary vertices.
+enum class BoundaryMode {
+    fixed,        ///< boundary vertices never move
+    constrained,  ///< facet vertices move in their plane, segment vertices on their line, corners never (§3.2.4)
+    quadric,      ///< every boundary vertex moves, held near its original surface by its quadric (§3.2.5)
+};
+
 struct BoundaryOptions {
     /// Two boundary faces sharing a vertex are coplanar when they are exactly
     /// coplanar (exact orient3d), or when the angle between their normals is

@@ -52,13 +52,16 @@ double improve_cavity(TetMesh& m, VertexId p, std::vector<TetId>& K, const Inser
     double qk = 0, qk2 = worst_quality(m, K, ctx.quality);
     do {
         qk = qk2;
-        OpOutcome s = smooth_vertex(m, p, opt.smoothing, ctx);
-        if (s.changed) K.insert(K.end(), s.created.begin(), s.created.end());
+        if (opt.smooth_cavity) {
+            OpOutcome s = smooth_vertex(m, p, opt.smoothing, ctx);
+            if (s.changed) K.insert(K.end(), s.created.begin(), s.created.end());
+        }
         keep_alive(m, K);
         K = topological_pass(m, K, ctx, opt.topological);
         keep_alive(m, K);
         qk2 = worst_quality(m, K, ctx.quality);
     } while (--attempts > 0 && qk2 > qk);
+    if (!opt.smooth_cavity) return qk2;
     do {
         qk = qk2;
         SmoothingPassResult r = smoothing_pass(m, K, opt.smoothing, ctx);

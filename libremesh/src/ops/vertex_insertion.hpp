@@ -17,6 +17,7 @@ struct InsertionOptions {
     SmoothingOptions smoothing{};         ///< used by cavity improvement
     TopologicalPassOptions topological{}; ///< used by cavity improvement
     bool boundary_insertion = true;       ///< also try boundary-face barycenters and boundary-edge midpoints
+    bool smooth_cavity = true;            ///< smooth during cavity improvement (off: topological passes only)
     int improve_attempts = 8;             ///< Listing 3.2
     int max_improve_tets = 250;           ///< Listing 3.2: stop smoothing once |K| reaches this
     BoundaryOptions classification{};     ///< for classifying new boundary vertices

@@ -1,0 +1,87 @@
+#pragma once
+/// @file improve.hpp
+/// @brief Static mesh improvement: the adaptive schedule of reference §4.4
+/// (Listing 4.5) over smoothing, topological, contraction and insertion passes. The mesh's quality vector never gets
+/// worse; every pass keeps the mesh valid.
+
+#include <remesh/boundary.hpp>
+#include <remesh/log.hpp>
+#include <remesh/mesh_quality.hpp>
+#include <remesh/quality.hpp>
+#include <remesh/tet_mesh.hpp>
+
+#include <string>
+#include <vector>
+
+namespace remesh {
+
+/// Options of improve_mesh. Defaults follow the reference's best settings:
+/// biased minimum sine, constrained boundary smoothing, every operation on.
+struct ImproveOptions {
+    QualityOptions quality{};                           ///< objective (default biased min sine, bias 0.7)
+    BoundaryMode boundary = BoundaryMode::constrained;  ///< how boundary vertices may move
+    double quadric_offset = 0.8;                        ///< α of quadric smoothing (§3.2.5)
+    double quadric_scale = 500.0;                       ///< β of quadric smoothing (§3.2.5)
+    bool smoothing = true;              ///< optimization-based vertex smoothing (§3.2)
+    bool edge_removal = true;           ///< interior edge removal incl. 3-2 flips (§3.1.1)
+    bool boundary_edge_removal = true;  ///< removal of edges on flat boundary regions
+    bool face_removal = true;           ///< 2-3 flips (§3.1.2)
+    bool multi_face_removal = true;     ///< m-face removal (§3.1.2)
+    bool flip_22 = true;                ///< 2-2 flips on flat boundaries
+    bool contraction = true;            ///< edge contraction (§3.3)
+    bool insertion = true;              ///< vertex insertion with optimal cavities (§3.4)
+    bool boundary_insertion = true;     ///< insertion at boundary-face barycenters and boundary-edge midpoints (§4.2.4)
+    double worst_fraction = 0.035;      ///< contraction/insertion target the worst 3.5% of tets (Listing 4.5)
+    double min_angle_goal = 0.0;        ///< stop once the smallest dihedral angle (degrees) is at least this (0 = no goal)
+    double max_angle_goal = 180.0;      ///< ... and the largest at most this (180 = no goal)
+    double time_limit = 0.0;            ///< seconds; 0 = none (checked between passes)
+    int max_rounds = 1000;              ///< cap on main-loop rounds
+    int max_failed_rounds = 3;          ///< stop after this many rounds without success (§4.3)
+    bool check_each_pass = false;       ///< run the consistency checker after every pass (debug)
+};
+
+/// Quality after one pass, for statistics and progress (Tables 5.8-5.10).
+struct PassRecord {
+    std::string name;          ///< "smoothing", "topological", ...
+    double elapsed = 0.0;      ///< seconds since the start of improve_mesh
+    double min_dihedral = 0.0; ///< degrees
+    double max_dihedral = 0.0; ///< degrees
+    double worst_quality = 0.0;
+    long tets = 0;
+    bool success = false;      ///< §4.3: a thresholded mean rose by >= 1e-4 or the worst quality rose
+};
+
+/// Attempts, successes and time of one kind of operation.
+struct OperationCount {
+    std::string name;
+    long attempts = 0;
+    long successes = 0;
+    double seconds = 0.0;
+};
+
+enum class ImproveStatus {
+    unchanged,  ///< nothing could be improved; the mesh is as given
+    improved,   ///< the quality vector improved; goals (if any) not all met
+    goal_met,   ///< the requested angle goals hold
+};
+
+struct ImproveResult {
+    ImproveStatus status = ImproveStatus::unchanged;
+    QualitySummary before, after;
+    std::vector<PassRecord> passes;
+    std::vector<OperationCount> operations;
+    double seconds = 0.0;
+    std::string stop_reason;  ///< why the schedule stopped
+    long quality_regressions = 0;  ///< passes after which the worst quality fell (always 0 unless a bug)
+};
+
+/// Improves the mesh in place. Progress is reported after every pass; if the
+/// callback returns false the schedule stops (the mesh stays valid).
+/// @throws OptionError on impossible options.
+ImproveResult improve_mesh(TetMesh& mesh, const ImproveOptions& options = {}, const Logger& logger = {},
+                           const ProgressCallback& progress = {});
+
+/// The statistics of a run as one JSON object.
+std::string improve_result_to_json(const ImproveResult& result);
+
+}  // namespace remesh

@@ -1,0 +1,352 @@
+// Static improvement schedule (reference §4.3-4.4, Listing 4.5): nested
+// passes of increasing aggression — smoothing, topological, then contraction
+// and insertion on the worst tets — judged by the seven thresholded means of
+// Table 4.1 and the worst quality.
+#include <remesh/error.hpp>
+#include <remesh/improve.hpp>
+#include <remesh/mesh_check.hpp>
+
+#include "ops/edge_contraction.hpp"
+#include "ops/operation.hpp"
+#include "ops/smoothing_pass.hpp"
+#include "ops/topological_pass.hpp"
+#include "ops/vertex_insertion.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <optional>
+#include <unordered_set>
+#include <iomanip>
+#include <sstream>
+
+namespace remesh {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+void validate(const ImproveOptions& o) {
+    if (!(o.quality.obtuse_bias > 0 && o.quality.obtuse_bias <= 1))
+        throw OptionError("obtuse bias must be in (0, 1], got " + std::to_string(o.quality.obtuse_bias));
+    if (!(o.min_angle_goal >= 0 && o.min_angle_goal < 70.5))
+        throw OptionError("--min-angle must be in [0, 70.5) degrees, got " + std::to_string(o.min_angle_goal));
+    if (!(o.max_angle_goal > 70.5 && o.max_angle_goal <= 180))
+        throw OptionError("--max-angle must be in (70.5, 180] degrees, got " + std::to_string(o.max_angle_goal));
+    if (!(o.time_limit >= 0) || !std::isfinite(o.time_limit)) throw OptionError("time limit must be >= 0 seconds");
+    if (o.quadric_scale < 0 || !std::isfinite(o.quadric_offset)) throw OptionError("invalid quadric parameters");
+    if (o.max_rounds < 0 || o.max_failed_rounds < 1) throw OptionError("invalid round limits");
+    if (!(o.worst_fraction > 0 && o.worst_fraction <= 1)) throw OptionError("worst fraction must be in (0, 1]");
+}
+
+bool goal_requested(const ImproveOptions& o) { return o.min_angle_goal > 0 || o.max_angle_goal < 180; }
+
+bool goal_met(const ImproveOptions& o, const QualitySummary& s) {
+    return goal_requested(o) && s.min_dihedral_deg >= o.min_angle_goal && s.max_dihedral_deg <= o.max_angle_goal;
+}
+
+double worst_of(const QualitySummary& s, Measure m) {
+    switch (m) {
+        case Measure::min_sine: return s.worst_min_sine;
+        case Measure::biased_min_sine: return s.worst_biased_min_sine;
+        case Measure::volume_length: return s.worst_volume_length;
+        case Measure::radius_ratio: return s.worst_radius_ratio;
+        default: return s.worst_sqrt_radius_ratio;
+    }
+}
+
+// §4.3: a pass succeeds if a thresholded mean improves by >= 1e-4 or the
+// worst quality improves. The reference counts any improvement of the worst
+// tet; smoothing then "succeeds" forever by nudging it by 1e-12 and the
+// aggressive passes never run, so we ask the worst quality to rise by 1e-5 too.
+constexpr double kMeanGain = 1e-4, kWorstGain = 1e-5;
+bool pass_succeeded(const QualitySummary& before, const QualitySummary& after, Measure m) {
+    for (size_t i = 0; i < before.thresholded_means.size(); ++i)
+        if (after.thresholded_means[i] >= before.thresholded_means[i] + kMeanGain) return true;
+    return worst_of(after, m) >= worst_of(before, m) + kWorstGain;
+}
+
+std::vector<TetId> all_tets(const TetMesh& mesh) {
+    std::vector<TetId> k;
+    k.reserve(mesh.num_tets());
+    for (TetId t = 0; t < mesh.tet_capacity(); ++t)
+        if (mesh.tet_alive(t)) k.push_back(t);
+    return k;
+}
+
+class Schedule {
+public:
+    Schedule(TetMesh& mesh, const ImproveOptions& o, const Logger& log, const ProgressCallback& progress)
+        : m_mesh(mesh), m_opt(o), m_log(log), m_progress(progress), m_start(Clock::now()) {
+        m_ctx.quality = o.quality;
+        m_ctx.stats = &m_stats;
+        m_ctx.logger = &m_log;
+        m_smooth.boundary = o.boundary;
+        m_smooth.quadric_offset = o.quadric_offset;
+        m_smooth.quadric_scale = o.quadric_scale;
+        m_topo.edge_removal = o.edge_removal;
+        m_topo.boundary_edge_removal = o.boundary_edge_removal;
+        m_topo.face_removal = o.face_removal;
+        m_topo.multi_face_removal = o.multi_face_removal;
+        m_topo.flip_22 = o.flip_22;
+        m_contract.smoothing = m_smooth;
+        m_insert.smoothing = m_smooth;
+        m_insert.topological = m_topo;
+        m_insert.boundary_insertion = o.boundary_insertion;
+        // Switching smoothing off switches it off inside contraction and insertion too.
+        m_contract.smooth_merged_vertex = o.smoothing;
+        m_insert.smooth_cavity = o.smoothing;
+    }
+
+    ImproveResult run() {
+        ImproveResult r;
+        r.before = summarize_quality(m_mesh, m_opt.quality);
+        m_current = r.before;
+        if (goal_met(m_opt, m_current)) return finish(r, "goal met by the input");
+        // Listing 4.5 lines 1-3: the easy repairs, once each over the whole mesh.
+        run_pass(r, Pass::smoothing, std::nullopt);
+        run_pass(r, Pass::topological, std::nullopt);
+        run_pass(r, Pass::contraction, std::nullopt);
+        int failed = 0;
+        for (int round = 0; round < m_opt.max_rounds && failed < m_opt.max_failed_rounds; ++round) {
+            if (auto why = stop_reason(); !why.empty()) return finish(r, why);
+            const QualitySummary start = m_current;
+            auto improved = [&] { return pass_succeeded(start, m_current, m_opt.quality.measure); };
+            if (run_pass(r, Pass::smoothing, std::nullopt) && improved()) {
+                failed = 0;
+                continue;
+            }
+            if (run_pass(r, Pass::topological, std::nullopt) && improved()) {
+                failed = 0;
+                continue;
+            }
+            // Contraction and insertion on the worst tets; once (failed == 1) on
+            // every tet with an angle below 40 or above 140 degrees: the desperation pass.
+            const bool desperate = failed == 1;
+            run_pass(r, Pass::contraction, target_tets(desperate));
+            run_pass(r, Pass::insertion, target_tets(desperate));
+            failed = improved() ? 0 : failed + 1;
+        }
+        if (auto why = stop_reason(); !why.empty()) return finish(r, why);
+        return finish(r, failed >= m_opt.max_failed_rounds
+                             ? "no progress in " + std::to_string(failed) + " rounds"
+                             : std::string("round limit reached"));
+    }
+
+private:
+    double elapsed() const { return std::chrono::duration<double>(Clock::now() - m_start).count(); }
+
+    std::string stop_reason() const {
+        if (goal_met(m_opt, m_current)) return "goal met";
+        if (m_opt.time_limit > 0 && elapsed() >= m_opt.time_limit) return "time limit reached";
+        if (m_cancelled) return "cancelled by the caller";
+        return {};
+    }
+
+    enum class Pass { smoothing, topological, contraction, insertion };
+
+    static const char* pass_name(Pass p) {
+        switch (p) {
+            case Pass::smoothing: return "smoothing";
+            case Pass::topological: return "topological";
+            case Pass::contraction: return "contraction";
+            default: return "insertion";
+        }
+    }
+
+    bool enabled(Pass p) const {
+        switch (p) {
+            case Pass::smoothing: return m_opt.smoothing;
+            case Pass::topological:
+                return m_opt.edge_removal || m_opt.face_removal || m_opt.boundary_edge_removal || m_opt.flip_22;
+            case Pass::contraction: return m_opt.contraction;
+            default: return m_opt.insertion;
+        }
+    }
+
+    // The worst worst_fraction of tets, or (desperate) every tet with a
+    // dihedral angle below 40 or above 140 degrees (Listing 4.5).
+    std::vector<TetId> target_tets(bool desperate) const {
+        std::vector<std::pair<double, TetId>> q;
+        q.reserve(m_mesh.num_tets());
+        const double lo = 40.0 * M_PI / 180.0, hi = 140.0 * M_PI / 180.0;
+        for (TetId t = 0; t < m_mesh.tet_capacity(); ++t) {
+            if (!m_mesh.tet_alive(t)) continue;
+            if (desperate) {
+                const auto& v = m_mesh.tet(t);
+                auto ang = dihedral_angles(m_mesh.point(v[0]), m_mesh.point(v[1]), m_mesh.point(v[2]), m_mesh.point(v[3]));
+                const auto [mn, mx] = std::minmax_element(ang.begin(), ang.end());
+                if (*mn >= lo && *mx <= hi) continue;
+            }
+            q.emplace_back(tet_quality(m_mesh, t, m_opt.quality), t);
+        }
+        std::sort(q.begin(), q.end());
+        size_t n = q.size();
+        if (!desperate) n = std::max<size_t>(1, static_cast<size_t>(std::ceil(m_opt.worst_fraction * m_mesh.num_tets())));
+        n = std::min(n, q.size());
+        std::vector<TetId> k(n);
+        for (size_t i = 0; i < n; ++i) k[i] = q[i].second;
+        return k;
+    }
+
+    // Hash of a tet's neighbourhood: its vertices and those of its face
+    // neighbours, ids and coordinate bits. Equal hash = nothing nearby moved.
+    std::uint64_t neighbourhood_signature(TetId t) const {
+        VertexId ids[8];
+        int n = 0;
+        auto add = [&](VertexId v) {
+            for (int i = 0; i < n; ++i)
+                if (ids[i] == v) return;
+            ids[n++] = v;
+        };
+        for (VertexId v : m_mesh.tet(t)) add(v);
+        for (int f = 0; f < 4; ++f)
+            if (TetId w = m_mesh.neighbor(t, f); w != kNone) add(m_mesh.tet(w)[m_mesh.neighbor_face(t, f)]);
+        std::sort(ids, ids + n);
+        std::uint64_t h = 1469598103934665603ull;
+        auto mix = [&h](std::uint64_t x) { h = (h ^ x) * 1099511628211ull; };
+        for (int i = 0; i < n; ++i) {
+            mix(static_cast<std::uint64_t>(ids[i]));
+            for (int k = 0; k < 3; ++k) {
+                double c = m_mesh.point(ids[i])[k];
+                std::uint64_t bits;
+                std::memcpy(&bits, &c, sizeof bits);
+                mix(bits);
+            }
+        }
+        return h;
+    }
+
+    // Insertion is the costly pass (cavity improvement per attempt, §3.4.2),
+    // and the worst tets are the same from one round to the next: a tet whose
+    // neighbourhood is unchanged since insertion last failed there is skipped.
+    void run_insertion(const std::vector<TetId>& K) {
+        std::vector<TetId> todo;
+        std::vector<std::pair<TetId, std::uint64_t>> tried;
+        for (TetId t : K) {
+            const std::uint64_t sig = neighbourhood_signature(t);
+            if (m_failed_insertions.count(sig)) continue;
+            todo.push_back(t);
+            tried.emplace_back(t, sig);
+        }
+        insertion_pass(m_mesh, todo, m_insert, m_ctx);
+        for (const auto& [t, sig] : tried)
+            if (m_mesh.tet_alive(t) && neighbourhood_signature(t) == sig) m_failed_insertions.insert(sig);
+    }
+
+    // Runs one pass over K (nullopt = the whole mesh). Returns false if it did not run.
+    bool run_pass(ImproveResult& r, Pass pass, std::optional<std::vector<TetId>> targets) {
+        if (!enabled(pass) || !stop_reason().empty()) return false;
+        const std::vector<TetId> K = targets ? std::move(*targets) : all_tets(m_mesh);
+        if (K.empty()) return false;
+        switch (pass) {
+            case Pass::smoothing: smoothing_pass(m_mesh, K, m_smooth, m_ctx); break;
+            case Pass::topological: topological_pass(m_mesh, K, m_ctx, m_topo); break;
+            case Pass::contraction: edge_contraction_pass(m_mesh, K, m_contract, m_ctx); break;
+            case Pass::insertion: run_insertion(K); break;
+        }
+        const std::string n = pass_name(pass);
+        if (m_opt.check_each_pass) {
+            auto rep = check_mesh(m_mesh);
+            if (!rep.ok()) throw std::logic_error("mesh invalid after " + n + " pass: " + rep.problems.front());
+        }
+        const QualitySummary before = m_current;
+        m_current = summarize_quality(m_mesh, m_opt.quality);
+        PassRecord p;
+        p.name = n;
+        p.elapsed = elapsed();
+        p.min_dihedral = m_current.min_dihedral_deg;
+        p.max_dihedral = m_current.max_dihedral_deg;
+        p.worst_quality = worst_of(m_current, m_opt.quality.measure);
+        p.tets = m_current.tets;
+        p.success = pass_succeeded(before, m_current, m_opt.quality.measure);
+        if (p.worst_quality < worst_of(before, m_opt.quality.measure)) {
+            ++r.quality_regressions;  // never expected: every operation only accepts improvements
+            m_log.error("worst quality fell during the " + n + " pass");
+        }
+        r.passes.push_back(p);
+        std::ostringstream status;
+        status << std::fixed << std::setprecision(2) << n << " pass: dihedral " << p.min_dihedral << "-"
+               << p.max_dihedral << " deg, " << p.tets << " tets, " << p.elapsed << " s";
+        m_log.info(status.str());
+        if (m_progress && !m_progress("improve", -1.0, status.str())) m_cancelled = true;
+        return true;
+    }
+
+    ImproveResult& finish(ImproveResult& r, const std::string& why) {
+        r.after = m_current;
+        r.seconds = elapsed();
+        r.stop_reason = why;
+        const double w0 = worst_of(r.before, m_opt.quality.measure), w1 = worst_of(r.after, m_opt.quality.measure);
+        r.status = goal_met(m_opt, r.after) ? ImproveStatus::goal_met
+                   : (r.passes.empty() || (w1 <= w0 && r.before.thresholded_means == r.after.thresholded_means))
+                       ? ImproveStatus::unchanged
+                       : ImproveStatus::improved;
+        for (int k = 0; k < static_cast<int>(OpKind::count); ++k) {
+            const auto& c = m_stats.ops[k];
+            if (c.attempts == 0) continue;
+            r.operations.push_back({op_kind_name(static_cast<OpKind>(k)), c.attempts, c.successes, c.seconds});
+        }
+        return r;
+    }
+
+    TetMesh& m_mesh;
+    const ImproveOptions& m_opt;
+    const Logger& m_log;
+    const ProgressCallback& m_progress;
+    Clock::time_point m_start;
+    OpStatistics m_stats;
+    OpContext m_ctx;
+    SmoothingOptions m_smooth;
+    TopologicalPassOptions m_topo;
+    ContractionOptions m_contract;
+    InsertionOptions m_insert;
+    QualitySummary m_current;
+    bool m_cancelled = false;
+    std::unordered_set<std::uint64_t> m_failed_insertions;
+};
+
+}  // namespace
+
+ImproveResult improve_mesh(TetMesh& mesh, const ImproveOptions& options, const Logger& logger,
+                           const ProgressCallback& progress) {
+    validate(options);
+    Schedule s(mesh, options, logger, progress);
+    return s.run();
+}
+
+std::string improve_result_to_json(const ImproveResult& r) {
+    std::ostringstream o;
+    o << std::setprecision(17);
+    auto summary = [&](const QualitySummary& s) {
+        o << "{\"tets\": " << s.tets << ", \"vertices\": " << s.vertices << ", \"min_dihedral\": " << s.min_dihedral_deg
+          << ", \"max_dihedral\": " << s.max_dihedral_deg << ", \"worst_biasedminsine\": " << s.worst_biased_min_sine
+          << ", \"worst_minsine\": " << s.worst_min_sine << ", \"worst_vlrms3\": " << s.worst_volume_length << "}";
+    };
+    o << "{\"status\": \""
+      << (r.status == ImproveStatus::goal_met ? "goal_met" : r.status == ImproveStatus::improved ? "improved" : "unchanged")
+      << "\", \"stop_reason\": \"" << r.stop_reason << "\", \"seconds\": " << r.seconds
+      << ", \"quality_regressions\": " << r.quality_regressions << ", \"before\": ";
+    summary(r.before);
+    o << ", \"after\": ";
+    summary(r.after);
+    o << ", \"operations\": [";
+    for (size_t i = 0; i < r.operations.size(); ++i) {
+        const auto& c = r.operations[i];
+        o << (i ? ", " : "") << "{\"name\": \"" << c.name << "\", \"attempts\": " << c.attempts
+          << ", \"successes\": " << c.successes << ", \"seconds\": " << c.seconds << "}";
+    }
+    o << "], \"passes\": [";
+    for (size_t i = 0; i < r.passes.size(); ++i) {
+        const auto& p = r.passes[i];
+        o << (i ? ", " : "") << "{\"name\": \"" << p.name << "\", \"elapsed\": " << p.elapsed
+          << ", \"min_dihedral\": " << p.min_dihedral << ", \"max_dihedral\": " << p.max_dihedral
+          << ", \"worst_quality\": " << p.worst_quality << ", \"tets\": " << p.tets
+          << ", \"success\": " << (p.success ? "true" : "false") << "}";
+    }
+    o << "]}";
+    return o.str();
+}
+
+}  // namespace remesh

@@ -1,0 +1,135 @@
+#include <catch2/catch.hpp>
+
+#include "support/test_support.hpp"
+
+#include <remesh/error.hpp>
+#include <remesh/improve.hpp>
+#include <remesh/mesh_check.hpp>
+#include <remesh/mesh_io.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+using namespace remesh;
+
+namespace {
+double mesh_volume(const TetMesh& m) {
+    double v = 0;
+    for (TetId t = 0; t < m.tet_capacity(); ++t)
+        if (m.tet_alive(t)) v += m.volume(t);
+    return v;
+}
+// Boundary faces as sorted point triples (coordinates), for set comparison.
+std::multiset<std::array<double, 9>> boundary_point_set(const TetMesh& m) {
+    std::multiset<std::array<double, 9>> s;
+    for (TetId t = 0; t < m.tet_capacity(); ++t)
+        if (m.tet_alive(t))
+            for (int f = 0; f < 4; ++f)
+                if (m.is_boundary_face(t, f)) {
+                    auto fv = m.face_vertices(t, f);
+                    std::array<std::array<double, 3>, 3> p;
+                    for (int i = 0; i < 3; ++i) p[i] = {m.point(fv[i]).x(), m.point(fv[i]).y(), m.point(fv[i]).z()};
+                    std::sort(p.begin(), p.end());
+                    s.insert({p[0][0], p[0][1], p[0][2], p[1][0], p[1][1], p[1][2], p[2][0], p[2][1], p[2][2]});
+                }
+    return s;
+}
+}  // namespace
+
+TEST_CASE("improve_mesh never worsens the mesh and keeps it valid", "[schedule][improve]") {
+    for (const char* name : {"rand1", "cube1k"}) {
+        INFO(name);
+        TetMesh m = load_mesh(test::data_path(std::string(name) + ".node"));
+        const double vol = mesh_volume(m);
+        ImproveOptions o;
+        o.check_each_pass = true;
+        ImproveResult r = improve_mesh(m, o);
+        CHECK(r.quality_regressions == 0);
+        // Each pass's worst quality is at least the previous one's.
+        for (size_t i = 1; i < r.passes.size(); ++i) CHECK(r.passes[i].worst_quality >= r.passes[i - 1].worst_quality);
+        CHECK(r.after.min_dihedral_deg > r.before.min_dihedral_deg);
+        CHECK(r.after.max_dihedral_deg < r.before.max_dihedral_deg);
+        CHECK(r.after.inverted == 0);
+        CHECK(check_mesh(m).ok());
+        CHECK(mesh_volume(m) == Approx(vol).epsilon(1e-10));
+        CHECK(r.status != ImproveStatus::unchanged);
+    }
+}
+
+TEST_CASE("fixed boundary mode keeps the boundary triangulation exactly", "[schedule][improve]") {
+    TetMesh m = load_mesh(test::data_path("cube1k.node"));
+    const auto before = boundary_point_set(m);
+    ImproveOptions o;
+    o.boundary = BoundaryMode::fixed;
+    o.boundary_insertion = false;
+    o.boundary_edge_removal = false;
+    o.flip_22 = false;
+    o.max_rounds = 3;
+    improve_mesh(m, o);
+    CHECK(boundary_point_set(m) == before);
+}
+
+TEST_CASE("every --no switch disables its operation", "[schedule][improve]") {
+    TetMesh base = load_mesh(test::data_path("rand1.node"));
+    auto count = [](const ImproveResult& r, const std::string& op) {
+        for (const auto& c : r.operations)
+            if (c.name == op) return c.attempts;
+        return 0L;
+    };
+    struct Case {
+        const char* op;
+        void (*off)(ImproveOptions&);
+    };
+    const Case cases[] = {
+        {"smoothing", [](ImproveOptions& o) { o.smoothing = false; }},
+        {"edge_removal", [](ImproveOptions& o) { o.edge_removal = false; }},
+        {"face_removal", [](ImproveOptions& o) { o.face_removal = false; o.multi_face_removal = false; }},
+        {"multi_face_removal", [](ImproveOptions& o) { o.multi_face_removal = false; }},
+        {"contraction", [](ImproveOptions& o) { o.contraction = false; }},
+        {"insertion", [](ImproveOptions& o) { o.insertion = false; }},
+    };
+    for (const auto& c : cases) {
+        INFO(c.op);
+        TetMesh m = base;
+        ImproveOptions o;
+        c.off(o);
+        ImproveResult r = improve_mesh(m, o);
+        CHECK(count(r, c.op) == 0);
+    }
+    TetMesh m = base;
+    ImproveResult r = improve_mesh(m, ImproveOptions{});
+    for (const char* op : {"smoothing", "edge_removal", "contraction", "insertion"}) CHECK(count(r, op) > 0);
+}
+
+TEST_CASE("angle goals stop the schedule early", "[schedule][improve]") {
+    TetMesh m = load_mesh(test::data_path("cube1k.node"));
+    ImproveOptions o;
+    o.min_angle_goal = 20;
+    ImproveResult r = improve_mesh(m, o);
+    CHECK(r.status == ImproveStatus::goal_met);
+    CHECK(r.after.min_dihedral_deg >= 20);
+    TetMesh m2 = load_mesh(test::data_path("cube1k.node"));
+    ImproveResult full = improve_mesh(m2, ImproveOptions{});
+    CHECK(r.passes.size() < full.passes.size());
+}
+
+TEST_CASE("improvement is deterministic", "[schedule][improve]") {
+    TetMesh a = load_mesh(test::data_path("rand1.node"));
+    TetMesh b = load_mesh(test::data_path("rand1.node"));
+    ImproveOptions o;
+    o.max_rounds = 3;
+    improve_mesh(a, o);
+    improve_mesh(b, o);
+    CHECK(a.bit_identical(b));
+}
+
+TEST_CASE("impossible options are rejected", "[schedule][improve]") {
+    TetMesh m = load_mesh(test::data_path("rand1.node"));
+    ImproveOptions o;
+    o.min_angle_goal = 80;
+    CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
+    o = ImproveOptions{};
+    o.quality.obtuse_bias = 0;
+    CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
+}
