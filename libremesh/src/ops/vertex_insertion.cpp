@@ -46,7 +46,11 @@ void setup_boundary_vertex(TetMesh& m, VertexId v, const Vec3& home, const Bound
 }
 
 // ImproveCavity, Listing 3.2. Returns q_K, the worst quality in K.
-double improve_cavity(TetMesh& m, VertexId p, std::vector<TetId>& K, const InsertionOptions& opt,
+// Deviation for speed: the smoothing passes smooth only the vertices of tets
+// of K that are not yet clearly better than q_target (the worst deleted tet,
+// which decides success, §3.4.3); smoothing the others cannot make the
+// insertion succeed, and the schedule's global smoothing passes follow anyway.
+double improve_cavity(TetMesh& m, VertexId p, std::vector<TetId>& K, double q_target, const InsertionOptions& opt,
                       const OpContext& ctx) {
     int attempts = opt.improve_attempts;
     double qk = 0, qk2 = worst_quality(m, K, ctx.quality);
@@ -62,10 +66,15 @@ double improve_cavity(TetMesh& m, VertexId p, std::vector<TetId>& K, const Inser
         qk2 = worst_quality(m, K, ctx.quality);
     } while (--attempts > 0 && qk2 > qk);
     if (!opt.smooth_cavity) return qk2;
+    std::vector<TetId> lagging;
     do {
         qk = qk2;
-        SmoothingPassResult r = smoothing_pass(m, K, opt.smoothing, ctx);
-        K = std::move(r.tets);
+        lagging.clear();
+        for (TetId t : K)
+            if (tet_quality(m, t, ctx.quality) <= opt.smoothing_margin * q_target) lagging.push_back(t);
+        if (lagging.empty()) break;
+        SmoothingPassResult r = smoothing_pass(m, lagging, opt.smoothing, ctx);
+        K.insert(K.end(), r.tets.begin(), r.tets.end());
         keep_alive(m, K);
         qk2 = worst_quality(m, K, ctx.quality);
     } while (--attempts > 0 && qk2 > qk && static_cast<int>(K.size()) < opt.max_improve_tets);
@@ -107,7 +116,7 @@ OpOutcome attempt_insert(TetMesh& m, const Vec3& p, const Vec3& home, const std:
     std::vector<TetId> K;
     m.replace_tets(cav.tets, fresh, &K);
     if (on_boundary) setup_boundary_vertex(m, v, home, opt.classification);
-    const double q_k = improve_cavity(m, v, K, opt, ctx);
+    const double q_k = improve_cavity(m, v, K, q_i, opt, ctx);
     const bool ok = (!ctx.require_improvement || q_k > q_i) && (!ctx.accept || ctx.accept(m, K));
     if (!ok) {
         m.rollback(cp);

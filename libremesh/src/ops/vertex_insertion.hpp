@@ -20,6 +20,9 @@ struct InsertionOptions {
     bool smooth_cavity = true;            ///< smooth during cavity improvement (off: topological passes only)
     int improve_attempts = 8;             ///< Listing 3.2
     int max_improve_tets = 250;           ///< Listing 3.2: stop smoothing once |K| reaches this
+    /// Cavity smoothing visits the vertices of tets of K with quality at most
+    /// this factor times the worst deleted tet's (the ones success depends on).
+    double smoothing_margin = 1.25;
     BoundaryOptions classification{};     ///< for classifying new boundary vertices
 };
 

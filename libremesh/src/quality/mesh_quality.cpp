@@ -99,7 +99,7 @@ QualitySummary summarize_quality(const TetMesh& mesh, const QualityOptions& opt)
     const HistogramBins bins;
 
 #ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (nchunks > 1)
 #endif
     for (int chunk = 0; chunk < nchunks; ++chunk) {
         Partial& p = partials[static_cast<std::size_t>(chunk)];
@@ -193,7 +193,7 @@ std::vector<double> tet_qualities(const TetMesh& mesh, const QualityOptions& opt
     const int capacity = mesh.tet_capacity();
     std::vector<double> q(static_cast<std::size_t>(capacity), kInf);
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (capacity > 65536)
 #endif
     for (TetId t = 0; t < capacity; ++t) {
         if (!mesh.tet_alive(t)) continue;

@@ -190,6 +190,19 @@ private:
         return k;
     }
 
+    // "The whole mesh" for a pass: every tet whose quality is below the highest
+    // threshold of Table 4.1. Tets above it cannot move any of the success
+    // measures (§4.3: thresholded means cap them, the worst is below), so a
+    // pass that only touched them could never count as progress. This is the
+    // main saving over visiting every tet each pass, as Listing 4.5 does.
+    std::vector<TetId> improvable_tets() const {
+        const double cap = thresholded_mean_thresholds(m_opt.quality.measure).back();
+        std::vector<TetId> k;
+        for (TetId t = 0; t < m_mesh.tet_capacity(); ++t)
+            if (m_mesh.tet_alive(t) && tet_quality(m_mesh, t, m_opt.quality) < cap) k.push_back(t);
+        return k;
+    }
+
     // Hash of a tet's neighbourhood: its vertices and those of its face
     // neighbours, ids and coordinate bits. Equal hash = nothing nearby moved.
     std::uint64_t neighbourhood_signature(TetId t) const {
@@ -238,7 +251,7 @@ private:
     // Runs one pass over K (nullopt = the whole mesh). Returns false if it did not run.
     bool run_pass(ImproveResult& r, Pass pass, std::optional<std::vector<TetId>> targets) {
         if (!enabled(pass) || !stop_reason().empty()) return false;
-        const std::vector<TetId> K = targets ? std::move(*targets) : all_tets(m_mesh);
+        const std::vector<TetId> K = targets ? std::move(*targets) : improvable_tets();
         if (K.empty()) return false;
         switch (pass) {
             case Pass::smoothing: smoothing_pass(m_mesh, K, m_smooth, m_ctx); break;
