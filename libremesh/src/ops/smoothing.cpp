@@ -1,0 +1,437 @@
+// Nonsmooth optimization-based vertex smoothing (reference §3.2; see
+// smoothing.hpp for the algorithm and its parameters).
+#include "ops/smoothing.hpp"
+
+#include "ops/min_norm_point.hpp"
+
+#include <remesh/predicates.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace remesh {
+namespace {
+
+enum class Constraint { none, plane, line };
+
+/// A search direction and the step and gain its linear model predicts.
+struct Candidate {
+    Vec3 d = Vec3::Zero();
+    double alpha = 0.0;
+    double gain = 0.0;
+};
+
+/// Per-call description of the smoothed vertex.
+struct Setup {
+    Constraint constraint = Constraint::none;
+    Vec3 dir = Vec3::Zero();  // plane normal or line direction (unit)
+    Vec3 x0 = Vec3::Zero();   // the plane/line passes through the starting position
+    bool quadric = false;     // add the vertex quality α − βQ̂ (§3.2.5)
+    // Quadric about the home position h, Q(h + e) = Q(h) + 2 g·e + e·A e
+    // with g = A h + b: evaluated this way its variation near home carries no
+    // cancellation error (the expanded form x·Ax + 2b·x + c loses ~1e-16 |x|²,
+    // which β/L² would turn into spurious moves).
+    const Mat3* q_a = nullptr;
+    Vec3 q_home = Vec3::Zero();
+    Vec3 q_g = Vec3::Zero();
+    double q_at_home = 0.0;
+    double q_scale = 0.0;     // β / L²
+    double q_offset = 0.0;    // α
+    double length = 0.0;      // local length scale L
+};
+
+/// Projection of a vector onto the constraint subspace (§3.2.4, Figure 3.8b).
+inline Vec3 project_vector(const Setup& s, const Vec3& g) {
+    switch (s.constraint) {
+        case Constraint::plane: return g - s.dir * s.dir.dot(g);
+        case Constraint::line: return s.dir * s.dir.dot(g);
+        default: return g;
+    }
+}
+
+/// Projection of a point onto the constraint plane/line through x0, so that
+/// rounding never lets a constrained vertex drift off it.
+inline Vec3 project_point(const Setup& s, const Vec3& x) {
+    if (s.constraint == Constraint::none) return x;
+    return s.x0 + project_vector(s, x - s.x0);
+}
+
+inline double quadric_value(const Setup& s, const Vec3& x) {
+    const Vec3 e = x - s.q_home;
+    return s.q_at_home + 2.0 * s.q_g.dot(e) + e.dot(*s.q_a * e);
+}
+inline Vec3 quadric_gradient(const Setup& s, const Vec3& x) { return 2.0 * (s.q_g + *s.q_a * (x - s.q_home)); }
+inline double quadric_quality(const Setup& s, const Vec3& x) { return s.q_offset - s.q_scale * quadric_value(s, x); }
+
+/// Every quality function and its gradient at x (§3.2.1). Returns the
+/// minimum; `worst_tet` receives the worst tet quality.
+double evaluate_functions(const QualityOptions& qo, const Setup& s, const Vec3& x, SmoothingWorkspace& ws,
+                          double& worst_tet) {
+    const int nt = static_cast<int>(ws.opposite.size());
+    double* values = ws.values.data();
+    Vec3* grads = ws.gradients.data();
+    int n = 0;
+    worst_tet = INFINITY;
+    for (int t = 0; t < nt; ++t) {
+        const auto& o = ws.opposite[t];
+        const int k = quality_functions(qo, o[0], o[1], o[2], x, values + n, grads + n);
+        double tq = values[n];
+        for (int i = 1; i < k; ++i) tq = std::min(tq, values[n + i]);
+        worst_tet = std::min(worst_tet, tq);
+        n += k;
+    }
+    double f = worst_tet;
+    if (s.quadric) {
+        values[n] = quadric_quality(s, x);
+        grads[n] = -s.q_scale * quadric_gradient(s, x);
+        f = std::min(f, values[n]);
+        ++n;
+    }
+    ws.values.resize(n);  // never grows beyond the reserved size
+    ws.gradients.resize(n);
+    return f;
+}
+
+/// The objective min_i f_i(x), returning early (with some value <= floor) as
+/// soon as a function is <= floor. `hint` is the tet tried first (the last
+/// one found bad) and is updated.
+double evaluate_objective(const QualityOptions& qo, const Setup& s, const Vec3& x, const SmoothingWorkspace& ws,
+                          double floor, int& hint) {
+    const int nt = static_cast<int>(ws.opposite.size());
+    double f = INFINITY;
+    if (s.quadric) {
+        f = quadric_quality(s, x);
+        if (f <= floor) return f;
+    }
+    if (hint >= 0 && hint < nt) {
+        const auto& o = ws.opposite[hint];
+        f = std::min(f, tet_quality(qo, o[0], o[1], o[2], x));
+        if (f <= floor) return f;
+    }
+    for (int t = 0; t < nt; ++t) {
+        if (t == hint) continue;
+        const auto& o = ws.opposite[t];
+        const double q = tet_quality(qo, o[0], o[1], o[2], x);
+        if (q <= floor) {
+            hint = t;
+            return q;
+        }
+        f = std::min(f, q);
+    }
+    return f;
+}
+
+/// A move is accepted only if it raises the objective by more than this (in
+/// quality units), so that no move is made for a gain at the level of
+/// rounding (qualities evaluated with the vertices in another order differ by
+/// ~1e-16).
+constexpr double kMinAcceptedGain = 1e-12;
+
+/// Number of active-set tolerances tried per iteration: tol, tol/10, ...,
+/// and finally the exact minimum only.
+constexpr int kToleranceLevels = 10;
+
+/// The linearized objective along d, m(α) = min_i (v_i + α s_i), is concave
+/// and piecewise linear. Walk its lower envelope from α = 0 to the first
+/// breakpoint where its slope becomes <= 0 (at most `cap`). Returns that α;
+/// `value` receives m(α).
+double envelope_step(const double* v, const double* s, int n, double cap, double& value) {
+    int c = 0;
+    for (int i = 1; i < n; ++i)
+        if (v[i] < v[c] || (v[i] == v[c] && s[i] < s[c])) c = i;
+    double a = 0.0;
+    for (int guard = 0; guard < n && s[c] > 0.0; ++guard) {
+        double next = cap;
+        int nc = -1;
+        const double vc = v[c], sc = s[c];
+        for (int i = 0; i < n; ++i) {
+            const double ds = sc - s[i];
+            if (!(ds > 0.0)) continue;
+            // Line i meets line c at t = (v_i − v_c)/ds; skip the division
+            // unless t can be the next breakpoint (t <= next).
+            const double dv = v[i] - vc;
+            if (dv > next * ds) continue;
+            const double t = std::max(a, dv / ds);
+            if (t < next || (t == next && nc >= 0 && s[i] < s[nc])) {
+                next = t;
+                nc = i;
+            }
+        }
+        a = next;
+        if (nc < 0) break;  // reached the cap
+        c = nc;
+    }
+    a = std::min(a, cap);
+    value = v[c] + a * s[c];
+    return a;
+}
+
+double worst_tet_quality(const QualityOptions& qo, const Vec3& x, const SmoothingWorkspace& ws) {
+    double w = INFINITY;
+    for (const auto& o : ws.opposite) w = std::min(w, tet_quality(qo, o[0], o[1], o[2], x));
+    return w;
+}
+
+/// Exact validity of the star at x: every incident tet positively oriented.
+bool star_valid(const Vec3& x, const SmoothingWorkspace& ws) {
+    for (const auto& o : ws.opposite)
+        if (orient3d(o[0], o[1], o[2], x) <= 0) return false;
+    return true;
+}
+
+/// Mean squared length of the link edges (edges of the star not containing v).
+double link_length2(const SmoothingWorkspace& ws) {
+    double s = 0.0;
+    for (const auto& o : ws.opposite)
+        s += (o[0] - o[1]).squaredNorm() + (o[1] - o[2]).squaredNorm() + (o[2] - o[0]).squaredNorm();
+    return ws.opposite.empty() ? 0.0 : s / (3.0 * static_cast<double>(ws.opposite.size()));
+}
+
+/// Fills ws.opposite for the star of v: for each tet the other three vertices
+/// in an order (a,b,c) such that (a,b,c,v) is an even permutation of the tet,
+/// hence positively oriented with v last. kFaceVertex[k] lists the face
+/// opposite local vertex k with its outward normal, i.e. with v on the
+/// negative side; reversing two of its entries puts v on the positive side.
+void gather_star(const TetMesh& mesh, VertexId v, SmoothingWorkspace& ws) {
+    ws.opposite.clear();
+    for (TetId t : ws.star) {
+        const TetVertices& tv = mesh.tet(t);
+        const int k = mesh.local_index(t, v);
+        const int* f = kFaceVertex[k];
+        ws.opposite.push_back({mesh.point(tv[f[0]]), mesh.point(tv[f[2]]), mesh.point(tv[f[1]])});
+    }
+}
+
+bool setup_vertex(const TetMesh& mesh, VertexId v, const SmoothingOptions& opt, SmoothingWorkspace& ws, Setup& s) {
+    const VertexData& vd = mesh.vertex_data(v);
+    s = Setup{};
+    s.x0 = mesh.point(v);
+    if (opt.boundary == BoundaryMode::constrained && vd.kind != VertexKind::interior) {
+        const double len = vd.dir.norm();
+        if (!(len > 0.5)) return false;  // no usable plane/line
+        s.dir = vd.dir / len;
+        s.constraint = vd.kind == VertexKind::facet ? Constraint::plane : Constraint::line;
+    }
+    const double l2 = link_length2(ws);
+    if (!(l2 > 0.0)) return false;
+    s.length = std::sqrt(l2);
+    if (opt.boundary == BoundaryMode::quadric && vd.kind != VertexKind::interior) {
+        const double m = vd.quadric.A.trace();  // number of original boundary faces (unit normals)
+        if (m > 0.5) {
+            s.quadric = true;
+            s.q_a = &vd.quadric.A;
+            s.q_home = vd.home;
+            s.q_g = vd.quadric.A * vd.home + vd.quadric.b;
+            s.q_at_home = std::max(0.0, vd.quadric(vd.home));  // 0 up to rounding (home lies on its planes)
+            s.q_offset = opt.quadric_offset;
+            s.q_scale = opt.quadric_scale / l2;
+        }
+    }
+    return true;
+}
+
+}  // namespace
+
+bool vertex_movable(const TetMesh& mesh, VertexId v, BoundaryMode mode) {
+    if (v < 0 || v >= mesh.vertex_capacity() || !mesh.vertex_alive(v)) return false;
+    const VertexData& d = mesh.vertex_data(v);
+    if (d.fixed) return false;
+    switch (d.kind) {
+        case VertexKind::interior: return true;
+        case VertexKind::facet:
+        case VertexKind::segment: return mode != BoundaryMode::fixed;
+        case VertexKind::corner: return mode == BoundaryMode::quadric;
+    }
+    return false;
+}
+
+double quadric_vertex_quality(const TetMesh& mesh, VertexId v, const Vec3& x, const SmoothingOptions& opt) {
+    SmoothingWorkspace ws;
+    mesh.vertex_star(v, ws.star);
+    gather_star(mesh, v, ws);
+    SmoothingOptions o = opt;
+    o.boundary = BoundaryMode::quadric;
+    Setup s;
+    if (!setup_vertex(mesh, v, o, ws, s) || !s.quadric) return INFINITY;
+    return quadric_quality(s, x);
+}
+
+bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const OpContext& ctx,
+                   SmoothingWorkspace& ws) {
+    ws.moved = false;
+    ws.iterations = 0;
+    ws.objective_before = ws.objective_after = 0.0;
+    ws.worst_tet_before = ws.worst_tet_after = 0.0;
+    ws.star.clear();
+    if (!vertex_movable(mesh, v, opt.boundary)) return false;
+
+    const auto t_start = std::chrono::steady_clock::now();
+    OpCounter* counter = ctx.stats ? &(*ctx.stats)[OpKind::smoothing] : nullptr;
+    if (counter) ++counter->attempts;
+    auto finish = [&](bool moved) {
+        if (counter) {
+            if (moved) ++counter->successes;
+            counter->seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+        }
+        ws.moved = moved;
+        return moved;
+    };
+
+    mesh.vertex_star(v, ws.star);
+    if (ws.star.empty()) return finish(false);
+    gather_star(mesh, v, ws);
+    Setup s;
+    if (!setup_vertex(mesh, v, opt, ws, s)) return finish(false);
+
+    const QualityOptions& qo = ctx.quality;
+    const std::size_t max_functions = 6 * ws.opposite.size() + 1;
+    if (ws.values.capacity() < max_functions) {
+        ws.values.reserve(max_functions);
+        ws.gradients.reserve(max_functions);
+        ws.active.reserve(max_functions);
+        ws.slopes.reserve(max_functions);
+        ws.near.reserve(max_functions);
+    }
+    ws.values.resize(max_functions);
+    ws.gradients.resize(max_functions);
+
+    const Vec3 x0 = s.x0;
+    double worst_tet = 0.0;
+    const double f0 = evaluate_functions(qo, s, x0, ws, worst_tet);
+    ws.objective_before = ws.objective_after = f0;
+    ws.worst_tet_before = ws.worst_tet_after = worst_tet;
+
+    Vec3 x = x0;
+    double f = f0;
+    int hint = -1;
+    Candidate candidates[kToleranceLevels];
+
+    if (opt.laplacian) {
+        // Comparison only (§3.2, Figure 3.4): the neighbour average.
+        ws.neighbors.clear();
+        for (TetId t : ws.star)
+            for (VertexId w : mesh.tet(t))
+                if (w != v) ws.neighbors.push_back(w);
+        std::sort(ws.neighbors.begin(), ws.neighbors.end());
+        ws.neighbors.erase(std::unique(ws.neighbors.begin(), ws.neighbors.end()), ws.neighbors.end());
+        Vec3 avg = Vec3::Zero();
+        for (VertexId w : ws.neighbors) avg += mesh.point(w);
+        avg /= static_cast<double>(ws.neighbors.size());
+        const Vec3 xn = project_point(s, avg);
+        const double fn = evaluate_objective(qo, s, xn, ws, f0, hint);
+        if (fn > f0) {
+            x = xn;
+            f = fn;
+            ws.iterations = 1;
+        }
+    } else {
+        const double min_step = 1e-12 * s.length;
+        // Trust radius of the linear models (§3.2.2): how far a step may go.
+        // It shrinks to the accepted step when the line search had to halve
+        // and grows when a full step was accepted.
+        double trust = 0.25 * s.length;
+        int small_gains = 0;
+        for (int iter = 0; iter < opt.max_iterations; ++iter) {
+            const int n = static_cast<int>(ws.values.size());
+            ws.slopes.resize(n);
+            // §3.2.1: candidate search directions, one per active-set
+            // tolerance (3%, 0.3%, ...): the min-norm point of the hull of
+            // the (projected, §3.2.4) active gradients. Each is rated by the
+            // gain the linearized functions predict (§3.2.2).
+            int num_candidates = 0;
+            double tol = opt.active_set_tolerance;
+            int previous = -1;
+            // The widest active set, once; narrower ones are subsets of it.
+            ws.near.clear();
+            {
+                const double threshold = f + tol * std::abs(f);
+                for (int i = 0; i < n; ++i)
+                    if (ws.values[i] <= threshold) ws.near.push_back(i);
+            }
+            for (int level = 0; level < kToleranceLevels; ++level, tol *= 0.1) {
+                const double threshold = level + 1 == kToleranceLevels ? f : f + tol * std::abs(f);
+                ws.active.clear();
+                for (int i : ws.near)
+                    if (ws.values[i] <= threshold) ws.active.push_back(project_vector(s, ws.gradients[i]));
+                const int na = static_cast<int>(ws.active.size());
+                if (na == previous) continue;  // the sets are nested: same size = same set
+                previous = na;
+                const Vec3 d = min_norm_point(ws.active.data(), na);
+                if (d.squaredNorm() > 0.0) {
+                    Candidate& c = candidates[num_candidates++];
+                    c.d = d;
+                    for (int i = 0; i < n; ++i) ws.slopes[i] = ws.gradients[i].dot(d);
+                    c.alpha = envelope_step(ws.values.data(), ws.slopes.data(), n, trust / d.norm(), c.gain);
+                    c.gain -= f;
+                }
+                if (na == 1) break;  // smaller tolerances give the same set
+            }
+            if (num_candidates == 0) break;  // every active hull contains the origin: optimal
+            for (int i = 1; i < num_candidates; ++i)  // best predicted gain first (insertion sort, n <= 10)
+                for (int j = i; j > 0 && candidates[j].gain > candidates[j - 1].gain; --j)
+                    std::swap(candidates[j], candidates[j - 1]);
+
+            // §3.2.2: step to where the linearized minimum stops improving,
+            // halving until the true minimum strictly improves.
+            bool improved = false;
+            Vec3 xn;
+            double fn = f;
+            for (int c = 0; c < num_candidates && !improved; ++c) {
+                const Vec3& d = candidates[c].d;
+                const double dn = d.norm();
+                double alpha = candidates[c].alpha;
+                for (int h = 0; h <= opt.max_halvings; ++h) {
+                    xn = project_point(s, x + alpha * d);
+                    fn = evaluate_objective(qo, s, xn, ws, f, hint);
+                    if (fn > f) {
+                        improved = true;
+                        const double step = alpha * dn;
+                        trust = h == 0 ? std::min(std::max(trust, 2.0 * step), s.length) : step;
+                        break;
+                    }
+                    alpha *= 0.5;
+                    if (alpha * dn < min_step) break;
+                }
+            }
+            if (!improved) break;
+            ++ws.iterations;
+            const double gain = fn - f;
+            x = xn;
+            f = evaluate_functions(qo, s, x, ws, worst_tet);
+            // Stop after two consecutive iterations with a small relative
+            // gain (one may just be a poorly predicted step).
+            if (gain < opt.min_improvement * std::abs(fn)) {
+                if (++small_gains == 2) break;
+            } else {
+                small_gains = 0;
+            }
+        }
+    }
+
+    if (!(f - f0 > kMinAcceptedGain) || x == x0) return finish(false);
+    if (!star_valid(x, ws)) return finish(false);  // exact check: nothing inverts or degenerates
+
+    const Checkpoint cp = mesh.checkpoint();
+    mesh.move_vertex(v, x);
+    if (ctx.accept && !ctx.accept(mesh, ws.star)) {
+        mesh.rollback(cp);
+        return finish(false);
+    }
+    mesh.commit(cp);
+    ws.objective_after = f;
+    ws.worst_tet_after = worst_tet_quality(qo, x, ws);
+    return finish(true);
+}
+
+OpOutcome smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const OpContext& ctx) {
+    SmoothingWorkspace ws;
+    OpOutcome out;
+    if (smooth_vertex(mesh, v, opt, ctx, ws)) {
+        out.changed = true;
+        out.created = std::move(ws.star);
+    }
+    return out;
+}
+
+}  // namespace remesh

@@ -1,0 +1,79 @@
+// SmoothingPass, reference §4.2.1 / Listing 4.1.
+#include "ops/smoothing_pass.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+namespace remesh {
+
+SmoothingPassResult SmoothingPass::run(TetMesh& mesh, const std::vector<TetId>& K, const OpContext& ctx) {
+    const auto t_start = std::chrono::steady_clock::now();
+    SmoothingPassResult res;
+
+    // Line 1: V = the vertices of the (alive) tets of K, in ascending order.
+    m_vertices.clear();
+    for (TetId t : K) {
+        if (t < 0 || t >= mesh.tet_capacity() || !mesh.tet_alive(t)) continue;
+        for (VertexId v : mesh.tet(t)) m_vertices.push_back(v);
+    }
+    std::sort(m_vertices.begin(), m_vertices.end());
+    m_vertices.erase(std::unique(m_vertices.begin(), m_vertices.end()), m_vertices.end());
+    res.vertices = static_cast<long>(m_vertices.size());
+
+    // Lines 2-3: smooth each vertex once.
+    m_touched.clear();
+    for (VertexId v : m_vertices) {
+        if (!vertex_movable(mesh, v, m_options.boundary)) continue;
+        ++res.attempted;
+        if (smooth_vertex(mesh, v, m_options, ctx, m_ws)) {
+            ++res.moved;
+            res.objective_gain += m_ws.objective_after - m_ws.objective_before;
+            m_touched.insert(m_touched.end(), m_ws.star.begin(), m_ws.star.end());
+        }
+    }
+
+    // Line 4: K' = K ∪ tets that had a vertex moved.
+    m_sorted_k.clear();
+    res.tets.reserve(K.size() + m_touched.size());
+    for (TetId t : K)
+        if (t >= 0 && t < mesh.tet_capacity() && mesh.tet_alive(t)) m_sorted_k.push_back(t);
+    std::sort(m_sorted_k.begin(), m_sorted_k.end());
+    m_sorted_k.erase(std::unique(m_sorted_k.begin(), m_sorted_k.end()), m_sorted_k.end());
+    if (m_sorted_k.size() == K.size()) {
+        res.tets = K;  // common case: K already a set of alive tets
+    } else {
+        // Keep the first occurrence of each alive tet, in the given order.
+        std::vector<char> seen(m_sorted_k.size(), 0);
+        for (TetId t : K) {
+            auto it = std::lower_bound(m_sorted_k.begin(), m_sorted_k.end(), t);
+            if (it == m_sorted_k.end() || *it != t) continue;
+            char& s = seen[it - m_sorted_k.begin()];
+            if (!s) {
+                s = 1;
+                res.tets.push_back(t);
+            }
+        }
+    }
+    std::sort(m_touched.begin(), m_touched.end());
+    m_touched.erase(std::unique(m_touched.begin(), m_touched.end()), m_touched.end());
+    for (TetId t : m_touched)
+        if (!std::binary_search(m_sorted_k.begin(), m_sorted_k.end(), t)) res.tets.push_back(t);
+
+    res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    return res;
+}
+
+SmoothingPassResult SmoothingPass::run_all(TetMesh& mesh, const OpContext& ctx) {
+    m_all.clear();
+    for (TetId t = 0; t < mesh.tet_capacity(); ++t)
+        if (mesh.tet_alive(t)) m_all.push_back(t);
+    return run(mesh, m_all, ctx);  // run() does not touch m_all
+}
+
+SmoothingPassResult smoothing_pass(TetMesh& mesh, const std::vector<TetId>& K, const SmoothingOptions& options,
+                                   const OpContext& ctx) {
+    SmoothingPass pass(options);
+    return pass.run(mesh, K, ctx);
+}
+
+}  // namespace remesh

@@ -1,0 +1,62 @@
+#pragma once
+// SmoothingPass (reference §4.2.1, Listing 4.1): nonsmooth optimization-based
+// smoothing of every vertex of a set K of tets, returning K' = K ∪ every tet
+// that had a vertex moved (internal header).
+#include "ops/operation.hpp"
+#include "ops/smoothing.hpp"
+
+#include <remesh/tet_mesh.hpp>
+
+#include <vector>
+
+namespace remesh {
+
+/// What one smoothing pass did.
+struct SmoothingPassResult {
+    /// K': the alive tets of K in their given order (duplicates dropped),
+    /// followed by the tets outside K that had a vertex moved, ascending.
+    std::vector<TetId> tets;
+    long vertices = 0;         ///< distinct vertices of K
+    long attempted = 0;        ///< of those, movable under the boundary mode
+    long moved = 0;            ///< vertices that moved
+    double objective_gain = 0.0;  ///< Σ over moved vertices of (objective after − before)
+    double seconds = 0.0;      ///< wall time of the pass
+    bool changed() const { return moved > 0; }
+};
+
+/// Reusable pass object: keeps the smoothing workspace and scratch buffers
+/// so that repeated passes (e.g. cavity improvement after each insertion,
+/// §3.4.2) do not allocate in steady state. Not thread-safe; use one per thread.
+class SmoothingPass {
+public:
+    explicit SmoothingPass(SmoothingOptions options = {}) : m_options(options) {}
+
+    const SmoothingOptions& options() const { return m_options; }
+    SmoothingOptions& options() { return m_options; }
+
+    /// Listing 4.1: V = vertices of the tets of K (dead tets are skipped);
+    /// smooth each vertex of V once, in ascending handle order (deterministic);
+    /// return K'. Counters and time go to ctx.stats[OpKind::smoothing] per
+    /// vertex (see smooth_vertex) and to the result.
+    SmoothingPassResult run(TetMesh& mesh, const std::vector<TetId>& K, const OpContext& ctx);
+
+    /// The same over every alive tet of the mesh (K = all tets).
+    SmoothingPassResult run_all(TetMesh& mesh, const OpContext& ctx);
+
+    /// Workspace of the last smoothed vertex (diagnostics).
+    const SmoothingWorkspace& workspace() const { return m_ws; }
+
+private:
+    SmoothingOptions m_options;
+    SmoothingWorkspace m_ws;
+    std::vector<VertexId> m_vertices;
+    std::vector<TetId> m_touched;
+    std::vector<TetId> m_sorted_k;
+    std::vector<TetId> m_all;
+};
+
+/// One-shot convenience wrapper around SmoothingPass::run.
+SmoothingPassResult smoothing_pass(TetMesh& mesh, const std::vector<TetId>& K, const SmoothingOptions& options,
+                                   const OpContext& ctx);
+
+}  // namespace remesh
