@@ -409,7 +409,7 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
         }
     }
 
-    if (!(f - f0 > kMinAcceptedGain) || x == x0) return finish(false);
+    if (!(f - f0 > std::max(kMinAcceptedGain, opt.min_accepted_gain)) || x == x0) return finish(false);
     if (!star_valid(x, ws)) return finish(false);  // exact check: nothing inverts or degenerates
 
     const Checkpoint cp = mesh.checkpoint();

@@ -61,6 +61,11 @@ struct SmoothingOptions {
     /// the optimization (relative, so that meshes with very poor tets, whose
     /// qualities are ~1e-5, still converge).
     double min_improvement = 1e-5;
+    /// A move is made only if it raises the objective by more than this
+    /// (quality units). The default only rejects rounding-level gains; the
+    /// static schedule raises it so that passes do not keep nudging vertices
+    /// by amounts no success measure (§4.3) can see.
+    double min_accepted_gain = 1e-12;
     /// Maximum number of step halvings in one line search (§3.2.2).
     int max_halvings = 30;
     /// Quadric offset α of eq. 3.5 (reference default 0.8, Table 3.1).

@@ -3,8 +3,31 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 
 namespace remesh {
+
+namespace {
+// Hash of v's star: tet ids, their vertices and the vertices' coordinate bits.
+std::uint64_t star_signature(const TetMesh& mesh, VertexId v, std::vector<TetId>& star) {
+    mesh.vertex_star(v, star);
+    std::uint64_t h = 1469598103934665603ull;
+    auto mix = [&h](std::uint64_t x) { h = (h ^ x) * 1099511628211ull; };
+    for (TetId t : star) {
+        mix(static_cast<std::uint64_t>(t));
+        for (VertexId w : mesh.tet(t)) {
+            mix(static_cast<std::uint64_t>(w));
+            const Vec3& p = mesh.point(w);
+            for (int k = 0; k < 3; ++k) {
+                std::uint64_t bits;
+                std::memcpy(&bits, &p[k], sizeof bits);
+                mix(bits);
+            }
+        }
+    }
+    return h;
+}
+}  // namespace
 
 SmoothingPassResult SmoothingPass::run(TetMesh& mesh, const std::vector<TetId>& K, const OpContext& ctx) {
     const auto t_start = std::chrono::steady_clock::now();
@@ -24,11 +47,20 @@ SmoothingPassResult SmoothingPass::run(TetMesh& mesh, const std::vector<TetId>& 
     m_touched.clear();
     for (VertexId v : m_vertices) {
         if (!vertex_movable(mesh, v, m_options.boundary)) continue;
+        std::uint64_t sig = 0;
+        if (m_remember) {
+            sig = star_signature(mesh, v, m_ws.star);
+            auto it = m_converged.find(v);
+            if (it != m_converged.end() && it->second == sig) continue;
+        }
         ++res.attempted;
         if (smooth_vertex(mesh, v, m_options, ctx, m_ws)) {
             ++res.moved;
             res.objective_gain += m_ws.objective_after - m_ws.objective_before;
             m_touched.insert(m_touched.end(), m_ws.star.begin(), m_ws.star.end());
+            if (m_remember) m_converged.erase(v);
+        } else if (m_remember) {
+            m_converged[v] = sig;
         }
     }
 

@@ -7,6 +7,8 @@
 
 #include <remesh/tet_mesh.hpp>
 
+#include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 namespace remesh {
@@ -31,6 +33,12 @@ class SmoothingPass {
 public:
     explicit SmoothingPass(SmoothingOptions options = {}) : m_options(options) {}
 
+    /// Remember vertices whose smoothing did not move them, with a hash of
+    /// their star (ids and coordinates), and skip them in later runs while the
+    /// star is unchanged: the attempt would repeat exactly. Used by the static
+    /// schedule, whose passes revisit mostly converged regions.
+    void remember_converged(bool on) { m_remember = on; }
+
     const SmoothingOptions& options() const { return m_options; }
     SmoothingOptions& options() { return m_options; }
 
@@ -53,6 +61,8 @@ private:
     std::vector<TetId> m_touched;
     std::vector<TetId> m_sorted_k;
     std::vector<TetId> m_all;
+    bool m_remember = false;
+    std::unordered_map<VertexId, std::uint64_t> m_converged;
 };
 
 /// One-shot convenience wrapper around SmoothingPass::run.

@@ -85,11 +85,14 @@ public:
         m_smooth.boundary = o.boundary;
         m_smooth.quadric_offset = o.quadric_offset;
         m_smooth.quadric_scale = o.quadric_scale;
+        m_smooth.min_accepted_gain = 1e-7;  // far below the §4.3 success thresholds
         m_topo.edge_removal = o.edge_removal;
         m_topo.boundary_edge_removal = o.boundary_edge_removal;
         m_topo.face_removal = o.face_removal;
         m_topo.multi_face_removal = o.multi_face_removal;
         m_topo.flip_22 = o.flip_22;
+        m_smoother = SmoothingPass(m_smooth);
+        m_smoother.remember_converged(true);
         m_contract.smoothing = m_smooth;
         m_insert.smoothing = m_smooth;
         m_insert.topological = m_topo;
@@ -204,7 +207,9 @@ private:
     }
 
     // Hash of a tet's neighbourhood: its vertices and those of its face
-    // neighbours, ids and coordinate bits. Equal hash = nothing nearby moved.
+    // neighbours, ids and coordinate bits. Equal hash = nothing nearby moved
+    // (smoothing ignores gains below min_accepted_gain, so converged regions
+    // keep their coordinates exactly).
     std::uint64_t neighbourhood_signature(TetId t) const {
         VertexId ids[8];
         int n = 0;
@@ -254,7 +259,7 @@ private:
         const std::vector<TetId> K = targets ? std::move(*targets) : improvable_tets();
         if (K.empty()) return false;
         switch (pass) {
-            case Pass::smoothing: smoothing_pass(m_mesh, K, m_smooth, m_ctx); break;
+            case Pass::smoothing: m_smoother.run(m_mesh, K, m_ctx); break;
             case Pass::topological: topological_pass(m_mesh, K, m_ctx, m_topo); break;
             case Pass::contraction: edge_contraction_pass(m_mesh, K, m_contract, m_ctx); break;
             case Pass::insertion: run_insertion(K); break;
@@ -313,6 +318,7 @@ private:
     OpContext m_ctx;
     SmoothingOptions m_smooth;
     TopologicalPassOptions m_topo;
+    SmoothingPass m_smoother;
     ContractionOptions m_contract;
     InsertionOptions m_insert;
     QualitySummary m_current;
