@@ -26,6 +26,7 @@ struct ImproveArgs {
     double quadric_offset = 0.8, quadric_scale = 500;
     bool no_smoothing = false, no_edge_removal = false, no_face_removal = false, no_multiface = false;
     bool no_flip22 = false, no_boundary_edge_removal = false, quiet = false, check = false;
+    bool no_contraction = false, no_insertion = false, no_boundary_insertion = false;
 };
 
 BoundaryMode parse_boundary(const std::string& s) {
@@ -63,6 +64,9 @@ Command register_improve(CLI::App& app) {
     sub->add_flag("--no-multiface", a->no_multiface, "Disable multi-face removal, keep 2-3 and 2-2 flips");
     sub->add_flag("--no-flip22", a->no_flip22, "Disable 2-2 flips on flat boundaries");
     sub->add_flag("--no-boundary-edge-removal", a->no_boundary_edge_removal, "Disable removal of flat boundary edges");
+    sub->add_flag("--no-contraction", a->no_contraction, "Disable edge contraction");
+    sub->add_flag("--no-insertion", a->no_insertion, "Disable vertex insertion");
+    sub->add_flag("--no-boundary-insertion", a->no_boundary_insertion, "Insert vertices only inside the domain");
     sub->add_option("--stats", a->stats, "Write run statistics as JSON to this file");
     sub->add_flag("--check", a->check, "Run the consistency checker after every pass (slow; debugging)");
     sub->add_flag("-q,--quiet", a->quiet, "Print only errors");
@@ -83,6 +87,9 @@ Command register_improve(CLI::App& app) {
                 o.flip_22 = !a->no_flip22;
                 o.boundary_edge_removal = !a->no_boundary_edge_removal;
                 o.check_each_pass = a->check;
+                o.contraction = !a->no_contraction;
+                o.insertion = !a->no_insertion;
+                o.boundary_insertion = !a->no_boundary_insertion;
                 mesh_format(a->output);  // reject a bad output extension before the work
                 TetMesh mesh = load_mesh(a->input);
                 const bool tty = !a->quiet && isatty(STDERR_FILENO);
