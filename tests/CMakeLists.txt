@@ -4,8 +4,18 @@ find_package(Catch2 REQUIRED)
 include(Catch)
 
 file(GLOB_RECURSE REMESH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
+if(NOT TARGET elastic_sim)
+  list(FILTER REMESH_TEST_SOURCES EXCLUDE REGEX "/sim/test_")
+endif()
 add_executable(remesh_tests main.cpp support/test_support.cpp ${REMESH_TEST_SOURCES})
 target_link_libraries(remesh_tests PRIVATE remesh::remesh Catch2::Catch2)
+if(TARGET elastic_sim)
+  # The [sim] tests drive elastic_sim through its library and its command.
+  target_link_libraries(remesh_tests PRIVATE elastic_sim::elastic_sim)
+  target_compile_definitions(remesh_tests PRIVATE ELASTIC_SIM_SCENE_DIR="${PROJECT_SOURCE_DIR}/scenes"
+                                                  ELASTIC_SIM_CLI="$<TARGET_FILE:elastic_sim_cli>")
+  add_dependencies(remesh_tests elastic_sim_cli)
+endif()
 # Tests may exercise internal headers.
 target_include_directories(remesh_tests PRIVATE ${PROJECT_SOURCE_DIR}/libremesh/src ${CMAKE_CURRENT_SOURCE_DIR})
 get_filename_component(REMESH_SHARED_MESHES "${PROJECT_SOURCE_DIR}/../shared/meshes" ABSOLUTE)
