@@ -15,13 +15,6 @@ using namespace remesh;
 
 namespace {
 
-double total_volume(const TetMesh& m) {
-    double v = 0;
-    for (TetId t = 0; t < m.tet_capacity(); ++t)
-        if (m.tet_alive(t)) v += m.volume(t);
-    return v;
-}
-
 // Two tets sharing face (0,1,2) with apexes 3 (below) and 4 (above).
 MeshData two_tets() {
     MeshData d;
@@ -43,7 +36,7 @@ TEST_CASE("from_data builds a consistent mesh and reorients negative tets", "[co
     auto check = check_mesh(m);
     INFO(check.to_string());
     CHECK(check.ok());
-    CHECK(total_volume(m) == Approx(1.0).epsilon(1e-12));
+    CHECK(test::mesh_volume(m) == Approx(1.0).epsilon(1e-12));
     for (TetId t = 0; t < m.tet_capacity(); ++t) {
         const auto& v = m.tet(t);
         CHECK(orient3d(m.point(v[0]), m.point(v[1]), m.point(v[2]), m.point(v[3])) > 0);
@@ -131,7 +124,7 @@ TEST_CASE("edge rings are ordered and boundary-aware", "[core][tet_mesh]") {
 TEST_CASE("replace_tets performs a 2-3 flip and rollback restores the mesh bit for bit", "[core][journal]") {
     TetMesh m = TetMesh::from_data(two_tets());
     const TetMesh before = m;
-    const double vol = total_volume(m);
+    const double vol = test::mesh_volume(m);
     Checkpoint cp = m.checkpoint();
     // 2-3 flip: new edge (3,4) through face (0,1,2).
     std::vector<TetVertices> created = {{0, 1, 3, 4}, {1, 2, 3, 4}, {2, 0, 3, 4}};
@@ -144,7 +137,7 @@ TEST_CASE("replace_tets performs a 2-3 flip and rollback restores the mesh bit f
     auto rep = check_mesh(m);
     INFO(rep.to_string());
     CHECK(rep.ok());
-    CHECK(total_volume(m) == Approx(vol).epsilon(1e-12));
+    CHECK(test::mesh_volume(m) == Approx(vol).epsilon(1e-12));
     EdgeRing ring;
     CHECK(m.edge_ring(3, 4, ring));
     CHECK(ring.tets.size() == 3);
@@ -205,5 +198,5 @@ TEST_CASE("to_data compacts and round-trips through from_data", "[core][tet_mesh
     TetMesh m2 = TetMesh::from_data(d);
     CHECK(m2.num_tets() == m.num_tets());
     CHECK(m2.num_vertices() == m.num_vertices());
-    CHECK(total_volume(m2) == Approx(total_volume(m)).epsilon(1e-14));
+    CHECK(test::mesh_volume(m2) == Approx(test::mesh_volume(m)).epsilon(1e-14));
 }

@@ -14,23 +14,11 @@
 using namespace remesh;
 
 namespace {
-double mesh_volume(const TetMesh& m) {
-    double v = 0;
-    for (TetId t = 0; t < m.tet_capacity(); ++t)
-        if (m.tet_alive(t)) v += m.volume(t);
-    return v;
-}
 double worst(const TetMesh& m, const QualityOptions& q) {
     double w = INFINITY;
     for (TetId t = 0; t < m.tet_capacity(); ++t)
         if (m.tet_alive(t)) w = std::min(w, tet_quality(m, t, q));
     return w;
-}
-std::vector<TetId> all(const TetMesh& m) {
-    std::vector<TetId> k;
-    for (TetId t = 0; t < m.tet_capacity(); ++t)
-        if (m.tet_alive(t)) k.push_back(t);
-    return k;
 }
 }  // namespace
 
@@ -58,7 +46,7 @@ TEST_CASE("contracting the interior vertex of a cube onto a corner keeps the mes
     auto rep = check_mesh(m);
     INFO(rep.to_string());
     CHECK(rep.ok());
-    CHECK(mesh_volume(m) == Approx(1.0).epsilon(1e-12));
+    CHECK(test::mesh_volume(m) == Approx(1.0).epsilon(1e-12));
     CHECK(m.num_tets() < before.num_tets());
     m.rollback(outer);
     CHECK(m.bit_identical(before));
@@ -79,7 +67,7 @@ TEST_CASE("corners and fixed vertices are never removed", "[ops][contraction]") 
         CHECK_FALSE(m.vertex_alive(1));
     }
     CHECK(check_mesh(m).ok());
-    CHECK(mesh_volume(m) == Approx(1.0).epsilon(1e-12));
+    CHECK(test::mesh_volume(m) == Approx(1.0).epsilon(1e-12));
 }
 
 TEST_CASE("edge contraction pass improves bad meshes without changing the domain", "[ops][contraction]") {
@@ -87,19 +75,19 @@ TEST_CASE("edge contraction pass improves bad meshes without changing the domain
         INFO(name);
         TetMesh m = load_mesh(test::data_path(std::string(name) + ".node"));
         const TetMesh input = m;
-        const double vol = mesh_volume(m);
+        const double vol = test::mesh_volume(m);
         OpStatistics stats;
         OpContext ctx;
         ctx.stats = &stats;
         const double w0 = worst(m, ctx.quality);
         Checkpoint outer = m.checkpoint();
-        edge_contraction_pass(m, all(m), ContractionOptions{}, ctx);
+        edge_contraction_pass(m, test::alive_tets(m), ContractionOptions{}, ctx);
         auto rep = check_mesh(m);
         INFO(rep.to_string());
         REQUIRE(rep.ok());
         CHECK(stats[OpKind::contraction].successes > 0);
         CHECK(worst(m, ctx.quality) >= w0);
-        CHECK(mesh_volume(m) == Approx(vol).epsilon(1e-12));
+        CHECK(test::mesh_volume(m) == Approx(vol).epsilon(1e-12));
         // Boundary vertices stay on their planes (constrained mode).
         for (VertexId v = 0; v < m.vertex_capacity(); ++v) {
             if (!m.vertex_alive(v)) continue;

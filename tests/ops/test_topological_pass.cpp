@@ -18,13 +18,6 @@ using namespace remesh::test;
 
 namespace {
 
-std::vector<TetId> alive_tets(const TetMesh& m) {
-    std::vector<TetId> out;
-    for (TetId t = 0; t < m.tet_capacity(); ++t)
-        if (m.tet_alive(t)) out.push_back(t);
-    return out;
-}
-
 TetId random_alive_tet(const TetMesh& m, std::mt19937& rng) {
     std::uniform_int_distribution<TetId> T(0, m.tet_capacity() - 1);
     for (;;) {

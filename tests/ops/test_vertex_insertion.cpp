@@ -15,12 +15,6 @@
 using namespace remesh;
 
 namespace {
-double mesh_volume(const TetMesh& m) {
-    double v = 0;
-    for (TetId t = 0; t < m.tet_capacity(); ++t)
-        if (m.tet_alive(t)) v += m.volume(t);
-    return v;
-}
 std::vector<std::pair<double, TetId>> ranked(const TetMesh& m, const QualityOptions& q) {
     std::vector<std::pair<double, TetId>> r;
     for (TetId t = 0; t < m.tet_capacity(); ++t)
@@ -63,7 +57,7 @@ TEST_CASE("insertion pass improves the worst tets and keeps the domain", "[ops][
         INFO(name);
         TetMesh m = load_mesh(test::data_path(std::string(name) + ".node"));
         const TetMesh input = m;
-        const double vol = mesh_volume(m);
+        const double vol = test::mesh_volume(m);
         OpStatistics stats;
         OpContext ctx;
         ctx.stats = &stats;
@@ -78,7 +72,7 @@ TEST_CASE("insertion pass improves the worst tets and keeps the domain", "[ops][
         REQUIRE(rep.ok());
         CHECK(stats[OpKind::insertion].successes > 0);
         CHECK(ranked(m, ctx.quality).front().first >= w0);
-        CHECK(mesh_volume(m) == Approx(vol).epsilon(1e-12));
+        CHECK(test::mesh_volume(m) == Approx(vol).epsilon(1e-12));
         m.rollback(outer);
         CHECK(m.bit_identical(input));
     }

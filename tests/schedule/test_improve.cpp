@@ -14,12 +14,6 @@
 using namespace remesh;
 
 namespace {
-double mesh_volume(const TetMesh& m) {
-    double v = 0;
-    for (TetId t = 0; t < m.tet_capacity(); ++t)
-        if (m.tet_alive(t)) v += m.volume(t);
-    return v;
-}
 // Boundary faces as sorted point triples (coordinates), for set comparison.
 std::multiset<std::array<double, 9>> boundary_point_set(const TetMesh& m) {
     std::multiset<std::array<double, 9>> s;
@@ -41,7 +35,7 @@ TEST_CASE("improve_mesh never worsens the mesh and keeps it valid", "[schedule][
     for (const char* name : {"rand1", "cube1k"}) {
         INFO(name);
         TetMesh m = load_mesh(test::data_path(std::string(name) + ".node"));
-        const double vol = mesh_volume(m);
+        const double vol = test::mesh_volume(m);
         ImproveOptions o;
         o.check_each_pass = true;
         ImproveResult r = improve_mesh(m, o);
@@ -52,7 +46,7 @@ TEST_CASE("improve_mesh never worsens the mesh and keeps it valid", "[schedule][
         CHECK(r.after.max_dihedral_deg < r.before.max_dihedral_deg);
         CHECK(r.after.inverted == 0);
         CHECK(check_mesh(m).ok());
-        CHECK(mesh_volume(m) == Approx(vol).epsilon(1e-10));
+        CHECK(test::mesh_volume(m) == Approx(vol).epsilon(1e-10));
         CHECK(r.status != ImproveStatus::unchanged);
     }
 }

@@ -11,6 +11,20 @@ std::string shared_mesh_path(const std::string& name) { return std::string(REMES
 bool have_shared_meshes() { return std::filesystem::is_directory(REMESH_SHARED_MESH_DIR); }
 std::vector<std::string> small_corpus() { return {"cube1k", "rand1", "octopus", "knight_delaunay", "lshape_delaunay"}; }
 
+double mesh_volume(const TetMesh& m) {
+    double v = 0;
+    for (TetId t = 0; t < m.tet_capacity(); ++t)
+        if (m.tet_alive(t)) v += m.volume(t);
+    return v;
+}
+
+std::vector<TetId> alive_tets(const TetMesh& m) {
+    std::vector<TetId> k;
+    for (TetId t = 0; t < m.tet_capacity(); ++t)
+        if (m.tet_alive(t)) k.push_back(t);
+    return k;
+}
+
 MeshData kuhn_cube(int n) {
     MeshData d;
     auto id = [n](int i, int j, int k) { return (k * (n + 1) + j) * (n + 1) + i; };

@@ -16,6 +16,11 @@ bool have_shared_meshes();
 /// Names (without extension) of the corpus meshes in tests/data.
 std::vector<std::string> small_corpus();
 
+/// Sum of the signed volumes of the alive tets.
+double mesh_volume(const TetMesh& mesh);
+/// Handles of the alive tets, ascending.
+std::vector<TetId> alive_tets(const TetMesh& mesh);
+
 /// A mesh of the unit cube split into 6 tets (Kuhn triangulation) per cell,
 /// n x n x n cells; all tets positive.
 MeshData kuhn_cube(int n);
