@@ -106,6 +106,7 @@ public:
         ImproveResult r;
         r.before = summarize_quality(m_mesh, m_opt.quality);
         m_current = r.before;
+        m_best = r.before;
         if (goal_met(m_opt, m_current)) return finish(r, "goal met by the input");
         // Listing 4.5 lines 1-3: the easy repairs, once each over the whole mesh.
         run_pass(r, Pass::smoothing, std::nullopt);
@@ -114,7 +115,11 @@ public:
         int failed = 0;
         for (int round = 0; round < m_opt.max_rounds && failed < m_opt.max_failed_rounds; ++round) {
             if (auto why = stop_reason(); !why.empty()) return finish(r, why);
-            const QualitySummary start = m_current;
+            // Progress is measured against the best value each indicator has
+            // reached so far, not against the start of the round: thresholded
+            // means can fall and rise again (smoothing trades good tets for the
+            // worst), and such an oscillation must not count as progress forever.
+            const QualitySummary start = m_best;
             auto improved = [&] { return pass_succeeded(start, m_current, m_opt.quality.measure); };
             if (run_pass(r, Pass::smoothing, std::nullopt) && improved()) {
                 failed = 0;
@@ -206,6 +211,17 @@ private:
         return k;
     }
 
+    // m_best: elementwise best thresholded means and worst qualities so far.
+    void record_best() {
+        for (size_t i = 0; i < m_best.thresholded_means.size(); ++i)
+            m_best.thresholded_means[i] = std::max(m_best.thresholded_means[i], m_current.thresholded_means[i]);
+        m_best.worst_min_sine = std::max(m_best.worst_min_sine, m_current.worst_min_sine);
+        m_best.worst_biased_min_sine = std::max(m_best.worst_biased_min_sine, m_current.worst_biased_min_sine);
+        m_best.worst_volume_length = std::max(m_best.worst_volume_length, m_current.worst_volume_length);
+        m_best.worst_radius_ratio = std::max(m_best.worst_radius_ratio, m_current.worst_radius_ratio);
+        m_best.worst_sqrt_radius_ratio = std::max(m_best.worst_sqrt_radius_ratio, m_current.worst_sqrt_radius_ratio);
+    }
+
     // Hash of a tet's neighbourhood: its vertices and those of its face
     // neighbours, ids and coordinate bits. Equal hash = nothing nearby moved
     // (smoothing ignores gains below min_accepted_gain, so converged regions
@@ -271,6 +287,7 @@ private:
         }
         const QualitySummary before = m_current;
         m_current = summarize_quality(m_mesh, m_opt.quality);
+        record_best();
         PassRecord p;
         p.name = n;
         p.elapsed = elapsed();
@@ -321,7 +338,7 @@ private:
     SmoothingPass m_smoother;
     ContractionOptions m_contract;
     InsertionOptions m_insert;
-    QualitySummary m_current;
+    QualitySummary m_current, m_best;
     bool m_cancelled = false;
     std::unordered_set<std::uint64_t> m_failed_insertions;
 };
