@@ -13,12 +13,6 @@ namespace remesh {
 
 namespace {
 
-double worst_quality(const TetMesh& m, const std::vector<TetId>& tets, const QualityOptions& q) {
-    double w = INFINITY;
-    for (TetId t : tets) w = std::min(w, tet_quality(m, t, q));
-    return w;
-}
-
 // Does removing r into s keep the domain? (§3.3 boundary rules)
 bool domain_preserved(const TetMesh& m, VertexId s, VertexId r, BoundaryMode mode) {
     const VertexData& dr = m.vertex_data(r);

@@ -159,12 +159,6 @@ bool same_label(const TetMesh& mesh, const std::vector<TetId>& tets) {
     return true;
 }
 
-double worst_quality(const TetMesh& mesh, const std::vector<TetId>& tets, const QualityOptions& q) {
-    double w = kPosInf;
-    for (TetId t : tets) w = std::min(w, tet_quality(mesh, t, q));
-    return w;
-}
-
 bool apply_replacement(TetMesh& mesh, const std::vector<TetId>& old_tets, const std::vector<TetVertices>& new_tets,
                        const OpContext& ctx, OpOutcome& out) {
     const Checkpoint cp = mesh.checkpoint();

@@ -86,9 +86,6 @@ bool apply_replacement(TetMesh& mesh, const std::vector<TetId>& old_tets, const 
 /// regions (replace_tets gives the new tets the label of the first old one).
 bool same_label(const TetMesh& mesh, const std::vector<TetId>& tets);
 
-/// Worst quality of a set of existing tets.
-double worst_quality(const TetMesh& mesh, const std::vector<TetId>& tets, const QualityOptions& q);
-
 /// Counts an attempt of `kind` in ctx.stats and adds the elapsed time when
 /// destroyed, plus a success if success() was called.
 class OpTimer {

@@ -164,7 +164,7 @@ bool try_face_set(TetMesh& mesh, const SandwichedFaces& g, const OpContext& ctx,
         old_tets.push_back(g.faces[i].tb);
         chosen[i] = 1;
     }
-    if (ctx.require_improvement && !(choice.quality > detail::worst_quality(mesh, old_tets, ctx.quality)))
+    if (ctx.require_improvement && !(choice.quality > worst_quality(mesh, old_tets, ctx.quality)))
         return false;
     std::vector<TetVertices> new_tets;  // one per boundary edge of the union (§3.1.2)
     for (int i : choice.faces)

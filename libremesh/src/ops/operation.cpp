@@ -2,6 +2,9 @@
 
 #include <remesh/predicates.hpp>
 
+#include <algorithm>
+#include <limits>
+
 namespace remesh {
 
 const char* op_kind_name(OpKind k) {
@@ -33,6 +36,13 @@ double tet_quality(const TetMesh& mesh, const TetVertices& v, const QualityOptio
 }
 
 double tet_quality(const TetMesh& mesh, TetId t, const QualityOptions& q) { return tet_quality(mesh, mesh.tet(t), q); }
+
+double worst_quality(const TetMesh& mesh, const std::vector<TetId>& tets, const QualityOptions& q) {
+    double w = std::numeric_limits<double>::infinity();
+    for (TetId t : tets)
+        if (mesh.tet_alive(t)) w = std::min(w, tet_quality(mesh, t, q));
+    return w;
+}
 
 bool positively_oriented(const TetMesh& mesh, const TetVertices& v) {
     return orient3d(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3])) > 0;

@@ -74,6 +74,8 @@ struct OpContext {
 double tet_quality(const TetMesh& mesh, TetId t, const QualityOptions& q);
 /// Quality of a candidate tet given by vertex ids (need not exist).
 double tet_quality(const TetMesh& mesh, const TetVertices& v, const QualityOptions& q);
+/// Worst quality among the alive tets of a set (+inf if none).
+double worst_quality(const TetMesh& mesh, const std::vector<TetId>& tets, const QualityOptions& q);
 /// Exact positive orientation of a candidate tet.
 bool positively_oriented(const TetMesh& mesh, const TetVertices& v);
 

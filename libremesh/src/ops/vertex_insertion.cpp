@@ -13,13 +13,6 @@ namespace remesh {
 
 namespace {
 
-double worst_quality(const TetMesh& m, const std::vector<TetId>& tets, const QualityOptions& q) {
-    double w = INFINITY;
-    for (TetId t : tets)
-        if (m.tet_alive(t)) w = std::min(w, tet_quality(m, t, q));
-    return w;
-}
-
 void keep_alive(const TetMesh& m, std::vector<TetId>& k) {
     std::sort(k.begin(), k.end());
     k.erase(std::unique(k.begin(), k.end()), k.end());
