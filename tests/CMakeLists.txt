@@ -33,3 +33,10 @@ if(TARGET remesh_cli)
     set_tests_properties(cli.${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
   endforeach()
 endif()
+
+# tests/cli/render.sh (registered above as cli.render) renders a short
+# elastic-sim run: it is told where elastic-sim is, instead of a new add_test
+# under a second name that would run it twice.
+if(TARGET remesh_cli AND TARGET elastic_sim_cli AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/render.sh)
+  set_tests_properties(cli.render PROPERTIES ENVIRONMENT "ELASTIC_SIM=$<TARGET_FILE:elastic_sim_cli>")
+endif()

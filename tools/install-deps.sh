@@ -7,7 +7,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev catch2 libcgal-dev libgmp-dev libmpfr-dev libcli11-dev
   libvtk9-dev libbenchmark-dev nlohmann-json3-dev
-  python3 python3-numpy python3-vtk9
+  python3 python3-numpy python3-vtk9 python3-matplotlib xvfb
 )
 
 missing=()

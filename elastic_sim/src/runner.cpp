@@ -1,5 +1,6 @@
 /// @file runner.cpp
 /// @brief The scene runner: stepping, per-step measurement and output files.
+#include <elastic_sim/dynamic_remesh_hook.hpp>
 #include <elastic_sim/runner.hpp>
 
 #include <remesh/error.hpp>
@@ -175,9 +176,15 @@ nlohmann::json vec_json(const Vec3& v) { return nlohmann::json::array({v.x(), v.
 
 std::shared_ptr<RemeshHook> make_remesh_hook(const Scene& scene, const std::string& mode) {
     if (mode == "none") return std::make_shared<NullRemeshHook>();
-    if (mode == "static" || mode == "dynamic")
-        throw SceneError(scene.file, "remesh.mode",
-                         "'" + mode + "' remeshing is not available yet (libremesh has no dynamic step API); use 'none'");
+    if (mode == "static" || mode == "dynamic") {
+        remesh::DynamicOptions o;
+        o.min_dihedral = scene.remesh.min_dihedral;
+        o.max_dihedral = scene.remesh.max_dihedral;
+        // §9.4: the static comparison runs the static schedule until the bounds hold.
+        o.schedule = mode == "static" ? remesh::DynamicSchedule::static_until_bounds : remesh::DynamicSchedule::dynamic;
+        o.boundary = remesh::BoundaryMode::quadric;  // a deforming body's faces are not flat
+        return std::make_shared<DynamicRemeshHook>(o);
+    }
     throw SceneError(scene.file, "remesh.mode", "'" + mode + "' is not one of: none, static, dynamic");
 }
 

@@ -4,6 +4,7 @@
 #include <elastic_sim/scene.hpp>
 
 #include <remesh/error.hpp>
+#include <remesh/improve.hpp>
 #include <remesh/mesh_io.hpp>
 #include <remesh/tet_mesh.hpp>
 
@@ -178,7 +179,7 @@ MeshSpec parse_mesh(const Node& n, const std::string& base_dir) {
         if (m.file.empty()) n.fail("mesh file '" + n.string() + "' not found (looked next to the scene, in its parent directory and in the working directory)");
         return m;
     }
-    n.expect_object({"file", "fallback", "generate", "radius", "cells", "size", "scale", "translate"});
+    n.expect_object({"file", "fallback", "generate", "radius", "cells", "size", "scale", "translate", "improve"});
     if (n.has("file") && n.has("generate")) n.fail("give either file or generate, not both");
     if (n.has("file")) {
         // One path or a list of alternatives, the first one found wins.
@@ -205,6 +206,20 @@ MeshSpec parse_mesh(const Node& n, const std::string& base_dir) {
     }
     if (n.has("scale")) m.scale = n.child("scale").positive();
     if (n.has("translate")) m.translate = n.child("translate").vec3();
+    if (n.has("improve")) {
+        const Node im = n.child("improve");
+        if (im.j.is_boolean()) {
+            m.improve = im.j.get<bool>();
+        } else {
+            im.expect_object({"min_dihedral", "max_dihedral", "time_limit"});
+            m.improve = true;
+            if (im.has("min_dihedral")) m.improve_min_dihedral = im.child("min_dihedral").non_negative();
+            if (im.has("max_dihedral")) m.improve_max_dihedral = im.child("max_dihedral").positive();
+            if (im.has("time_limit")) m.improve_time_limit = im.child("time_limit").positive();
+            if (!(m.improve_min_dihedral < 70.5 && m.improve_max_dihedral > 70.6 && m.improve_max_dihedral <= 180.0))
+                im.fail("needs min_dihedral < 70.5 < max_dihedral <= 180");
+        }
+    }
     return m;
 }
 
@@ -391,6 +406,21 @@ remesh::MeshData build_scene_mesh(const Scene& scene) {
         d = g.kind == "ball" ? generate_ball(g.radius, g.cells) : generate_bar(g.size, g.bar_cells);
     }
     for (Vec3& p : d.points) p = scene.mesh.scale * p + scene.mesh.translate;
+    if (scene.mesh.improve) {
+        // Start from a well-shaped body, as the reference's experiments do
+        // (§9.4): the static schedule until the goal holds (or the time limit).
+        try {
+            remesh::TetMesh tm = remesh::TetMesh::from_data(d);
+            remesh::ImproveOptions io;
+            io.min_angle_goal = scene.mesh.improve_min_dihedral;
+            io.max_angle_goal = scene.mesh.improve_max_dihedral;
+            io.time_limit = scene.mesh.improve_time_limit;
+            remesh::improve_mesh(tm, io);
+            d = tm.to_data();
+        } catch (const remesh::Error& e) {
+            throw SceneError(scene.file, "mesh.improve", e.what());
+        }
+    }
     return d;
 }
 

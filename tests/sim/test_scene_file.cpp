@@ -119,7 +119,9 @@ TEST_CASE("selection and remesh-mode errors are reported against the scene", "[s
     }
     const Scene bad_id = parse_scene(with(R"("prescribed": [{"select": {"ids": [100000]}}])"), "s.json", ".");
     CHECK_THROWS_WITH(resolve_prescribed(bad_id, mesh), Catch::Contains("prescribed[0].select.ids: vertex 100000 out of range"));
-    CHECK_THROWS_WITH(make_remesh_hook(bad_id, "dynamic"), Catch::Contains("remesh.mode: 'dynamic' remeshing is not available yet"));
+    CHECK_THROWS_WITH(make_remesh_hook(bad_id, "adaptive"), Catch::Contains("remesh.mode: 'adaptive' is not one of"));
+    CHECK(make_remesh_hook(bad_id, "dynamic") != nullptr);
+    CHECK(make_remesh_hook(bad_id, "static") != nullptr);
     CHECK(make_remesh_hook(bad_id, "none") != nullptr);
 }
 
@@ -159,8 +161,8 @@ TEST_CASE("elastic-sim: exit codes and output files", "[sim]") {
     std::ofstream(bad) << R"({"mesh": {"generate": "ball"}, "time": {"dt": 0.01, "duraton": 1}})";
     CHECK(run_cli("run " + bad.string() + " -o " + (dir.path() / "bad_out").string()) == 2);
     CHECK(!fs::exists(dir.path() / "bad_out"));
-    CHECK(run_cli("run " + scene.string() + " -o " + (dir.path() / "o2").string() + " --remesh dynamic") == 2);
-    CHECK(!fs::exists(dir.path() / "o2"));
+    CHECK(run_cli("run " + scene.string() + " -o " + (dir.path() / "o2").string() + " --remesh dynamic --quiet") == 0);
+    CHECK(fs::exists(dir.path() / "o2" / "steps.csv"));
     CHECK(run_cli("run " + (dir.path() / "missing.json").string() + " -o x") == 2);
     CHECK(run_cli("run " + scene.string()) == 2);  // -o is required
     CHECK(run_cli("run " + scene.string() + " -o y --remesh sometimes") == 2);

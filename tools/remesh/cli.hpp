@@ -20,6 +20,7 @@ struct Command {
 Command register_quality(CLI::App& app);
 Command register_convert(CLI::App& app);
 Command register_improve(CLI::App& app);
+Command register_deform(CLI::App& app);
 
 /// Runs fn, turning library exceptions into one "remesh: error: ..." line on
 /// stderr and the matching exit code.

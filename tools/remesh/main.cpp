@@ -8,7 +8,7 @@ int main(int argc, char** argv) {
     using namespace remesh::cli;
     CLI::App app{"remesh: tetrahedral mesh quality, conversion and improvement (libremesh)"};
     app.require_subcommand(1);
-    std::vector<Command> commands = {register_quality(app), register_convert(app), register_improve(app)};
+    std::vector<Command> commands = {register_quality(app), register_convert(app), register_improve(app), register_deform(app)};
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -66,9 +66,10 @@ struct RunSummary {
     std::vector<StepStats> history;          ///< every step, step 0 first
 };
 
-/// @brief The remesh hook for a mode: NullRemeshHook for "none".
-/// @throws SceneError for "static" and "dynamic" until the library's dynamic
-///         remeshing step exists (coupling point).
+/// @brief The remesh hook for a mode: NullRemeshHook for "none", a
+/// DynamicRemeshHook (remesh::DynamicMesher) for "dynamic" and "static"
+/// (the static schedule stopped once the scene's angle bounds hold, §9.4).
+/// @throws SceneError for an unknown mode.
 std::shared_ptr<RemeshHook> make_remesh_hook(const Scene& scene, const std::string& mode);
 
 /// @brief Measures the current state of @p sim.

@@ -43,6 +43,11 @@ struct MeshSpec {
     std::optional<GeneratedMesh> generate; ///< used when file is empty
     double scale = 1.0;                   ///< applied first (about the origin)
     Vec3 translate = Vec3::Zero();        ///< applied after scaling
+    /// Improve the placed mesh with the static schedule before the run
+    /// ("improve": true or {"min_dihedral", "max_dihedral", "time_limit"}):
+    /// it stops once every dihedral angle is within the goal.
+    bool improve = false;
+    double improve_min_dihedral = 25.0, improve_max_dihedral = 140.0, improve_time_limit = 60.0;
 };
 
 /// @brief Which vertices a prescribed group takes (evaluated on the placed mesh).

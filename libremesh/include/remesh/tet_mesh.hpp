@@ -62,6 +62,23 @@ struct Checkpoint {
     int depth = 0;
 };
 
+/// What changed since an open checkpoint (TetMesh::changes_since): the state
+/// at the checkpoint of every tet slot and vertex that was written since.
+struct JournalChanges {
+    struct TetBefore {
+        TetId tet = kNone;
+        bool alive = false;  ///< alive at the checkpoint
+        TetVertices v{kNone, kNone, kNone, kNone};  ///< vertices at the checkpoint (if alive)
+    };
+    struct VertexBefore {
+        VertexId vertex = kNone;
+        bool alive = false;   ///< alive at the checkpoint
+        Vec3 position = Vec3::Zero();  ///< position at the checkpoint (if alive)
+    };
+    std::vector<TetBefore> tets;         ///< ascending handle, each slot once
+    std::vector<VertexBefore> vertices;  ///< ascending handle, each vertex once
+};
+
 class TetMesh {
 public:
     TetMesh() = default;
@@ -151,6 +168,18 @@ public:
     int journal_depth() const { return m_depth; }
     /// Entries currently recorded (for tests and diagnostics).
     std::size_t journal_size() const { return m_log.size(); }
+    /// Every tet slot and vertex written since cp (which must still be open),
+    /// with its state at cp. Cost O(changes). Used by the dynamic mesher to
+    /// find the remeshed region and build transfer maps (ch. 8).
+    JournalChanges changes_since(const Checkpoint& cp) const;
+
+    /// Protection of frozen regions (ch. 9: "fixed-region tets are never
+    /// touched"): while on, replace_tets journals every removed tet whose four
+    /// vertices are all fixed, and protected_removals() counts those entries
+    /// still in the journal. An operation's acceptance test rejects the
+    /// operation while the count is non-zero; its rollback clears it.
+    void set_protect_fixed_tets(bool on) { m_protect_fixed = on; }
+    long protected_removals() const { return m_protected_removals; }
 
     /// Axis-aligned bounding box diagonal length of the alive vertices.
     double bbox_diagonal() const;
@@ -177,7 +206,7 @@ private:
     };
     enum class Op : std::uint8_t {
         tet_saved, vertex_saved, point_saved, tet_pushed, vertex_pushed,  // vertex_pushed covers m_points too
-        free_tet_popped, free_tet_pushed, free_vertex_popped, free_vertex_pushed
+        free_tet_popped, free_tet_pushed, free_vertex_popped, free_vertex_pushed, protected_removed
     };
     struct Entry {
         Op op;
@@ -205,6 +234,8 @@ private:
     std::vector<VertexRecord> m_saved_vertices;
     std::vector<Vec3> m_saved_points;
     int m_depth = 0;
+    bool m_protect_fixed = false;
+    long m_protected_removals = 0;
 
     friend class TetMeshBuilder;
 };

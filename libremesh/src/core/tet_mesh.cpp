@@ -10,6 +10,8 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace remesh {
 
@@ -473,6 +475,7 @@ void TetMesh::rollback(const Checkpoint& cp) {
             case Op::free_tet_pushed: m_free_tets.pop_back(); break;
             case Op::free_vertex_popped: m_free_vertices.push_back(e.index); break;
             case Op::free_vertex_pushed: m_free_vertices.pop_back(); break;
+            case Op::protected_removed: --m_protected_removals; break;
         }
     }
     --m_depth;
@@ -482,6 +485,52 @@ void TetMesh::rollback(const Checkpoint& cp) {
         m_saved_vertices.clear();
         m_saved_points.clear();
     }
+}
+
+JournalChanges TetMesh::changes_since(const Checkpoint& cp) const {
+    if (cp.depth < 1 || cp.depth > m_depth || cp.position > m_log.size())
+        throw std::logic_error("TetMesh::changes_since: the checkpoint is not open");
+    // The first journal entry of an element after cp holds its state at cp
+    // (every write is journalled while a checkpoint is open).
+    JournalChanges out;
+    std::unordered_map<TetId, std::size_t> tet_seen;
+    std::unordered_map<VertexId, std::size_t> vertex_seen;
+    std::unordered_set<VertexId> point_seen;
+    auto vertex_slot = [&](VertexId v, bool alive) -> JournalChanges::VertexBefore& {
+        auto [it, fresh] = vertex_seen.emplace(v, out.vertices.size());
+        if (fresh) out.vertices.push_back({v, alive, m_points[v]});
+        return out.vertices[it->second];
+    };
+    for (std::size_t i = cp.position; i < m_log.size(); ++i) {
+        const Entry& e = m_log[i];
+        switch (e.op) {
+            case Op::tet_saved:
+                if (tet_seen.emplace(e.index, out.tets.size()).second) {
+                    const TetRecord& r = m_saved_tets[e.slot];
+                    out.tets.push_back({e.index, r.alive, r.v});
+                }
+                break;
+            case Op::tet_pushed:
+                if (tet_seen.emplace(e.index, out.tets.size()).second) out.tets.push_back({e.index, false, {}});
+                break;
+            case Op::vertex_saved: vertex_slot(e.index, m_saved_vertices[e.slot].alive); break;
+            case Op::point_saved: {
+                // The vertex record may have been saved first; the first point
+                // save still holds the position at cp (positions are saved before writes).
+                JournalChanges::VertexBefore& vb = vertex_slot(e.index, m_vertices[e.index].alive);
+                if (point_seen.insert(e.index).second) vb.position = m_saved_points[e.slot];
+                break;
+            }
+            case Op::vertex_pushed:
+                vertex_slot(e.index, false);
+                point_seen.insert(e.index);
+                break;
+            default: break;
+        }
+    }
+    std::sort(out.tets.begin(), out.tets.end(), [](const auto& a, const auto& b) { return a.tet < b.tet; });
+    std::sort(out.vertices.begin(), out.vertices.end(), [](const auto& a, const auto& b) { return a.vertex < b.vertex; });
+    return out;
 }
 
 // ------------------------------------------------------------- mutation ----
@@ -585,6 +634,14 @@ void TetMesh::replace_tets(const std::vector<TetId>& old_tets, const std::vector
             const auto& tv = new_tets[i];
             faces.push_back({sorted_key(tv[kFaceVertex[f][0]], tv[kFaceVertex[f][1]], tv[kFaceVertex[f][2]]),
                              static_cast<std::int32_t>(i * 4 + f), 0, true});
+        }
+    if (m_protect_fixed && journaling())
+        for (TetId t : old_tets) {
+            const auto& v = m_tets[t].v;
+            if (std::all_of(v.begin(), v.end(), [&](VertexId x) { return m_vertices[x].data.fixed; })) {
+                m_log.push_back({Op::protected_removed, t, 0});
+                ++m_protected_removals;
+            }
         }
     std::sort(faces.begin(), faces.end(), [](const CavityFace& a, const CavityFace& b) {
         return a.key < b.key || (a.key == b.key && a.is_new < b.is_new);

@@ -1,0 +1,204 @@
+#pragma once
+/// @file dynamic.hpp
+/// @brief Dynamic mesh improvement and the step API for simulators
+/// (reference ch. 8, Listing 8.1).
+///
+/// A DynamicMesher owns a tet mesh whose vertices follow a simulation. Each
+/// step the caller hands it the new vertex positions; the mesher repairs only
+/// the tets whose dihedral angles left the bounds, changing as little of the
+/// mesh as it can, and returns the new mesh with transfer maps that carry
+/// per-tet fields (strain, plastic state) and per-vertex fields (velocity,
+/// rest position) from the old mesh to the new one.
+///
+/// Indices: vertices and tets are numbered 0..n-1 as in mesh(). A step's
+/// positions are given in the numbering of the mesh returned by the previous
+/// step (or the constructor's), and the StepResult's maps go from that
+/// numbering to the new one.
+///
+/// @code
+///   remesh::DynamicMesher mesher(mesh_data);          // bounds 10-170 deg
+///   for (...) {
+///       simulate(positions, strain);                  // move the vertices
+///       remesh::StepResult r = mesher.step(positions);
+///       strain    = remesh::transfer_tet_field(r.transfer, strain, 9);
+///       velocity  = remesh::transfer_vertex_field(r.transfer, velocity, 3);
+///       positions = r.mesh.points;                    // may have new vertices
+///   }
+/// @endcode
+
+#include <remesh/boundary.hpp>
+#include <remesh/log.hpp>
+#include <remesh/mesh_data.hpp>
+#include <remesh/quality.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace remesh {
+
+/// Which repair runs in a step.
+enum class DynamicSchedule {
+    dynamic,  ///< Listing 8.1: repair each bad tet locally (default)
+    static_until_bounds,  ///< the static schedule of improve_mesh, stopped once the bounds hold (§9.4 comparison)
+    none,     ///< only move the vertices and measure (what happens without remeshing)
+};
+
+/// Options of DynamicMesher. The defaults follow the reference's dynamic
+/// experiments (ch. 9): dihedral angles kept within 10-170 degrees, min-sine
+/// objective, quadric boundary smoothing (a deforming body's faces are not flat).
+struct DynamicOptions {
+    double min_dihedral = 10.0;   ///< degrees; tets with a smaller dihedral angle are repaired
+    double max_dihedral = 170.0;  ///< degrees; tets with a larger dihedral angle are repaired
+    /// If > 0, the bound is a quality value instead: tets with quality below
+    /// it (under `quality`) are repaired and the angle bounds are ignored.
+    double min_quality = 0.0;
+    QualityOptions quality{Measure::min_sine, 0.7};  ///< objective the operations maximize
+    BoundaryMode boundary = BoundaryMode::quadric;   ///< how boundary vertices may move (§3.2.5)
+    double quadric_offset = 0.8;   ///< α of quadric smoothing
+    double quadric_scale = 500.0;  ///< β of quadric smoothing
+    DynamicSchedule schedule = DynamicSchedule::dynamic;
+    bool topological = true;        ///< edge/face removal passes (§8.1)
+    bool contraction = true;        ///< edge contraction pass
+    bool insertion = true;          ///< vertex insertion pass
+    bool boundary_insertion = true; ///< insertion on boundary faces and edges
+    bool smoothing = true;          ///< smoothing pass (and smoothing inside contraction/insertion)
+    int max_rounds = 10;            ///< Listing 8.1: rounds of ImproveTet per bad tet
+    double topological_mean_gain = 0.005;  ///< §8.2.1: thresholded-mean gain that counts as progress
+    /// Size control (§6.2): if ideal_edge_length > 0 (or a size callback is
+    /// set), no operation may create or change an edge to a length outside
+    /// [shortest, longest] × ℓ(midpoint). Default: off (0). Use
+    /// keep_input_sizes() for ℓ = the input's median edge length.
+    double ideal_edge_length = 0.0;
+    std::function<double(const Vec3&)> size_field;  ///< ℓ(x), overrides ideal_edge_length if set
+    double shortest = 0.5;  ///< s of §6.2
+    double longest = 1.5;   ///< l of §6.2
+    bool keep_input_sizes = false;  ///< ℓ = median input edge length, s = 0.5, l = 2.5 if no ℓ is given
+    bool transfer_maps = true;      ///< compute the transfer maps (costs time proportional to the remeshed region)
+    bool check_each_step = false;   ///< run the consistency checker after every step (debug; O(mesh))
+};
+
+/// Checks options without building a mesher.
+/// @throws OptionError naming the bad option.
+void validate_dynamic_options(const DynamicOptions& options);
+
+/// Transfer maps from the previous numbering (old) to the new one, as sparse
+/// matrices in compressed-row form: row r lists (source, weight) pairs in
+/// [offsets[r], offsets[r+1]). Kept tets and unmoved vertices map 1:1.
+struct TransferMaps {
+    /// Per new tet j: old tets i with weight |T_i ∩ T'_j| / Σ_i |T_i ∩ T'_j|
+    /// (volume overlap at the current positions; rows sum to 1). Exact volume
+    /// conservation of piecewise-constant fields where the domain is kept;
+    /// normalized where boundary smoothing moved the boundary.
+    std::vector<std::int32_t> tet_offsets;
+    std::vector<std::int32_t> tet_sources;
+    std::vector<double> tet_weights;
+    /// Per new vertex: the old vertices of its containing old tet with
+    /// barycentric weights in [0, 1] summing to 1 (a single weight 1 for a
+    /// vertex that neither moved nor is new). Reproduces linear fields
+    /// exactly inside the domain; a new vertex just outside the old domain
+    /// (quadric boundary smoothing) uses the nearest old tet's clamped weights.
+    std::vector<std::int32_t> vertex_offsets;
+    std::vector<std::int32_t> vertex_sources;
+    std::vector<double> vertex_weights;
+    /// Per new vertex: its containing old tet, or -1 if it maps 1:1.
+    std::vector<std::int32_t> vertex_old_tet;
+    int old_tets = 0, old_vertices = 0;
+    bool identity = true;  ///< true if the step changed nothing (every map is 1:1, numbering unchanged)
+};
+
+/// How a step ended.
+enum class StepStatus {
+    unchanged,       ///< every tet was within bounds; the mesh is as given
+    repaired,        ///< bad tets were repaired; every tet is within bounds now
+    bounds_not_met,  ///< the best valid mesh found, but some tets are still out of bounds
+    inverted_input,  ///< the given positions invert tets; repaired what could be, inverted tets may remain
+};
+const char* step_status_name(StepStatus s);
+
+/// Figures of one step. Volumes are fractions of the current domain volume
+/// (1.0 = 100%).
+struct StepStats {
+    long step = 0;              ///< 1 for the first step
+    long bad_tets_before = 0;   ///< tets out of bounds at the given positions
+    long bad_tets_after = 0;    ///< ... after repair
+    long inverted_before = 0;   ///< tets with non-positive orientation at the given positions
+    long inverted_after = 0;
+    long tets_changed = 0;      ///< new tets that are created or have a moved vertex
+    long tets = 0, vertices = 0;
+    double min_dihedral = 0.0, max_dihedral = 0.0;  ///< degrees, after repair
+    double remeshed_volume = 0.0;              ///< created tets + tets with a smoothed vertex
+    double remeshed_volume_topological = 0.0;  ///< created tets only (excluding smoothing)
+    double cumulative_remeshed_volume = 0.0;
+    double cumulative_remeshed_volume_topological = 0.0;
+    double domain_volume = 0.0;  ///< absolute, after repair
+    double seconds = 0.0;        ///< wall time of the step
+    long operations = 0;         ///< successful local operations
+};
+
+/// Everything a step returns.
+struct StepResult {
+    StepStatus status = StepStatus::unchanged;
+    MeshData mesh;   ///< the current mesh (compact numbering), positive tets
+    std::vector<std::uint8_t> fixed;         ///< per vertex: 1 if fixed (never moved or removed)
+    std::vector<std::uint8_t> changed_tets;  ///< per tet: 1 if created or reshaped by this step
+    TransferMaps transfer;
+    StepStats stats;
+};
+
+/// The step-callback mesher. Not thread-safe; one per mesh.
+class DynamicMesher {
+public:
+    /// Builds the mesher on a valid mesh (TetMesh::from_data rules; tets are
+    /// reoriented if listed negatively).
+    /// @throws InvalidMeshError for an invalid mesh, OptionError for bad options.
+    explicit DynamicMesher(const MeshData& mesh, DynamicOptions options = {}, Logger logger = {});
+    ~DynamicMesher();
+    DynamicMesher(DynamicMesher&&) noexcept;
+    DynamicMesher& operator=(DynamicMesher&&) noexcept;
+
+    /// Moves every vertex to positions[i] (current numbering; size must be
+    /// mesh().points.size()), repairs out-of-bounds tets and returns the new mesh and maps.
+    /// Fixed vertices are moved to the given positions too (they are the
+    /// caller's prescribed motion) but are never smoothed or removed.
+    /// @throws OptionError if the size is wrong or a coordinate is not finite.
+    StepResult step(const std::vector<Vec3>& positions);
+    /// Same, with displacements added to the current positions.
+    StepResult step_displacements(const std::vector<Vec3>& displacements);
+    /// Repairs at the current positions without moving anything.
+    StepResult improve();
+
+    /// Marks vertex i (current numbering) fixed or free.
+    void set_fixed(int vertex, bool fixed);
+    /// Sets the fixed flag of every vertex (size = number of vertices).
+    void set_fixed(const std::vector<std::uint8_t>& fixed);
+
+    /// The current mesh in compact numbering.
+    const MeshData& mesh() const;
+    /// Per vertex: 1 if fixed.
+    const std::vector<std::uint8_t>& fixed() const;
+    const DynamicOptions& options() const;
+    /// Cumulative remeshed volume so far (fraction; incl. and excl. smoothing).
+    double cumulative_remeshed_volume(bool including_smoothing = true) const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> m_impl;
+};
+
+/// Applies the per-tet map to a field with `components` values per tet
+/// (1 scalar, 3 vector, 9 for a 3×3 tensor row-major): new_j = Σ w_ji old_i.
+/// @throws OptionError if old_values.size() != old_tets × components.
+std::vector<double> transfer_tet_field(const TransferMaps& maps, const std::vector<double>& old_values,
+                                       int components = 1);
+/// Applies the per-vertex map: new_v = Σ w_vu old_u.
+std::vector<double> transfer_vertex_field(const TransferMaps& maps, const std::vector<double>& old_values,
+                                          int components = 1);
+std::vector<Vec3> transfer_tet_field(const TransferMaps& maps, const std::vector<Vec3>& old_values);
+std::vector<Vec3> transfer_vertex_field(const TransferMaps& maps, const std::vector<Vec3>& old_values);
+std::vector<Mat3> transfer_tet_field(const TransferMaps& maps, const std::vector<Mat3>& old_values);
+std::vector<Mat3> transfer_vertex_field(const TransferMaps& maps, const std::vector<Mat3>& old_values);
+
+}  // namespace remesh

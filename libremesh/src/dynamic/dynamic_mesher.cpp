@@ -1,0 +1,315 @@
+// DynamicMesher (dynamic.hpp): one step = move the vertices, find the tets out
+// of bounds, repair them inside one journal transaction, read the remeshed
+// region off the journal, and build the transfer maps from it (ch. 8).
+#include <remesh/dynamic.hpp>
+#include <remesh/error.hpp>
+#include <remesh/improve.hpp>
+#include <remesh/mesh_check.hpp>
+
+#include "dynamic/dynamic_schedule.hpp"
+#include "dynamic/remeshed_region.hpp"
+#include "dynamic/transfer_maps.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace remesh {
+
+const char* step_status_name(StepStatus s) {
+    switch (s) {
+        case StepStatus::unchanged: return "unchanged";
+        case StepStatus::repaired: return "repaired";
+        case StepStatus::bounds_not_met: return "bounds_not_met";
+        case StepStatus::inverted_input: return "inverted_input";
+    }
+    return "?";
+}
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+}  // namespace
+
+void validate_dynamic_options(const DynamicOptions& o) {
+    if (o.min_quality > 0.0) {
+        if (!(o.min_quality < 1.0)) throw OptionError("min_quality must be in (0, 1), got " + std::to_string(o.min_quality));
+    } else {
+        if (!(o.min_dihedral >= 0.0 && o.min_dihedral < 70.5))
+            throw OptionError("min dihedral bound must be in [0, 70.5) degrees, got " + std::to_string(o.min_dihedral));
+        if (!(o.max_dihedral > 70.5 && o.max_dihedral <= 180.0))
+            throw OptionError("max dihedral bound must be in (70.5, 180] degrees, got " + std::to_string(o.max_dihedral));
+    }
+    if (!(o.quality.obtuse_bias > 0 && o.quality.obtuse_bias <= 1)) throw OptionError("obtuse bias must be in (0, 1]");
+    if (o.max_rounds < 1) throw OptionError("max_rounds must be >= 1");
+    if (!(o.topological_mean_gain >= 0)) throw OptionError("topological_mean_gain must be >= 0");
+    if (!(o.quadric_scale >= 0) || !std::isfinite(o.quadric_offset)) throw OptionError("invalid quadric parameters");
+    if (!(o.shortest > 0 && o.shortest <= 1 && o.longest >= 1 && std::isfinite(o.longest)))
+        throw OptionError("size range must satisfy 0 < s <= 1 <= l");
+    if (!(o.ideal_edge_length >= 0) || !std::isfinite(o.ideal_edge_length))
+        throw OptionError("ideal edge length must be >= 0");
+}
+
+namespace {
+
+/// Whole-mesh figures of a step: bad and inverted counts, dihedral extremes, volume.
+struct Scan {
+    long bad = 0, inverted = 0;
+    double min_dihedral = 180.0, max_dihedral = 0.0, volume = 0.0;
+};
+
+Scan scan(const TetMesh& mesh, const QualityBound& bound) {
+    Scan s;
+    for (TetId t = 0; t < mesh.tet_capacity(); ++t) {
+        if (!mesh.tet_alive(t)) continue;
+        const TetVertices& v = mesh.tet(t);
+        if (!positively_oriented(mesh, v)) ++s.inverted;
+        if (bound.bad(mesh, t)) ++s.bad;
+        const auto a = dihedral_angles(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
+        const auto [lo, hi] = std::minmax_element(a.begin(), a.end());
+        s.min_dihedral = std::min(s.min_dihedral, *lo / kDeg);
+        s.max_dihedral = std::max(s.max_dihedral, *hi / kDeg);
+        s.volume += mesh.volume(t);
+    }
+    if (mesh.num_tets() == 0) s.min_dihedral = s.max_dihedral = 0.0;
+    return s;
+}
+
+}  // namespace
+
+struct DynamicMesher::Impl {
+    DynamicOptions opt;
+    Logger log;
+    TetMesh mesh;
+    MeshData data;                        // current compact mesh
+    std::vector<VertexId> vertex_handle;  // compact index → handle
+    std::vector<std::uint8_t> fixed;
+    Numbering numbering;
+    QualityBound bound;
+    long steps = 0;
+    double cumulative = 0.0, cumulative_topological = 0.0;
+
+    Impl(const MeshData& d, DynamicOptions o, Logger l) : opt(std::move(o)), log(std::move(l)) {
+        validate_dynamic_options(opt);
+        mesh = TetMesh::from_data(d);
+        bound.quality = opt.quality;
+        bound.min_quality = opt.min_quality;
+        bound.min_angle = opt.min_dihedral * kDeg;
+        bound.max_angle = opt.max_dihedral * kDeg;
+        refresh();
+    }
+
+    void refresh() {
+        data = mesh.to_data();
+        numbering = Numbering::of(mesh);
+        vertex_handle.assign(numbering.vertices, kNone);
+        fixed.assign(numbering.vertices, 0);
+        for (VertexId v = 0; v < mesh.vertex_capacity(); ++v)
+            if (numbering.vertex_index[v] >= 0) {
+                vertex_handle[numbering.vertex_index[v]] = v;
+                fixed[numbering.vertex_index[v]] = mesh.vertex_data(v).fixed ? 1 : 0;
+            }
+    }
+
+    OpContext context(OpStatistics& stats) const {
+        OpContext ctx;
+        ctx.quality = opt.quality;
+        ctx.stats = &stats;
+        ctx.logger = &log;
+        // §9.1: tets whose four vertices are fixed (a clamped region) are never touched.
+        ctx.accept = [](const TetMesh& m, const std::vector<TetId>&) { return m.protected_removals() == 0; };
+        return ctx;
+    }
+
+    DynamicScheduleOptions schedule_options() const {
+        DynamicScheduleOptions s;
+        s.bound = bound;
+        s.topological = opt.topological;
+        s.contraction = opt.contraction;
+        s.insertion = opt.insertion;
+        s.smoothing = opt.smoothing;
+        s.max_rounds = opt.max_rounds;
+        s.topological_mean_gain = opt.topological_mean_gain;
+        s.smooth.boundary = opt.boundary;
+        s.smooth.quadric_offset = opt.quadric_offset;
+        s.smooth.quadric_scale = opt.quadric_scale;
+        s.contract.smoothing = s.smooth;
+        s.contract.smooth_merged_vertex = opt.smoothing;
+        s.insert.smoothing = s.smooth;
+        s.insert.topological = s.topo;
+        s.insert.boundary_insertion = opt.boundary_insertion;
+        s.insert.smooth_cavity = opt.smoothing;
+        return s;
+    }
+
+    long repair(OpStatistics& stats) {
+        if (opt.schedule == DynamicSchedule::static_until_bounds) {
+            ImproveOptions io;
+            io.quality = opt.quality;
+            io.boundary = opt.boundary;
+            io.quadric_offset = opt.quadric_offset;
+            io.quadric_scale = opt.quadric_scale;
+            io.smoothing = opt.smoothing;
+            io.edge_removal = io.boundary_edge_removal = io.face_removal = io.multi_face_removal = io.flip_22 =
+                opt.topological;
+            io.contraction = opt.contraction;
+            io.insertion = opt.insertion;
+            io.boundary_insertion = opt.boundary_insertion;
+            if (opt.min_quality <= 0.0) {
+                io.min_angle_goal = opt.min_dihedral;
+                io.max_angle_goal = opt.max_dihedral;
+            }
+            const ImproveResult r = improve_mesh(mesh, io, log);
+            long ops = 0;
+            for (const auto& c : r.operations) ops += c.successes;
+            return ops;
+        }
+        const OpContext ctx = context(stats);
+        dynamic_improve_mesh(mesh, schedule_options(), ctx);
+        long ops = 0;
+        for (const auto& c : stats.ops) ops += c.successes;
+        return ops;
+    }
+
+    StepResult run_step() {
+        const auto t0 = std::chrono::steady_clock::now();
+        StepResult res;
+        StepStats& st = res.stats;
+        st.step = ++steps;
+        const Scan before = scan(mesh, bound);
+        st.bad_tets_before = before.bad;
+        st.inverted_before = before.inverted;
+        RemeshedRegion region;
+        const bool act = before.bad > 0 && opt.schedule != DynamicSchedule::none;
+        if (act) {
+            // A deforming body's boundary is re-read at its current shape:
+            // facets where it is still flat, quadrics of its current faces (§3.2.5).
+            classify_boundary(mesh);
+            mesh.set_protect_fixed_tets(true);
+            const Checkpoint cp = mesh.checkpoint();
+            OpStatistics stats;
+            try {
+                st.operations = repair(stats);
+            } catch (...) {
+                mesh.rollback(cp);
+                mesh.set_protect_fixed_tets(false);
+                throw;
+            }
+            region = find_remeshed_region(mesh, mesh.changes_since(cp));
+            mesh.commit(cp);
+            mesh.set_protect_fixed_tets(false);
+        }
+        const Scan after = act ? scan(mesh, bound) : before;
+        st.bad_tets_after = after.bad;
+        st.inverted_after = after.inverted;
+        st.min_dihedral = after.min_dihedral;
+        st.max_dihedral = after.max_dihedral;
+        st.domain_volume = after.volume;
+        if (opt.check_each_step) {
+            const CheckReport rep = check_mesh(mesh);
+            if (!rep.ok()) throw std::logic_error("dynamic step left an invalid mesh: " + rep.problems.front());
+        }
+        if (region.empty()) {
+            for (size_t i = 0; i < data.points.size(); ++i) data.points[i] = mesh.point(vertex_handle[i]);
+            res.changed_tets.assign(data.tets.size(), 0);
+            if (opt.transfer_maps) res.transfer = identity_transfer(numbering.tets, numbering.vertices);
+        } else {
+            const Numbering old_numbering = std::move(numbering);
+            refresh();
+            if (opt.transfer_maps) build_transfer_maps(mesh, region, old_numbering, numbering, res.transfer);
+            res.changed_tets.assign(data.tets.size(), 0);
+            double vol = 0.0, vol_topo = 0.0;
+            for (size_t k = 0; k < region.new_tets.size(); ++k) {
+                const TetId t = region.new_tets[k];
+                res.changed_tets[numbering.tet_index[t]] = 1;
+                const double v = std::abs(mesh.volume(t));
+                vol += v;
+                if (region.new_created[k]) vol_topo += v;
+            }
+            st.tets_changed = static_cast<long>(region.new_tets.size());
+            if (after.volume > 0) {
+                st.remeshed_volume = vol / after.volume;
+                st.remeshed_volume_topological = vol_topo / after.volume;
+            }
+        }
+        cumulative += st.remeshed_volume;
+        cumulative_topological += st.remeshed_volume_topological;
+        st.cumulative_remeshed_volume = cumulative;
+        st.cumulative_remeshed_volume_topological = cumulative_topological;
+        st.tets = mesh.num_tets();
+        st.vertices = mesh.num_vertices();
+        res.status = after.inverted > 0 || before.inverted > 0 ? StepStatus::inverted_input
+                     : after.bad > 0                            ? StepStatus::bounds_not_met
+                     : region.empty()                           ? StepStatus::unchanged
+                                                                : StepStatus::repaired;
+        if (res.status == StepStatus::inverted_input && after.inverted == 0 && after.bad == 0)
+            res.status = StepStatus::repaired;  // the repair removed every inverted tet
+        res.mesh = data;
+        res.fixed = fixed;
+        st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (before.bad > 0) {
+            std::ostringstream m;
+            m << "step " << st.step << ": " << before.bad << " bad tets -> " << after.bad << ", remeshed "
+              << 100.0 * st.remeshed_volume << "% (" << step_status_name(res.status) << ")";
+            log.info(m.str());
+        }
+        return res;
+    }
+};
+
+DynamicMesher::DynamicMesher(const MeshData& mesh, DynamicOptions options, Logger logger)
+    : m_impl(std::make_unique<Impl>(mesh, std::move(options), std::move(logger))) {}
+DynamicMesher::~DynamicMesher() = default;
+DynamicMesher::DynamicMesher(DynamicMesher&&) noexcept = default;
+DynamicMesher& DynamicMesher::operator=(DynamicMesher&&) noexcept = default;
+
+StepResult DynamicMesher::step(const std::vector<Vec3>& positions) {
+    Impl& I = *m_impl;
+    if (positions.size() != I.vertex_handle.size())
+        throw OptionError("DynamicMesher::step: expected " + std::to_string(I.vertex_handle.size()) +
+                          " positions, got " + std::to_string(positions.size()));
+    for (size_t i = 0; i < positions.size(); ++i)
+        if (!positions[i].allFinite())
+            throw OptionError("DynamicMesher::step: position of vertex " + std::to_string(i) + " is not finite");
+    for (size_t i = 0; i < positions.size(); ++i) I.mesh.move_vertex(I.vertex_handle[i], positions[i]);
+    return I.run_step();
+}
+
+StepResult DynamicMesher::step_displacements(const std::vector<Vec3>& d) {
+    Impl& I = *m_impl;
+    if (d.size() != I.vertex_handle.size())
+        throw OptionError("DynamicMesher::step_displacements: expected " + std::to_string(I.vertex_handle.size()) +
+                          " displacements, got " + std::to_string(d.size()));
+    std::vector<Vec3> p(d.size());
+    for (size_t i = 0; i < d.size(); ++i) p[i] = I.data.points[i] + d[i];
+    return step(p);
+}
+
+StepResult DynamicMesher::improve() { return m_impl->run_step(); }
+
+void DynamicMesher::set_fixed(int vertex, bool f) {
+    Impl& I = *m_impl;
+    if (vertex < 0 || vertex >= static_cast<int>(I.vertex_handle.size()))
+        throw OptionError("DynamicMesher::set_fixed: vertex " + std::to_string(vertex) + " out of range");
+    I.mesh.set_fixed(I.vertex_handle[vertex], f);
+    I.fixed[vertex] = f ? 1 : 0;
+}
+
+void DynamicMesher::set_fixed(const std::vector<std::uint8_t>& f) {
+    Impl& I = *m_impl;
+    if (f.size() != I.vertex_handle.size())
+        throw OptionError("DynamicMesher::set_fixed: expected " + std::to_string(I.vertex_handle.size()) +
+                          " flags, got " + std::to_string(f.size()));
+    for (size_t i = 0; i < f.size(); ++i) set_fixed(static_cast<int>(i), f[i] != 0);
+}
+
+const MeshData& DynamicMesher::mesh() const { return m_impl->data; }
+const std::vector<std::uint8_t>& DynamicMesher::fixed() const { return m_impl->fixed; }
+const DynamicOptions& DynamicMesher::options() const { return m_impl->opt; }
+double DynamicMesher::cumulative_remeshed_volume(bool including_smoothing) const {
+    return including_smoothing ? m_impl->cumulative : m_impl->cumulative_topological;
+}
+
+}  // namespace remesh

@@ -1,0 +1,41 @@
+#pragma once
+// The dynamic improvement schedule (reference ch. 8, Listing 8.1): repair each
+// bad tet with passes of increasing disruptiveness over a growing set A,
+// changing as little of the mesh as possible.
+#include "dynamic/quality_bound.hpp"
+#include "ops/edge_contraction.hpp"
+#include "ops/operation.hpp"
+#include "ops/smoothing_pass.hpp"
+#include "ops/topological_pass.hpp"
+#include "ops/vertex_insertion.hpp"
+
+#include <vector>
+
+namespace remesh {
+
+struct DynamicScheduleOptions {
+    QualityBound bound;
+    bool topological = true, contraction = true, insertion = true, smoothing = true;
+    int max_rounds = 10;                   ///< Listing 8.1: iterations of ImproveTet
+    double topological_mean_gain = 0.005;  ///< §8.2.1
+    TopologicalPassOptions topo{};
+    ContractionOptions contract{};
+    InsertionOptions insert{};
+    SmoothingOptions smooth{};
+};
+
+struct DynamicScheduleResult {
+    long bad_before = 0;  ///< tets out of bounds when the schedule started
+    long attempted = 0;   ///< ImproveTet calls
+    long repaired = 0;    ///< calls that succeeded
+    long failed = 0;      ///< calls that did not bring A within bounds
+};
+
+/// DynamicImproveMesh: every bad tet (worst first) that still exists and is
+/// still bad gets ImproveTet. Unlike Listing 8.1, a failure does not stop the
+/// schedule: the remaining bad tets are still attempted, and the caller learns
+/// how many stayed bad. `ctx` carries the objective, statistics and the
+/// caller's acceptance test (frozen regions, size limits).
+DynamicScheduleResult dynamic_improve_mesh(TetMesh& mesh, const DynamicScheduleOptions& opt, const OpContext& ctx);
+
+}  // namespace remesh

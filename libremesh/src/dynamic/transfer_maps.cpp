@@ -1,0 +1,135 @@
+#include "dynamic/transfer_maps.hpp"
+
+#include "geometry/tet_intersection.hpp"
+#include "geometry/tet_locator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace remesh {
+
+Numbering Numbering::of(const TetMesh& mesh) {
+    Numbering n;
+    n.tet_index.assign(mesh.tet_capacity(), -1);
+    n.vertex_index.assign(mesh.vertex_capacity(), -1);
+    for (TetId t = 0; t < mesh.tet_capacity(); ++t)
+        if (mesh.tet_alive(t)) n.tet_index[t] = n.tets++;
+    for (VertexId v = 0; v < mesh.vertex_capacity(); ++v)
+        if (mesh.vertex_alive(v)) n.vertex_index[v] = n.vertices++;
+    return n;
+}
+
+TransferMaps identity_transfer(int tets, int vertices) {
+    TransferMaps m;
+    m.old_tets = tets;
+    m.old_vertices = vertices;
+    m.identity = true;
+    m.tet_offsets.resize(tets + 1);
+    m.tet_sources.resize(tets);
+    m.tet_weights.assign(tets, 1.0);
+    for (int j = 0; j <= tets; ++j) m.tet_offsets[j] = j;
+    for (int j = 0; j < tets; ++j) m.tet_sources[j] = j;
+    m.vertex_offsets.resize(vertices + 1);
+    m.vertex_sources.resize(vertices);
+    m.vertex_weights.assign(vertices, 1.0);
+    m.vertex_old_tet.assign(vertices, -1);
+    for (int i = 0; i <= vertices; ++i) m.vertex_offsets[i] = i;
+    for (int i = 0; i < vertices; ++i) m.vertex_sources[i] = i;
+    return m;
+}
+
+namespace {
+
+std::array<Vec3, 4> corners(const TetMesh& mesh, const TetVertices& v) {
+    return {mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3])};
+}
+
+double abs_volume(const std::array<Vec3, 4>& p) {
+    return std::abs((p[1] - p[0]).dot((p[2] - p[0]).cross(p[3] - p[0]))) / 6.0;
+}
+
+}  // namespace
+
+void build_transfer_maps(const TetMesh& mesh, const RemeshedRegion& region, const Numbering& old_num,
+                         const Numbering& new_num, TransferMaps& maps) {
+    maps = TransferMaps{};
+    maps.old_tets = old_num.tets;
+    maps.old_vertices = old_num.vertices;
+    maps.identity = false;
+
+    // Old remeshed tets at their positions at the start of the step.
+    std::vector<std::array<Vec3, 4>> old_geom(region.old_tets.size());
+    std::vector<std::pair<int, std::array<Vec3, 4>>> indexed;
+    indexed.reserve(region.old_tets.size());
+    for (size_t i = 0; i < region.old_tets.size(); ++i) {
+        for (int k = 0; k < 4; ++k) old_geom[i][k] = region.old_point(mesh, region.old_tets[i][k]);
+        indexed.emplace_back(static_cast<int>(i), old_geom[i]);
+    }
+    const TetLocator locator(indexed);
+
+    // Per-tet map: the kept tets 1:1, the remeshed ones by volume overlap.
+    std::vector<std::int32_t> changed_row(new_num.tets, -1);
+    for (size_t k = 0; k < region.new_tets.size(); ++k) changed_row[new_num.tet_index[region.new_tets[k]]] = static_cast<int>(k);
+    maps.tet_offsets.reserve(new_num.tets + 1);
+    maps.tet_offsets.push_back(0);
+    std::vector<int> cand;
+    for (TetId t = 0; t < mesh.tet_capacity(); ++t) {
+        if (!mesh.tet_alive(t)) continue;
+        const int j = new_num.tet_index[t];
+        if (changed_row[j] < 0) {
+            maps.tet_sources.push_back(old_num.tet_index[t]);
+            maps.tet_weights.push_back(1.0);
+        } else {
+            const std::array<Vec3, 4> g = corners(mesh, mesh.tet(t));
+            Vec3 lo = g[0], hi = g[0];
+            for (const Vec3& p : g) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+            locator.candidates(lo, hi, cand);
+            const size_t row_start = maps.tet_sources.size();
+            double total = 0.0;
+            for (int i : cand) {
+                const double w = tet_intersection_volume(g, old_geom[i]);
+                if (!(w > 1e-14 * abs_volume(g))) continue;
+                maps.tet_sources.push_back(old_num.tet_index[region.old_handles[i]]);
+                maps.tet_weights.push_back(w);
+                total += w;
+            }
+            if (total > 0.0) {
+                for (size_t e = row_start; e < maps.tet_sources.size(); ++e) maps.tet_weights[e] /= total;
+            } else {
+                // Outside the old domain (quadric smoothing moved the boundary
+                // out): take the old tet nearest to the centroid.
+                const auto loc = locator.locate((g[0] + g[1] + g[2] + g[3]) / 4.0);
+                maps.tet_sources.push_back(old_num.tet_index[region.old_handles[loc.id]]);
+                maps.tet_weights.push_back(1.0);
+            }
+        }
+        maps.tet_offsets.push_back(static_cast<std::int32_t>(maps.tet_sources.size()));
+    }
+
+    // Per-vertex map: unmoved vertices 1:1, the moved and new ones by the old
+    // tet containing them.
+    std::vector<std::uint8_t> is_moved(mesh.vertex_capacity(), 0);
+    for (VertexId v : region.moved_vertices) is_moved[v] = 1;
+    maps.vertex_offsets.reserve(new_num.vertices + 1);
+    maps.vertex_offsets.push_back(0);
+    maps.vertex_old_tet.assign(new_num.vertices, -1);
+    for (VertexId v = 0; v < mesh.vertex_capacity(); ++v) {
+        if (!mesh.vertex_alive(v)) continue;
+        if (!is_moved[v] || region.old_tets.empty()) {
+            maps.vertex_sources.push_back(old_num.vertex_index[v]);
+            maps.vertex_weights.push_back(1.0);
+        } else {
+            const auto loc = locator.locate(mesh.point(v));
+            const TetVertices& ov = region.old_tets[loc.id];
+            maps.vertex_old_tet[new_num.vertex_index[v]] = old_num.tet_index[region.old_handles[loc.id]];
+            for (int k = 0; k < 4; ++k) {
+                if (loc.weights[k] == 0.0) continue;
+                maps.vertex_sources.push_back(old_num.vertex_index[ov[k]]);
+                maps.vertex_weights.push_back(loc.weights[k]);
+            }
+        }
+        maps.vertex_offsets.push_back(static_cast<std::int32_t>(maps.vertex_sources.size()));
+    }
+}
+
+}  // namespace remesh

@@ -1,0 +1,86 @@
+#include "motion.hpp"
+
+#include <remesh/error.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <Eigen/Geometry>
+
+namespace remesh::cli {
+
+MotionKind parse_motion(const std::string& s) {
+    if (s == "twist") return MotionKind::twist;
+    if (s == "pinch") return MotionKind::pinch;
+    if (s == "stretch") return MotionKind::stretch;
+    if (s == "bow") return MotionKind::bow;
+    throw OptionError("--motion must be twist, pinch, stretch or bow, got '" + s + "'");
+}
+
+Motion::Motion(const MotionParameters& p, const std::vector<Vec3>& pts) : m_p(p) {
+    if (pts.empty()) throw OptionError("deform: the mesh has no vertices");
+    m_lo = m_hi = pts.front();
+    for (const Vec3& x : pts) m_lo = m_lo.cwiseMin(x), m_hi = m_hi.cwiseMax(x);
+    m_center = 0.5 * (m_lo + m_hi);
+    const Vec3 ext = m_hi - m_lo;
+    int longest = 0;
+    for (int k = 1; k < 3; ++k)
+        if (ext[k] > ext[longest]) longest = k;
+    m_axis = p.axis >= 0 ? p.axis : longest;
+    // Bowing deflects along the longest of the other two sides.
+    const int a = (m_axis + 1) % 3, b = (m_axis + 2) % 3;
+    m_side = ext[a] >= ext[b] ? a : b;
+    if (!(ext[m_axis] > 0)) throw OptionError("deform: the mesh is flat along the motion axis");
+    if (!(p.fixed_fraction >= 0 && p.fixed_fraction < 1)) throw OptionError("--fixed-fraction must be in [0, 1)");
+    if (!(p.pinch_depth >= 0 && p.pinch_depth < 1)) throw OptionError("--pinch-depth must be in [0, 1)");
+    if (!(p.stretch_factor >= 1)) throw OptionError("--stretch-factor must be >= 1");
+    if (!std::isfinite(p.twist_degrees) || !std::isfinite(p.bow_amplitude)) throw OptionError("motion parameters must be finite");
+}
+
+bool Motion::fixed(const Vec3& x) const {
+    if (m_p.kind != MotionKind::twist || m_p.fixed_fraction <= 0) return false;
+    const double len = m_hi[m_axis] - m_lo[m_axis];
+    return x[m_axis] <= m_lo[m_axis] + m_p.fixed_fraction * len;
+}
+
+Vec3 Motion::position(const Vec3& x, double s) const {
+    const double len = m_hi[m_axis] - m_lo[m_axis];
+    const double u = (x[m_axis] - m_lo[m_axis]) / len;  // 0..1 along the axis
+    Vec3 axis_dir = Vec3::Zero();
+    axis_dir[m_axis] = 1.0;
+    switch (m_p.kind) {
+        case MotionKind::twist: {
+            // Rotation grows linearly from the end of the fixed region to the free end (Fig. 9.2).
+            const double f = m_p.fixed_fraction;
+            const double w = std::clamp((u - f) / (1.0 - f), 0.0, 1.0);
+            const double angle = s * w * m_p.twist_degrees * M_PI / 180.0;
+            const Eigen::AngleAxisd R(angle, axis_dir);
+            Vec3 c = m_center;
+            c[m_axis] = x[m_axis];
+            return c + R * (x - c);
+        }
+        case MotionKind::pinch: {
+            // The cross-section shrinks around the axis, most in the middle.
+            const double g = std::exp(-std::pow((u - 0.5) / 0.2, 2));
+            const double scale = 1.0 - s * m_p.pinch_depth * g;
+            Vec3 c = m_center;
+            c[m_axis] = x[m_axis];
+            return c + scale * (x - c);
+        }
+        case MotionKind::stretch: {
+            // ×f over the first half, then down to ×1/f (geometric in time).
+            const double lf = std::log(m_p.stretch_factor);
+            const double e = s <= 0.5 ? 2.0 * s * lf : lf - 2.0 * (s - 0.5) * 2.0 * lf;
+            Vec3 y = x;
+            y[m_axis] = m_lo[m_axis] + std::exp(e) * (x[m_axis] - m_lo[m_axis]);
+            return y;
+        }
+        case MotionKind::bow: {
+            Vec3 y = x;
+            y[m_side] += s * m_p.bow_amplitude * len * std::sin(M_PI * u);
+            return y;
+        }
+    }
+    return x;
+}
+
+}  // namespace remesh::cli
