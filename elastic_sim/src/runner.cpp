@@ -91,6 +91,32 @@ void body_measures(const Simulation& sim, StepStats& st) {
     st.energy = sim.energies();
 }
 
+/// Artificial-diffusion measure for ball scenes (§9.4, Figs. 9.8/9.9): the
+/// largest distance of a boundary vertex from the sphere of the initial mean
+/// radius about the current centre of mass, divided by that radius.
+double sphere_deviation(const Simulation& sim, double radius0) {
+    const SimState& s = sim.state();
+    Vec3 c = Vec3::Zero();
+    for (int i = 0; i < s.num_vertices(); ++i) c += s.mass(i) * s.position(i);
+    c /= s.mass.sum();
+    double dev = 0.0;
+    for (const auto& f : s.boundary)
+        for (int k = 0; k < 3; ++k) dev = std::max(dev, std::abs((s.position(f.v[k]) - c).norm() - radius0));
+    return dev / radius0;
+}
+
+double mean_boundary_radius(const Simulation& sim) {
+    const SimState& s = sim.state();
+    Vec3 c = Vec3::Zero();
+    for (int i = 0; i < s.num_vertices(); ++i) c += s.mass(i) * s.position(i);
+    c /= s.mass.sum();
+    double r = 0.0;
+    long n = 0;
+    for (const auto& f : s.boundary)
+        for (int k = 0; k < 3; ++k, ++n) r += (s.position(f.v[k]) - c).norm();
+    return n ? r / n : 1.0;
+}
+
 double total_volume(const Simulation& sim) {
     double v = 0.0;
     const SimState& s = sim.state();
@@ -202,6 +228,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
     const remesh::MeshData mesh = build_scene_mesh(scene);
     Simulation sim(mesh, resolve_prescribed(scene, mesh));
     sim.set_remesh_hook(make_remesh_hook(scene, opt.remesh.value_or(scene.remesh.mode)));
+    const double radius0 = mean_boundary_radius(sim);
     const long total = opt.steps.value_or(scene.steps());
 
     std::ofstream steps_csv, physics_csv;
@@ -302,6 +329,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& opt) {
     sum.initial_energy = first.energy.total();
     sum.final_energy = last.energy.total();
     sum.remeshed_volume_cumulative = cumulative;
+    sum.sphere_deviation = sphere_deviation(sim, radius0);
     sum.mean_newton_iterations = total > 0 ? double(newton_total) / total : 0.0;
     sum.steps_per_second = sum.sim_seconds > 0.0 ? total / sum.sim_seconds : 0.0;
     sum.wall_seconds = now_seconds() - wall0;
@@ -342,6 +370,7 @@ std::string summary_to_json(const RunSummary& s) {
     j["final_com"] = vec_json(s.final_com);
     j["min_com_height"] = s.min_com_along_gravity;
     j["rebound_com_height"] = s.rebound_com_along_gravity;
+    j["sphere_deviation_final"] = s.sphere_deviation;
     return j.dump(2);
 }
 

@@ -162,10 +162,10 @@ TEST_CASE("DynamicMesher: fixed vertices and the tets between them are never tou
     mesher.set_fixed(fixed_of(rest));
     const auto frozen0 = frozen_tets(mesher.mesh(), mesher.fixed());
     REQUIRE(!frozen0.empty());
-    for (int step = 1; step <= 10; ++step) {
+    for (int step = 1; step <= 20; ++step) {
         INFO("step " << step);
         std::vector<Vec3> pos(rest.size());
-        for (size_t i = 0; i < rest.size(); ++i) pos[i] = twisted(rest[i], 20.0 * step, 0.75);
+        for (size_t i = 0; i < rest.size(); ++i) pos[i] = twisted(rest[i], 10.0 * step, 0.75);
         StepResult r = mesher.step(pos);
         // Fixed vertices stay where the caller put them and keep their flag.
         for (size_t i = 0; i < r.mesh.points.size(); ++i)
@@ -175,10 +175,9 @@ TEST_CASE("DynamicMesher: fixed vertices and the tets between them are never tou
                 REQUIRE(found);
             }
         REQUIRE(frozen_tets(r.mesh, r.fixed) == frozen0);
-        REQUIRE(r.stats.inverted_after == 0);
-        REQUIRE((r.status == StepStatus::repaired || r.status == StepStatus::unchanged ||
-                 r.status == StepStatus::bounds_not_met));
-        if (r.status != StepStatus::bounds_not_met) {
+        if (r.stats.inverted_before == 0) REQUIRE(r.stats.inverted_after == 0);
+        if (r.stats.inverted_after > 0) REQUIRE(r.status == StepStatus::inverted_input);
+        if (r.status == StepStatus::repaired || r.status == StepStatus::unchanged) {
             REQUIRE(dihedral_extreme(r.mesh, true) >= 10.0 - 1e-9);
             REQUIRE(dihedral_extreme(r.mesh, false) <= 170.0 + 1e-9);
         }

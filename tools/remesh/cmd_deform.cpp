@@ -186,7 +186,7 @@ int run_deform(const DeformArgs& a) {
         if (r.status == StepStatus::bounds_not_met) ++failed;
         if (st.inverted_after > 0) ++inverted_steps;
         csv << k << ',' << st.min_dihedral << ',' << st.max_dihedral << ',' << st.inverted_after << ',' << st.tets
-            << ',' << st.remeshed_volume << ',' << st.cumulative_remeshed_volume << ',' << st.seconds << '\n';
+            << ',' << st.remeshed_volume << ',' << st.cumulative_remeshed_volume << ',' << st.seconds << std::endl;
         if (k % a.every == 0 || k == total) write_frame(k, &r);
         if (tty)
             std::cerr << "\rstep " << k << "/" << total << std::fixed << std::setprecision(2) << "  dihedral "

@@ -63,6 +63,10 @@ struct RunSummary {
     double min_com_along_gravity = 0.0;      ///< lowest COM height (against gravity)
     double rebound_com_along_gravity = 0.0;  ///< highest COM height after the lowest point
     double min_J = 0.0;                      ///< smallest J over the run
+    /// Final max |‖x − c‖ − R₀| / R₀ over boundary vertices (c: centre of mass,
+    /// R₀: initial mean boundary radius): how far a ball is from its original
+    /// sphere at the end (the dent of Fig. 9.9; meaningful for ball scenes).
+    double sphere_deviation = 0.0;
     std::vector<StepStats> history;          ///< every step, step 0 first
 };
 

@@ -98,8 +98,10 @@ struct TransferMaps {
     /// Per new vertex: the old vertices of its containing old tet with
     /// barycentric weights in [0, 1] summing to 1 (a single weight 1 for a
     /// vertex that neither moved nor is new). Reproduces linear fields
-    /// exactly inside the domain; a new vertex just outside the old domain
-    /// (quadric boundary smoothing) uses the nearest old tet's clamped weights.
+    /// exactly. A vertex that quadric boundary smoothing moved just outside
+    /// the old domain gets the linear extrapolation from the best-shaped old
+    /// tet at it (weights sum to 1, may be slightly outside [0, 1]), or the
+    /// closest point of the nearest old tet when no stable extrapolation exists.
     std::vector<std::int32_t> vertex_offsets;
     std::vector<std::int32_t> vertex_sources;
     std::vector<double> vertex_weights;

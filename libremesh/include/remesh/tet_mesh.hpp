@@ -161,6 +161,10 @@ public:
     Checkpoint checkpoint();
     /// Undo every change since cp, bit-identically; closes cp. Cost O(changes).
     void rollback(const Checkpoint& cp);
+    /// Undo every change since cp, closing cp and every checkpoint opened
+    /// after it (for unwinding after an exception, when inner transactions
+    /// could not close themselves).
+    void rollback_nested(const Checkpoint& cp);
     /// Keep the changes since cp; closes cp. Dropping history happens when the
     /// outermost checkpoint commits.
     void commit(const Checkpoint& cp);

@@ -448,6 +448,13 @@ void TetMesh::commit(const Checkpoint& cp) {
     }
 }
 
+void TetMesh::rollback_nested(const Checkpoint& cp) {
+    if (cp.depth < 1 || cp.depth > m_depth || cp.position > m_log.size())
+        throw std::logic_error("TetMesh::rollback_nested: the checkpoint is not open");
+    m_depth = cp.depth;  // inner checkpoints hold positions >= cp.position: undone below
+    rollback(cp);
+}
+
 void TetMesh::rollback(const Checkpoint& cp) {
     if (cp.depth != m_depth) throw std::logic_error("TetMesh::rollback: checkpoints must close innermost first");
     while (m_log.size() > cp.position) {

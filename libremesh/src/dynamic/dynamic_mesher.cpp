@@ -190,15 +190,28 @@ struct DynamicMesher::Impl {
             mesh.set_protect_fixed_tets(true);
             const Checkpoint cp = mesh.checkpoint();
             OpStatistics stats;
+            bool repaired = true;
             try {
                 st.operations = repair(stats);
+            } catch (const std::logic_error& e) {
+                // The operations assume a valid mesh; around tets the caller
+                // inverted they can meet configurations they cannot handle.
+                // Then the step keeps the given mesh (failed, input intact);
+                // with valid input this is a library bug and is rethrown.
+                mesh.rollback_nested(cp);
+                mesh.set_protect_fixed_tets(false);
+                if (before.inverted == 0) throw;
+                log.warning(std::string("repair around inverted tets abandoned: ") + e.what());
+                repaired = false;
             } catch (...) {
-                mesh.rollback(cp);
+                mesh.rollback_nested(cp);  // the step's input state, then the caller sees the error
                 mesh.set_protect_fixed_tets(false);
                 throw;
             }
-            region = find_remeshed_region(mesh, mesh.changes_since(cp));
-            mesh.commit(cp);
+            if (repaired) {
+                region = find_remeshed_region(mesh, mesh.changes_since(cp));
+                mesh.commit(cp);
+            }
             mesh.set_protect_fixed_tets(false);
         }
         const Scan after = act ? scan(mesh, bound) : before;
@@ -207,7 +220,8 @@ struct DynamicMesher::Impl {
         st.min_dihedral = after.min_dihedral;
         st.max_dihedral = after.max_dihedral;
         st.domain_volume = after.volume;
-        if (opt.check_each_step) {
+        if (opt.check_each_step && before.inverted == 0) {
+            // (Inverted input is the caller's; it is reported by the status.)
             const CheckReport rep = check_mesh(mesh);
             if (!rep.ok()) throw std::logic_error("dynamic step left an invalid mesh: " + rep.problems.front());
         }

@@ -3,7 +3,10 @@
 #include "geometry/tet_intersection.hpp"
 #include "geometry/tet_locator.hpp"
 
+#include <remesh/quality.hpp>
+
 #include <algorithm>
+#include <unordered_map>
 #include <cmath>
 
 namespace remesh {
@@ -46,6 +49,43 @@ std::array<Vec3, 4> corners(const TetMesh& mesh, const TetVertices& v) {
 
 double abs_volume(const std::array<Vec3, 4>& p) {
     return std::abs((p[1] - p[0]).dot((p[2] - p[0]).cross(p[3] - p[0]))) / 6.0;
+}
+
+/// Weights for a point outside the old domain (quadric smoothing moved a
+/// boundary vertex off it). Linear extrapolation from the best-shaped old tet
+/// at the vertex (or the nearest one), so that linear fields — positions, a
+/// rest shape under an affine motion — stay exact; the closest point of the
+/// nearest tet if that tet is too flat for a stable extrapolation.
+TetLocator::Location extrapolated(const Vec3& p, TetLocator::Location loc,
+                                  const std::unordered_map<VertexId, std::vector<int>>& old_star, VertexId v,
+                                  const std::vector<std::array<Vec3, 4>>& old_geom) {
+    std::vector<int> cand{loc.id};
+    if (auto it = old_star.find(v); it != old_star.end()) cand = it->second;
+    const QualityOptions q{Measure::min_sine, 0.7};
+    int best = -1;
+    double best_q = -1.0;
+    for (int i : cand) {
+        const auto& g = old_geom[i];
+        const double x = tet_quality(q, g[0], g[1], g[2], g[3]);
+        if (x > best_q) best_q = x, best = i;
+    }
+    if (best >= 0 && best_q > 0.05) {
+        const std::array<double, 4> w = barycentric_coordinates(old_geom[best], p);
+        if (std::all_of(w.begin(), w.end(), [](double x) { return std::abs(x) < 4.0; })) {
+            loc.id = best;
+            loc.weights = w;
+            return loc;
+        }
+    }
+    const Vec3 c = closest_point_in_tet(old_geom[loc.id], p);
+    std::array<double, 4> w = barycentric_coordinates(old_geom[loc.id], c);
+    double sum = 0.0;
+    for (double& x : w) sum += (x = std::clamp(x, 0.0, 1.0));
+    if (sum > 0.0) {
+        for (double& x : w) x /= sum;
+        loc.weights = w;
+    }
+    return loc;
 }
 
 }  // namespace
@@ -110,6 +150,10 @@ void build_transfer_maps(const TetMesh& mesh, const RemeshedRegion& region, cons
     // tet containing them.
     std::vector<std::uint8_t> is_moved(mesh.vertex_capacity(), 0);
     for (VertexId v : region.moved_vertices) is_moved[v] = 1;
+    std::unordered_map<VertexId, std::vector<int>> old_star;  // moved vertex -> old region tets at it
+    for (size_t i = 0; i < region.old_tets.size(); ++i)
+        for (VertexId x : region.old_tets[i])
+            if (x < mesh.vertex_capacity() && is_moved[x]) old_star[x].push_back(static_cast<int>(i));
     maps.vertex_offsets.reserve(new_num.vertices + 1);
     maps.vertex_offsets.push_back(0);
     maps.vertex_old_tet.assign(new_num.vertices, -1);
@@ -119,7 +163,8 @@ void build_transfer_maps(const TetMesh& mesh, const RemeshedRegion& region, cons
             maps.vertex_sources.push_back(old_num.vertex_index[v]);
             maps.vertex_weights.push_back(1.0);
         } else {
-            const auto loc = locator.locate(mesh.point(v));
+            auto loc = locator.locate(mesh.point(v));
+            if (!loc.inside) loc = extrapolated(mesh.point(v), loc, old_star, v, old_geom);
             const TetVertices& ov = region.old_tets[loc.id];
             maps.vertex_old_tet[new_num.vertex_index[v]] = old_num.tet_index[region.old_handles[loc.id]];
             for (int k = 0; k < 4; ++k) {
