@@ -12,9 +12,22 @@ endif()
 option(REMESH_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(REMESH_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(REMESH_BUILD_TOOLS "Build the remesh command" ON)
+# libremesh is a shared library by default. Its CGAL (exact predicates, which
+# drag in GMP/MPFR) and VTK (VTU/VTK I/O) are private implementation details:
+# linked into a shared library they stay inside it, so an installed package
+# needs only Eigen (the public headers use it) and OpenMP (in its interface).
+# A static libremesh would hand every consumer the whole CGAL/GMP/VTK link
+# line, and remeshConfig.cmake then has to find those packages too (it does,
+# when REMESH_SHARED=OFF). The object code is the same either way (the library
+# was already built position-independent); the calls through the PLT cost
+# nothing measurable in bench/ (edge/face removal attempts, smoothing, quality).
+option(REMESH_SHARED "Build libremesh as a shared library" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(RemeshInstall)  # cmake --install: library, headers, remesh:: package, programs
 
 add_subdirectory(libremesh)
 if(REMESH_BUILD_TOOLS)

@@ -1,17 +1,30 @@
 # libremesh: the library. Public headers live in include/remesh/, everything
 # else (CGAL, VTK, internal headers) stays private.
 find_package(CGAL REQUIRED)
-find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOLegacy)
+set(REMESH_VTK_COMPONENTS CommonCore CommonDataModel IOXML IOLegacy)
+find_package(VTK REQUIRED COMPONENTS ${REMESH_VTK_COMPONENTS})
 
 file(GLOB_RECURSE REMESH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(remesh ${REMESH_SOURCES})
+if(REMESH_SHARED)
+  set(REMESH_LIBRARY_TYPE SHARED)
+else()
+  set(REMESH_LIBRARY_TYPE STATIC)
+endif()
+add_library(remesh ${REMESH_LIBRARY_TYPE} ${REMESH_SOURCES})
 add_library(remesh::remesh ALIAS remesh)
 target_include_directories(remesh
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(remesh PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL ${VTK_LIBRARIES})
 if(OpenMP_CXX_FOUND)
   target_link_libraries(remesh PUBLIC OpenMP::OpenMP_CXX)
 endif()
 target_compile_options(remesh PRIVATE -Wall -Wextra -Wno-unused-parameter)
-set_target_properties(remesh PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# REMESH_SHARED (top-level CMakeLists.txt) picks shared or static. No export
+# macros: every symbol has default visibility (tests and benches call internal
+# functions), so no remesh_EXPORTS define either, and the objects are the same
+# for both library types.
+set_target_properties(remesh PROPERTIES POSITION_INDEPENDENT_CODE ON DEFINE_SYMBOL ""
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+
+remesh_install_package()  # cmake/RemeshInstall.cmake

@@ -27,6 +27,7 @@ catch_discover_tests(remesh_tests)
 # Command-line tests (exit codes, messages, no partial output).
 if(TARGET remesh_cli)
   file(GLOB REMESH_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+  list(FILTER REMESH_CLI_TESTS EXCLUDE REGEX "/install_package\\.sh$")  # registered below
   foreach(script ${REMESH_CLI_TESTS})
     get_filename_component(name ${script} NAME_WE)
     add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:remesh_cli> ${CMAKE_CURRENT_SOURCE_DIR}/data)
@@ -40,3 +41,10 @@ endif()
 if(TARGET remesh_cli AND TARGET elastic_sim_cli AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/render.sh)
   set_tests_properties(cli.render PROPERTIES ENVIRONMENT "ELASTIC_SIM=$<TARGET_FILE:elastic_sim_cli>")
 endif()
+
+# The installed package: cmake --install this tree to a temporary prefix, then
+# build and run examples/ against it with find_package(remesh).
+add_test(NAME cli.install_package
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_package.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set_tests_properties(cli.install_package PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)

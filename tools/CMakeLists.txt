@@ -4,3 +4,4 @@ add_executable(remesh_cli ${REMESH_CLI_SOURCES})
 set_target_properties(remesh_cli PROPERTIES OUTPUT_NAME remesh)
 target_link_libraries(remesh_cli PRIVATE remesh::remesh)
 target_include_directories(remesh_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/remesh)
+remesh_install_program(remesh_cli)  # -> <prefix>/bin/remesh

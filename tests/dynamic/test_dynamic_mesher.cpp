@@ -242,3 +242,4 @@ TEST_CASE("DynamicMesher: bad calls are rejected with a clear error", "[dynamic]
     REQUIRE(same.transfer.identity);
     REQUIRE_THROWS_AS(transfer_tet_field(same.transfer, std::vector<double>(3)), OptionError);
 }
+

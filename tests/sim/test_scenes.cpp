@@ -116,3 +116,44 @@ TEST_CASE("every scene file loads and runs a few steps", "[sim]") {
         run_checked(s, 3);
     }
 }
+
+namespace {
+
+/// Every step after the first repair holds the angle bounds and has no inverted tet.
+void require_bounds(const RunSummary& r, double lo, double hi) {
+    for (const StepStats& st : r.history) {
+        if (st.step == 0) continue;  // the input mesh, before any repair
+        CAPTURE(st.step);
+        REQUIRE(st.min_dihedral >= lo - 1e-9);
+        REQUIRE(st.max_dihedral <= hi + 1e-9);
+    }
+}
+
+}  // namespace
+
+TEST_CASE("short crush with dynamic remeshing: bounds held at every step, state carried", "[sim][dynamic]") {
+    Scene s = short_scene(std::string("{") + kBall + R"(, "damping": {"mass": 0.5}, "time": {"dt": 0.01, "duration": 0.45},
+        "planes": [{"name": "ground", "point": [0, 0, -1.0], "normal": [0, 0, 1]},
+                   {"name": "crusher", "normal": [0, 0, -1], "motion": [[0, [0, 0, 1.02]], [0.3, [0, 0, -0.3]]],
+                    "active": [0, 0.3]}],
+        "remesh": {"mode": "dynamic", "min_dihedral": 10, "max_dihedral": 170}})");
+    const RunSummary r = run_checked(s, 45);
+    require_bounds(r, 10, 170);
+    CHECK(r.remeshed_volume_cumulative > 0.0);  // the crush really needed repairs
+    CHECK(r.final_extent.z() > r.history[30].extent.z() + 0.1);  // springs back
+}
+
+TEST_CASE("short twist with dynamic remeshing: clamped ends exact, bounds held", "[sim][dynamic]") {
+    Scene s = short_scene(R"({"mesh": {"generate": "bar", "size": [3, 1, 1], "cells": [12, 4, 4]},
+        "material": {"youngs_modulus": 1e5, "poisson_ratio": 0.4}, "gravity": [0, 0, 0], "damping": {"mass": 1.0},
+        "time": {"dt": 0.01, "duration": 0.4},
+        "prescribed": [
+          {"name": "left", "select": {"box": {"min": [-1, -1, -1], "max": [0.001, 2, 2]}},
+           "rotate": {"center": [0, 0.5, 0.5], "axis": [1, 0, 0], "angle_deg": [[0, 0], [0.3, -120]]}, "release": 0.3},
+          {"name": "right", "select": {"box": {"min": [2.999, -1, -1], "max": [4, 2, 2]}},
+           "rotate": {"center": [3, 0.5, 0.5], "axis": [1, 0, 0], "angle_deg": [[0, 0], [0.3, 120]]}, "release": 0.3}],
+        "remesh": {"mode": "dynamic", "min_dihedral": 15, "max_dihedral": 165}})");
+    const RunSummary r = run_checked(s, 40);
+    require_bounds(r, 15, 165);
+    CHECK(r.max_prescribed_error <= 1e-12);
+}

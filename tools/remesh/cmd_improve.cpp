@@ -4,9 +4,14 @@
 #include <remesh/error.hpp>
 #include <remesh/improve.hpp>
 #include <remesh/mesh_io.hpp>
+#include <remesh/size_field.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <limits>
+#include <sstream>
+#include <vector>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -27,7 +32,110 @@ struct ImproveArgs {
     bool no_smoothing = false, no_edge_removal = false, no_face_removal = false, no_multiface = false;
     bool no_flip22 = false, no_boundary_edge_removal = false, quiet = false, check = false;
     bool no_contraction = false, no_insertion = false, no_boundary_insertion = false;
+    // size control
+    std::string size, size_field, size_array, size_ramp, size_point, size_range;
+    bool keep_sizes = false, no_size_phase = false;
 };
+
+std::vector<std::string> split(const std::string& s, char sep) {
+    std::vector<std::string> out;
+    std::string cur;
+    for (char c : s) {
+        if (c == sep) {
+            out.push_back(cur);
+            cur.clear();
+        } else {
+            cur += c;
+        }
+    }
+    out.push_back(cur);
+    return out;
+}
+
+double number(const std::string& text, const std::string& option) {
+    try {
+        size_t used = 0;
+        const double x = std::stod(text, &used);
+        if (used == text.size() && std::isfinite(x)) return x;
+    } catch (const std::exception&) {
+    }
+    throw OptionError(option + ": '" + text + "' is not a number");
+}
+
+int parse_axis(const std::string& a, const std::string& option) {
+    if (a == "x" || a == "X" || a == "0") return 0;
+    if (a == "y" || a == "Y" || a == "1") return 1;
+    if (a == "z" || a == "Z" || a == "2") return 2;
+    throw OptionError(option + ": axis must be x, y or z, got '" + a + "'");
+}
+
+// The size options, checked for consistency before the mesh is read.
+void check_size_options(const ImproveArgs& a) {
+    const int fields = !a.size.empty() + !a.size_field.empty() + !a.size_ramp.empty() + !a.size_point.empty();
+    if (fields > 1) throw OptionError("choose one of --size, --size-field, --size-ramp and --size-point");
+    if (a.keep_sizes && fields)
+        throw OptionError("--keep-sizes keeps the input's median edge length; it cannot be combined with a size target");
+    if (!a.size_range.empty() && !fields && !a.keep_sizes)
+        throw OptionError("--size-range needs --size, --size-field, --size-ramp, --size-point or --keep-sizes");
+    if (a.no_size_phase && !fields) throw OptionError("--no-size-phase needs a size target");
+    if (!a.size_array.empty() && a.size_field.empty()) throw OptionError("--size-array needs --size-field FILE.vtu");
+    if (!a.size_ramp.empty()) {
+        const auto p = split(a.size_ramp, ':');
+        if (p.size() != 3 && p.size() != 5)
+            throw OptionError("--size-ramp: expected AXIS:L0:L1 or AXIS:L0:L1:C0:C1, got '" + a.size_ramp + "'");
+    }
+    if (!a.size_point.empty() && split(a.size_point, ':').size() != 4)
+        throw OptionError("--size-point: expected X,Y,Z:NEAR:FAR:RADIUS, got '" + a.size_point + "'");
+    if (!a.size_range.empty() && split(a.size_range, ',').size() != 2)
+        throw OptionError("--size-range: expected s,l (e.g. 0.5,1.5), got '" + a.size_range + "'");
+}
+
+// Builds the size field of the options for `mesh` (empty if none).
+SizeField make_size_field(const ImproveArgs& a, const TetMesh& mesh) {
+    if (!a.size.empty()) {
+        std::string t = a.size;
+        if (!t.empty() && (t.back() == 'x' || t.back() == 'X')) {  // a multiple of the median edge length
+            t.pop_back();
+            const double f = number(t, "--size");
+            if (!(f > 0)) throw OptionError("--size: the factor must be positive, got '" + a.size + "'");
+            const double median = median_edge_length(mesh);
+            SizeField field = SizeField::constant(f * median);
+            std::ostringstream d;
+            d << "constant " << f * median << " (" << f << " x median " << median << ")";
+            field.set_description(d.str());
+            return field;
+        }
+        return SizeField::constant(number(t, "--size"));
+    }
+    if (!a.size_field.empty()) return load_size_field(a.size_field, mesh.to_data(), a.size_array);
+    if (!a.size_ramp.empty()) {
+        const auto p = split(a.size_ramp, ':');
+        const int axis = parse_axis(p[0], "--size-ramp");
+        double c0, c1;
+        if (p.size() == 5) {
+            c0 = number(p[3], "--size-ramp");
+            c1 = number(p[4], "--size-ramp");
+        } else {  // the mesh's extent along the axis
+            c0 = std::numeric_limits<double>::infinity();
+            c1 = -c0;
+            for (VertexId v = 0; v < mesh.vertex_capacity(); ++v)
+                if (mesh.vertex_alive(v)) {
+                    c0 = std::min(c0, mesh.point(v)[axis]);
+                    c1 = std::max(c1, mesh.point(v)[axis]);
+                }
+        }
+        return SizeField::linear_ramp(axis, c0, c1, number(p[1], "--size-ramp"), number(p[2], "--size-ramp"));
+    }
+    if (!a.size_point.empty()) {
+        const auto p = split(a.size_point, ':');
+        const auto c = split(p[0], ',');
+        if (c.size() != 3) throw OptionError("--size-point: the center must be X,Y,Z, got '" + p[0] + "'");
+        const Vec3 center(number(c[0], "--size-point"), number(c[1], "--size-point"), number(c[2], "--size-point"));
+        return SizeField::near_point(center, number(p[1], "--size-point"), number(p[2], "--size-point"),
+                                     number(p[3], "--size-point"));
+    }
+    return {};
+}
 
 BoundaryMode parse_boundary(const std::string& s) {
     if (s == "fixed") return BoundaryMode::fixed;
@@ -67,6 +175,20 @@ Command register_improve(CLI::App& app) {
     sub->add_flag("--no-contraction", a->no_contraction, "Disable edge contraction");
     sub->add_flag("--no-insertion", a->no_insertion, "Disable vertex insertion");
     sub->add_flag("--no-boundary-insertion", a->no_boundary_insertion, "Insert vertices only inside the domain");
+    sub->add_option("--size", a->size,
+                    "Size control: ideal edge length L everywhere, or Fx = F times the median input edge length");
+    sub->add_option("--size-field", a->size_field,
+                    "Size control: ideal edge length per vertex from FILE (.vtu point array or text, one per line)");
+    sub->add_option("--size-array", a->size_array, "Point array of the --size-field .vtu (default: 'size' or the only one)");
+    sub->add_option("--size-ramp", a->size_ramp,
+                    "Size control: AXIS:L0:L1[:C0:C1], length L0 at C0 to L1 at C1 along x|y|z (default: the mesh extent)");
+    sub->add_option("--size-point", a->size_point,
+                    "Size control: X,Y,Z:NEAR:FAR:RADIUS, length NEAR at the point growing to FAR at distance RADIUS");
+    sub->add_option("--size-range", a->size_range,
+                    "Acceptable lengths s,l as multiples of the ideal length (default 0.5,1.5; 1.0,2.5 with --keep-sizes)");
+    sub->add_flag("--keep-sizes", a->keep_sizes,
+                  "Improve without coarsening or refining: size limits around the median input edge length");
+    sub->add_flag("--no-size-phase", a->no_size_phase, "With a size target: only limit edge lengths, no refine/coarsen phase");
     sub->add_option("--stats", a->stats, "Write run statistics as JSON to this file");
     sub->add_flag("--check", a->check, "Run the consistency checker after every pass (slow; debugging)");
     sub->add_flag("-q,--quiet", a->quiet, "Print only errors");
@@ -90,8 +212,19 @@ Command register_improve(CLI::App& app) {
                 o.contraction = !a->no_contraction;
                 o.insertion = !a->no_insertion;
                 o.boundary_insertion = !a->no_boundary_insertion;
+                check_size_options(*a);
+                if (!a->size_range.empty()) {
+                    const auto p = split(a->size_range, ',');
+                    o.size_shortest = number(p[0], "--size-range");
+                    o.size_longest = number(p[1], "--size-range");
+                    if (!(o.size_shortest > 0 && o.size_shortest <= 1 && o.size_longest >= 1))
+                        throw OptionError("--size-range: need 0 < s <= 1 <= l, got '" + a->size_range + "'");
+                }
+                o.keep_sizes = a->keep_sizes;
+                o.size_control_phase = !a->no_size_phase;
                 mesh_format(a->output);  // reject a bad output extension before the work
                 TetMesh mesh = load_mesh(a->input);
+                o.size_field = make_size_field(*a, mesh);
                 const bool tty = !a->quiet && isatty(STDERR_FILENO);
                 ProgressCallback progress = [tty](const std::string&, double, const std::string& status) {
                     if (tty) std::cerr << "\r\033[K" << status << std::flush;
@@ -113,7 +246,16 @@ Command register_improve(CLI::App& app) {
                     std::cout << "before: " << angles(r.before) << ", " << r.before.tets << " tets\n"
                               << "after:  " << angles(r.after) << ", " << r.after.tets << " tets\n"
                               << std::fixed << std::setprecision(2) << "time:   " << r.seconds << " s (" << r.stop_reason
-                              << ")\nwrote " << a->output << "\n";
+                              << ")\n";
+                    if (r.size.active) {
+                        const auto& b = r.size.before;
+                        const auto& e = r.size.after;
+                        std::cout << std::setprecision(4) << "edges:  median " << b.median_length << " -> "
+                                  << e.median_length << ", in range [" << r.size.shortest << ", " << r.size.longest
+                                  << "] x ideal: " << std::setprecision(1) << 100 * b.fraction_in_range << "% -> "
+                                  << 100 * e.fraction_in_range << "% (ideal: " << r.size.field << ")\n";
+                    }
+                    std::cout << "wrote " << a->output << "\n";
                 }
                 return 0;
             }};

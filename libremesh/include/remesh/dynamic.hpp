@@ -67,15 +67,17 @@ struct DynamicOptions {
     bool smoothing = true;          ///< smoothing pass (and smoothing inside contraction/insertion)
     int max_rounds = 10;            ///< Listing 8.1: rounds of ImproveTet per bad tet
     double topological_mean_gain = 0.005;  ///< §8.2.1: thresholded-mean gain that counts as progress
-    /// Size control (§6.2): if ideal_edge_length > 0 (or a size callback is
-    /// set), no operation may create or change an edge to a length outside
-    /// [shortest, longest] × ℓ(midpoint). Default: off (0). Use
-    /// keep_input_sizes() for ℓ = the input's median edge length.
+    /// Size control (§6.2): if ideal_edge_length > 0, a size field is set or
+    /// keep_input_sizes is on, no operation may create an edge, or change one,
+    /// to a length outside [shortest, longest] × ℓ(midpoint); an edge the
+    /// motion already pushed out of range may only move toward the range
+    /// (size_field.hpp). Default: off, so the mesh may coarsen or refine
+    /// locally while it is repaired.
     double ideal_edge_length = 0.0;
     std::function<double(const Vec3&)> size_field;  ///< ℓ(x), overrides ideal_edge_length if set
     double shortest = 0.5;  ///< s of §6.2
     double longest = 1.5;   ///< l of §6.2
-    bool keep_input_sizes = false;  ///< ℓ = median input edge length, s = 0.5, l = 2.5 if no ℓ is given
+    bool keep_input_sizes = false;  ///< ℓ = the input's median edge length (when no ℓ is given)
     bool transfer_maps = true;      ///< compute the transfer maps (costs time proportional to the remeshed region)
     bool check_each_step = false;   ///< run the consistency checker after every step (debug; O(mesh))
 };

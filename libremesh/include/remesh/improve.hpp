@@ -8,6 +8,7 @@
 #include <remesh/log.hpp>
 #include <remesh/mesh_quality.hpp>
 #include <remesh/quality.hpp>
+#include <remesh/size_field.hpp>
 #include <remesh/tet_mesh.hpp>
 
 #include <string>
@@ -38,6 +39,42 @@ struct ImproveOptions {
     int max_rounds = 1000;              ///< cap on main-loop rounds
     int max_failed_rounds = 3;          ///< stop after this many rounds without success (§4.3)
     bool check_each_pass = false;       ///< run the consistency checker after every pass (debug)
+
+    // ---- size control (reference ch. 6) -----------------------------------
+    /// Ideal edge length ℓ(x) (size_field.hpp). If set, the size-control phase
+    /// (§6.3) first contracts edges shorter than s·ℓ and splits edges longer
+    /// than l·ℓ, then the schedule runs with size limits (§6.2): no operation
+    /// may create an edge outside [s·ℓ, l·ℓ] or move an edge further out of
+    /// that range (exact rule: libremesh/src/size/size_limits.hpp).
+    /// `contraction` / `insertion` off also switch off coarsening / refinement.
+    SizeField size_field;
+    /// Size limits only (§6.2), with ℓ = the median input edge length and no
+    /// size-control phase: improvement without coarsening or refining.
+    /// Excludes size_field.
+    bool keep_sizes = false;
+    /// s of eq. 6.1, 0 < s <= 1; 0 = default: 0.5 with size_field, 1.0 with keep_sizes.
+    double size_shortest = 0.0;
+    /// l of eq. 6.1, l >= 1; 0 = default: 1.5 with size_field, 2.5 with keep_sizes.
+    double size_longest = 0.0;
+    bool size_control_phase = true;     ///< with size_field: run the §6.3 phase first (off: limits only)
+    int size_max_rounds = 40;           ///< cap on rounds of the size-control phase
+};
+
+/// What size control did (all zero when it was off).
+struct SizeControlReport {
+    bool active = false;          ///< size limits were applied
+    std::string field;            ///< description of ℓ
+    double shortest = 0.0, longest = 0.0;  ///< s and l
+    EdgeLengthSummary before;     ///< input edges, normalized by ℓ
+    EdgeLengthSummary after_phase;  ///< after the size-control phase (== before if it did not run)
+    EdgeLengthSummary after;      ///< output edges
+    bool phase_ran = false;
+    int phase_rounds = 0;
+    long phase_contractions = 0, phase_insertions = 0;
+    long phase_equalized = 0;     ///< contractions of ρ < 0.9 edges after the range held (see the architecture doc)
+    double phase_seconds = 0.0;
+    std::string phase_stop_reason;
+    long rejections = 0;          ///< operations rejected by the size limits (whole run)
 };
 
 /// Quality after one pass, for statistics and progress (Tables 5.8-5.10).
@@ -61,7 +98,7 @@ struct OperationCount {
 
 enum class ImproveStatus {
     unchanged,  ///< nothing could be improved; the mesh is as given
-    improved,   ///< the quality vector improved; goals (if any) not all met
+    improved,   ///< the quality vector improved (or size control changed the mesh); goals (if any) not all met
     goal_met,   ///< the requested angle goals hold
 };
 
@@ -72,12 +109,15 @@ struct ImproveResult {
     std::vector<OperationCount> operations;
     double seconds = 0.0;
     std::string stop_reason;  ///< why the schedule stopped
-    long quality_regressions = 0;  ///< passes after which the worst quality fell (always 0 unless a bug)
+    long quality_regressions = 0;  ///< passes after which the worst quality fell (always 0 unless a bug;
+                                   ///< the size-control phase may lower quality and is not counted)
+    SizeControlReport size;        ///< size control, if requested
 };
 
 /// Improves the mesh in place. Progress is reported after every pass; if the
 /// callback returns false the schedule stops (the mesh stays valid).
-/// @throws OptionError on impossible options.
+/// @throws OptionError on impossible options (including keep_sizes together
+///         with a size field, or s, l outside 0 < s <= 1 <= l).
 ImproveResult improve_mesh(TetMesh& mesh, const ImproveOptions& options = {}, const Logger& logger = {},
                            const ProgressCallback& progress = {});
 

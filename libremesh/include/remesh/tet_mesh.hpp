@@ -179,7 +179,8 @@ public:
 
     /// Protection of frozen regions (ch. 9: "fixed-region tets are never
     /// touched"): while on, replace_tets journals every removed tet whose four
-    /// vertices are all fixed, and protected_removals() counts those entries
+    /// vertices are all fixed, or that takes a fixed vertex out of the mesh (a
+    /// cavity swallowing it), and protected_removals() counts those entries
     /// still in the journal. An operation's acceptance test rejects the
     /// operation while the count is non-zero; its rollback clears it.
     void set_protect_fixed_tets(bool on) { m_protect_fixed = on; }

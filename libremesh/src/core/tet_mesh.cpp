@@ -645,7 +645,16 @@ void TetMesh::replace_tets(const std::vector<TetId>& old_tets, const std::vector
     if (m_protect_fixed && journaling())
         for (TetId t : old_tets) {
             const auto& v = m_tets[t].v;
-            if (std::all_of(v.begin(), v.end(), [&](VertexId x) { return m_vertices[x].data.fixed; })) {
+            const bool frozen = std::all_of(v.begin(), v.end(), [&](VertexId x) { return m_vertices[x].data.fixed; });
+            // A fixed vertex that no new tet keeps would leave the mesh.
+            bool drops_fixed = false;
+            for (VertexId x : v)
+                if (m_vertices[x].data.fixed &&
+                    std::none_of(new_tets.begin(), new_tets.end(), [&](const TetVertices& n) {
+                        return std::find(n.begin(), n.end(), x) != n.end();
+                    }))
+                    drops_fixed = true;
+            if (frozen || drops_fixed) {
                 m_log.push_back({Op::protected_removed, t, 0});
                 ++m_protected_removals;
             }
@@ -653,6 +662,26 @@ void TetMesh::replace_tets(const std::vector<TetId>& old_tets, const std::vector
     std::sort(faces.begin(), faces.end(), [](const CavityFace& a, const CavityFace& b) {
         return a.key < b.key || (a.key == b.key && a.is_new < b.is_new);
     });
+
+    // A face the new tets create (inside the cavity or on a new boundary)
+    // must not already be a face of a tet outside the cavity: replace_tets
+    // would otherwise glue only by the cavity's faces and leave that face
+    // shared by three tets. Geometrically valid operations never do this;
+    // on a mesh whose surface a motion folded through itself they can.
+    std::vector<TetId> star_scratch;
+    auto face_outside_cavity = [&](const FaceKey& k) {
+        const VertexId a = k.v[0];
+        if (a < 0 || a >= vertex_capacity() || m_vertices[a].tet == kNone) return false;
+        vertex_star(a, star_scratch);
+        for (TetId t : star_scratch) {
+            if (in_old(t)) continue;
+            const auto& v = m_tets[t].v;
+            int hits = 0;
+            for (VertexId x : v) hits += (x == k.v[1] || x == k.v[2]);
+            if (hits == 2) return true;
+        }
+        return false;
+    };
 
     // Validate the matching before touching the mesh.
     struct Glue {
@@ -674,10 +703,12 @@ void TetMesh::replace_tets(const std::vector<TetId>& old_tets, const std::vector
             if (x.code >= 0) throw std::logic_error("replace_tets: new tets leave a cavity face uncovered");
             vanished_boundary.push_back(&x);
         } else if (n == 1) {
+            if (face_outside_cavity(x.key)) throw std::logic_error("replace_tets: a new face already exists outside the cavity");
             glue.push_back({x.code, -1, false, 0, true});
         } else if (n == 2 && !x.is_new && faces[i + 1].is_new) {
             glue.push_back({faces[i + 1].code, x.code, false, x.marker, false});
         } else if (n == 2 && x.is_new && faces[i + 1].is_new) {
+            if (face_outside_cavity(x.key)) throw std::logic_error("replace_tets: a new face already exists outside the cavity");
             glue.push_back({x.code, faces[i + 1].code, true, 0, false});
             glue.push_back({faces[i + 1].code, x.code, true, 0, false});
         } else {

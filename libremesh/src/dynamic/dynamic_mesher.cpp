@@ -9,6 +9,9 @@
 #include "dynamic/dynamic_schedule.hpp"
 #include "dynamic/remeshed_region.hpp"
 #include "dynamic/transfer_maps.hpp"
+#include "size/size_limits.hpp"
+
+#include <remesh/size_field.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -90,6 +93,7 @@ struct DynamicMesher::Impl {
     QualityBound bound;
     long steps = 0;
     double cumulative = 0.0, cumulative_topological = 0.0;
+    std::unique_ptr<SizeLimits> size_limits;  // null: no size control
 
     Impl(const MeshData& d, DynamicOptions o, Logger l) : opt(std::move(o)), log(std::move(l)) {
         validate_dynamic_options(opt);
@@ -98,6 +102,12 @@ struct DynamicMesher::Impl {
         bound.min_quality = opt.min_quality;
         bound.min_angle = opt.min_dihedral * kDeg;
         bound.max_angle = opt.max_dihedral * kDeg;
+        if (opt.size_field)
+            size_limits = std::make_unique<SizeLimits>(SizeField::from_function(opt.size_field), opt.shortest, opt.longest);
+        else if (opt.ideal_edge_length > 0.0)
+            size_limits = std::make_unique<SizeLimits>(SizeField::constant(opt.ideal_edge_length), opt.shortest, opt.longest);
+        else if (opt.keep_input_sizes)
+            size_limits = std::make_unique<SizeLimits>(SizeField::constant(median_edge_length(mesh)), opt.shortest, opt.longest);
         refresh();
     }
 
@@ -120,6 +130,7 @@ struct DynamicMesher::Impl {
         ctx.logger = &log;
         // §9.1: tets whose four vertices are fixed (a clamped region) are never touched.
         ctx.accept = [](const TetMesh& m, const std::vector<TetId>&) { return m.protected_removals() == 0; };
+        ctx.size_limits = size_limits.get();
         return ctx;
     }
 
@@ -141,6 +152,9 @@ struct DynamicMesher::Impl {
         s.insert.topological = s.topo;
         s.insert.boundary_insertion = opt.boundary_insertion;
         s.insert.smooth_cavity = opt.smoothing;
+        // Cavities may swallow free vertices (left isolated, as in the static
+        // schedule); a cavity that would swallow a fixed vertex is refused by
+        // the protection of fixed regions (TetMesh::set_protect_fixed_tets).
         return s;
     }
 

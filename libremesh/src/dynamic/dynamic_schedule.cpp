@@ -3,6 +3,8 @@
 #include <remesh/mesh_quality.hpp>
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 namespace remesh {
 
@@ -114,7 +116,22 @@ DynamicScheduleResult dynamic_improve_mesh(TetMesh& mesh, const DynamicScheduleO
     for (TetId t : B) {
         if (!mesh.tet_alive(t) || !opt.bound.bad(mesh, t)) continue;
         ++r.attempted;
-        if (improve(t))
+        // Each ImproveTet is its own transaction: an operation that meets a
+        // configuration it cannot retriangulate (replace_tets refuses, the
+        // mesh untouched) abandons this tet's repair, not the whole step.
+        const Checkpoint cp = mesh.checkpoint();
+        bool ok = false;
+        try {
+            ok = improve(t);
+        } catch (const std::logic_error& e) {
+            mesh.rollback_nested(cp);
+            ++r.failed;
+            ++r.abandoned;
+            if (ctx.logger) ctx.logger->warning(std::string("dynamic repair of one tet abandoned: ") + e.what());
+            continue;
+        }
+        mesh.commit(cp);
+        if (ok)
             ++r.repaired;
         else
             ++r.failed;

@@ -29,6 +29,7 @@ struct DynamicScheduleResult {
     long attempted = 0;   ///< ImproveTet calls
     long repaired = 0;    ///< calls that succeeded
     long failed = 0;      ///< calls that did not bring A within bounds
+    long abandoned = 0;   ///< of those, calls undone because an operation threw (mesh restored)
 };
 
 /// DynamicImproveMesh: every bad tet (worst first) that still exists and is

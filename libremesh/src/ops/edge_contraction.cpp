@@ -2,6 +2,7 @@
 #include "ops/edge_contraction.hpp"
 
 #include "ops/link_condition.hpp"
+#include "size/size_limits.hpp"
 
 #include <remesh/predicates.hpp>
 
@@ -35,6 +36,7 @@ double total_volume(const TetMesh& m, const std::vector<TetId>& tets) {
 
 OpOutcome try_contract(TetMesh& m, VertexId s, VertexId r, const ContractionOptions& opt, const OpContext& ctx) {
     OpOutcome out;
+
     std::vector<TetId> star_r, star_s;
     m.vertex_star(r, star_r);
     m.vertex_star(s, star_s);
@@ -54,6 +56,17 @@ OpOutcome try_contract(TetMesh& m, VertexId s, VertexId r, const ContractionOpti
     before.erase(std::unique(before.begin(), before.end()), before.end());
     const double q_before = worst_quality(m, before, ctx.quality);
     const double vol_before = total_volume(m, star_r);
+    SizeBounds bounds;  // size limits: N = the edges of both stars
+    VertexEdgeSnapshot edges_before;  // ... and the edges at s before
+    if (ctx.size_limits) {
+        // Contraction coarsens: only the removal of a too-short edge may
+        // create edges as extreme as its neighbourhood's; any other must
+        // create edges strictly within [s, l] (size/size_limits.hpp).
+        const double rho = ctx.size_limits->ratio(m.point(s), m.point(r));
+        bounds = rho < ctx.size_limits->shortest ? neighbourhood_bounds(m, *ctx.size_limits, before)
+                                                 : SizeBounds{ctx.size_limits->shortest, ctx.size_limits->longest};
+        edges_before.take(m, s);
+    }
 
     Checkpoint cp = m.checkpoint();
     std::vector<TetId> created;
@@ -76,7 +89,15 @@ OpOutcome try_contract(TetMesh& m, VertexId s, VertexId r, const ContractionOpti
     }
     m.vertex_star(s, star_s);
     const double q_after = worst_quality(m, star_s, ctx.quality);
-    const bool ok = (!ctx.require_improvement || q_after > q_before) && (!ctx.accept || ctx.accept(m, star_s));
+    // Quality-insensitive contraction (size control, §6.3) still refuses
+    // tets that are degenerate in floating point.
+    bool ok = ctx.require_improvement ? q_after > q_before
+                                      : q_after > 0 && q_after >= std::min(q_before, opt.insensitive_floor);
+    if (ok && ctx.size_limits && !vertex_edges_within_limits(m, *ctx.size_limits, s, edges_before, bounds)) {
+        ctx.size_limits->count_rejection();
+        ok = false;
+    }
+    ok = ok && (!ctx.accept || ctx.accept(m, star_s));
     if (!ok) {
         m.rollback(cp);
         return out;
@@ -102,6 +123,22 @@ OpOutcome contract_edge(TetMesh& mesh, VertexId a, VertexId b, const Contraction
             if (out.changed) break;
         }
     }
+    if (ctx.stats) {
+        auto& c = (*ctx.stats)[OpKind::contraction];
+        ++c.attempts;
+        c.successes += out.changed;
+        c.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    return out;
+}
+
+OpOutcome contract_edge_onto(TetMesh& mesh, VertexId keep, VertexId remove, const ContractionOptions& opt,
+                             const OpContext& ctx) {
+    const auto t0 = std::chrono::steady_clock::now();
+    OpOutcome out;
+    if (keep != remove && mesh.vertex_alive(keep) && mesh.vertex_alive(remove) &&
+        mesh.find_edge_tet(keep, remove) != kNone && domain_preserved(mesh, keep, remove, opt.smoothing.boundary))
+        out = try_contract(mesh, keep, remove, opt, ctx);
     if (ctx.stats) {
         auto& c = (*ctx.stats)[OpKind::contraction];
         ++c.attempts;

@@ -2,6 +2,8 @@
 // removal, and the helpers shared by the topological operations.
 #include "ops/edge_removal.hpp"
 
+#include "size/size_limits.hpp"
+
 #include <remesh/predicates.hpp>
 
 #include <algorithm>
@@ -72,7 +74,8 @@ void collect_triangles(const std::vector<int>& split, int n, RingTriangulation& 
 // Q(0,n-1): every triangulation of the closed polygon has one triangle on the
 // polygon edge (n-1, 0).
 RingTriangulation optimal_ring_triangulation(const std::vector<Vec3>& ring, const Vec3& a, const Vec3& b,
-                                             const QualityOptions& q, double threshold) {
+                                             const QualityOptions& q, double threshold,
+                                             const std::vector<char>* chord_allowed) {
     RingTriangulation out;
     const int n = static_cast<int>(ring.size());
     if (n < 3) return out;
@@ -92,6 +95,8 @@ RingTriangulation optimal_ring_triangulation(const std::vector<Vec3>& ring, cons
                     split[i * n + j] = k;
                 }
             }
+            // A forbidden chord (i, j) bounds only this sub-polygon: drop it.
+            if (chord_allowed && !(*chord_allowed)[i * n + j] && !(i == 0 && j == n - 1)) best = kNegInf;
             Q[i * n + j] = best;
         }
     out.quality = Q[n - 1];
@@ -161,6 +166,11 @@ bool same_label(const TetMesh& mesh, const std::vector<TetId>& tets) {
 
 bool apply_replacement(TetMesh& mesh, const std::vector<TetId>& old_tets, const std::vector<TetVertices>& new_tets,
                        const OpContext& ctx, OpOutcome& out) {
+    if (ctx.size_limits && !replacement_within_limits(mesh, *ctx.size_limits, old_tets, new_tets)) {
+        ctx.size_limits->count_rejection();
+        out = OpOutcome{};
+        return false;
+    }
     const Checkpoint cp = mesh.checkpoint();
     std::vector<TetId> created;
     mesh.replace_tets(old_tets, new_tets, &created);
@@ -185,8 +195,32 @@ OpOutcome remove_edge_ring(TetMesh& mesh, const EdgeRing& ring, const OpContext&
     std::vector<Vec3> pts;
     pts.reserve(ring.ring.size());
     for (VertexId v : ring.ring) pts.push_back(mesh.point(v));
-    const RingTriangulation tri =
-        optimal_ring_triangulation(pts, mesh.point(ring.a), mesh.point(ring.b), ctx.quality, threshold);
+    // Size limits (§6.2): the chords are the only edges edge removal creates;
+    // forbid the out-of-range ones inside the DP so that the best size-valid
+    // triangulation is found.
+    std::vector<char> allowed;
+    if (ctx.size_limits) {
+        const int n = static_cast<int>(pts.size());
+        allowed.assign(static_cast<size_t>(n) * n, 1);
+        bool any = false;
+        // The chords must stay within the bounds of the tets around ab
+        // (size_limits.hpp).
+        const SizeBounds bounds = neighbourhood_bounds(mesh, *ctx.size_limits, ring.tets);
+        for (int i = 0; i < n; ++i)
+            for (int j = i + 2; j < n; ++j) {
+                if (!ring.boundary && i == 0 && j == n - 1) continue;  // a side of the closed ring
+                allowed[i * n + j] = bounds.within(ctx.size_limits->ratio(pts[i], pts[j]));
+                any = any || !allowed[i * n + j];
+            }
+        // An open ring (flat boundary edge) is closed by the new chord r_0 r_m.
+        if (ring.boundary && !allowed[n - 1]) {
+            ctx.size_limits->count_rejection();
+            return out;
+        }
+        if (!any) allowed.clear();
+    }
+    const RingTriangulation tri = optimal_ring_triangulation(pts, mesh.point(ring.a), mesh.point(ring.b), ctx.quality,
+                                                             threshold, allowed.empty() ? nullptr : &allowed);
     if (!tri.valid()) return out;
     std::vector<TetVertices> new_tets;
     new_tets.reserve(tri.triangles.size() * 2);

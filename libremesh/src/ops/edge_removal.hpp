@@ -47,9 +47,13 @@ struct RingTriangulation {
 /// Every new tet is checked with exact orient3d; a triangle whose tets are not
 /// both positive, or not both of quality > threshold, is never used.
 /// Cost O(n³) time, O(n²) memory.
+/// If `chord_allowed` is given (n×n, row-major), a chord (i, j), j − i >= 2,
+/// with chord_allowed[i*n + j] == 0 is never used (size limits, §6.2); the
+/// closing edge (0, n−1) is not filtered here.
 RingTriangulation optimal_ring_triangulation(const std::vector<Vec3>& ring, const Vec3& a, const Vec3& b,
                                              const QualityOptions& q,
-                                             double threshold = -std::numeric_limits<double>::infinity());
+                                             double threshold = -std::numeric_limits<double>::infinity(),
+                                             const std::vector<char>* chord_allowed = nullptr);
 
 /// Attempts to remove edge (a, b) of tet t (§3.1.1; no-op if t lacks a or b). Counts an attempt for an
 /// interior edge or a flat boundary edge (OpKind::edge_removal /
@@ -78,7 +82,8 @@ bool flat_boundary_ring(const TetMesh& mesh, const EdgeRing& ring);
 OpOutcome remove_edge_ring(TetMesh& mesh, const EdgeRing& ring, const OpContext& ctx, OpKind kind);
 
 /// Replaces old_tets by new_tets inside a checkpoint; rolls back if ctx.accept
-/// rejects the result, else commits. Fills `out` and returns out.changed.
+/// rejects the result, else commits. Refuses (mesh untouched) if a created
+/// edge violates ctx.size_limits. Fills `out` and returns out.changed.
 bool apply_replacement(TetMesh& mesh, const std::vector<TetId>& old_tets, const std::vector<TetVertices>& new_tets,
                        const OpContext& ctx, OpOutcome& out);
 

@@ -25,6 +25,7 @@
 #include "ops/face_removal.hpp"
 
 #include "ops/edge_removal.hpp"
+#include "size/size_limits.hpp"
 
 #include <remesh/predicates.hpp>
 
@@ -155,6 +156,8 @@ std::vector<std::pair<int, int>> cycle_edges(const SandwichedFaces& g) {
 bool try_face_set(TetMesh& mesh, const SandwichedFaces& g, const OpContext& ctx, bool multi, OpKind kind,
                   OpOutcome& out) {
     detail::OpTimer timer(ctx, kind);
+    // Size limits (§6.2): every face removal creates exactly one edge, ab,
+    // judged against the removed tets in apply_replacement.
     const FaceSetChoice choice = optimal_face_set(g, multi);
     if (!choice.valid()) return false;
     std::vector<TetId> old_tets;

@@ -18,6 +18,8 @@
 
 namespace remesh {
 
+struct SizeLimits;  // size/size_limits.hpp
+
 /// Kinds of local operations, for statistics (Tables 5.8-5.10).
 enum class OpKind : int {
     edge_removal = 0,      ///< interior edge removal incl. 3-2 and 4-4 flips (§3.1.1)
@@ -66,6 +68,12 @@ struct OpContext {
     /// Extra invariant checked on the created tets after applying an operation
     /// (edge-length limits, frozen regions, ...). Returning false rolls back.
     std::function<bool(const TetMesh&, const std::vector<TetId>& created)> accept;
+    /// Edge-length limits of size control (§6.2), or null (off). Every
+    /// operation consults them before committing and rolls back when an edge
+    /// it creates or changes violates them; the exact rule (created edges in
+    /// [s·ℓ, l·ℓ], changed edges never further out of range, untouched edges
+    /// ignored) is documented in size/size_limits.hpp. Not owned.
+    const SizeLimits* size_limits = nullptr;
     OpStatistics* stats = nullptr;  ///< may be null
     const Logger* logger = nullptr; ///< may be null
 };

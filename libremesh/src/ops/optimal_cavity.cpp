@@ -151,43 +151,89 @@ bool find_optimal_cavity(const TetMesh& m, const Vec3& p, const std::vector<TetI
             else g.add_edge(ghost, n, -INFINITY, kNone, -1);
         }
     }
-    // Listing 3.1.
-    for (int n = 0; n < static_cast<int>(g.tet.size()); ++n)
-        if (g.depth[n] == 0) mark_cavity(g, n);
-    for (int n = 0; n < static_cast<int>(g.tet.size()); ++n)
-        if (g.tet[n] == kNone && g.label[n] == unlabeled) mark_anti(g, n);
     std::vector<int> order(g.edges.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return g.edges[a].weight < g.edges[b].weight; });
-    for (int e : order) {
-        auto& E = g.edges[e];
-        const Label lv = g.label[E.from], lw = g.label[E.to];
-        if (lv == cavity) {
-            if (lw == unlabeled) mark_cavity(g, E.to);
-        } else if (lv == unlabeled) {
-            if (lw == anti_cavity) mark_anti(g, E.from);
-            else if (lw == unlabeled) E.in_h = true;
+    // Listing 3.1, with `forced` nodes made anti-cavity up front (they
+    // survive, and so does everything they occlude).
+    std::vector<int> forced;
+    auto label = [&]() {
+        std::fill(g.label.begin(), g.label.end(), unlabeled);
+        for (auto& E : g.edges) E.in_h = false;
+        for (int n = 0; n < static_cast<int>(g.tet.size()); ++n)
+            if (g.depth[n] == 0) mark_cavity(g, n);
+        for (int n = 0; n < static_cast<int>(g.tet.size()); ++n)
+            if (g.tet[n] == kNone && g.label[n] == unlabeled) mark_anti(g, n);
+        for (int n : forced)
+            if (g.label[n] == unlabeled) mark_anti(g, n);
+        for (int e : order) {
+            auto& E = g.edges[e];
+            const Label lv = g.label[E.from], lw = g.label[E.to];
+            if (lv == cavity) {
+                if (lw == unlabeled) mark_cavity(g, E.to);
+            } else if (lv == unlabeled) {
+                if (lw == anti_cavity) mark_anti(g, E.from);
+                else if (lw == unlabeled) E.in_h = true;
+            }
         }
-    }
-    // A root reached by anti-cavity propagation means no star-shaped cavity.
-    for (int n = 0; n < static_cast<int>(g.tet.size()); ++n) {
-        if (g.depth[n] == 0 && g.label[n] != cavity) return false;
-        if (g.label[n] == cavity && g.tet[n] != kNone) out.tets.push_back(g.tet[n]);
-    }
-    // J: cone p to every face of the cavity boundary (except faces containing p).
-    std::sort(out.tets.begin(), out.tets.end());
-    out.worst_new = INFINITY;
-    for (TetId t : out.tets)
-        for (int f = 0; f < 4; ++f) {
-            const TetId w = m.neighbor(t, f);
-            if (w != kNone && std::binary_search(out.tets.begin(), out.tets.end(), w)) continue;
-            if (w == kNone && is_split(t, f)) continue;
-            const double qn = coned_quality(m, t, f, p, q);
-            if (!(qn > 0)) return false;
-            out.worst_new = std::min(out.worst_new, qn);
-            out.new_tets.push_back(coned(m, t, f));
+    };
+    std::vector<VertexId> deleted;
+    for (int round = 0;; ++round) {
+        label();
+        out.tets.clear();
+        out.new_tets.clear();
+        // A root reached by anti-cavity propagation means no star-shaped cavity.
+        for (int n = 0; n < static_cast<int>(g.tet.size()); ++n) {
+            if (g.depth[n] == 0 && g.label[n] != cavity) return false;
+            if (g.label[n] == cavity && g.tet[n] != kNone) out.tets.push_back(g.tet[n]);
         }
-    return !out.new_tets.empty();
+        // J: cone p to every face of the cavity boundary (except faces containing p).
+        std::sort(out.tets.begin(), out.tets.end());
+        out.worst_new = INFINITY;
+        for (TetId t : out.tets)
+            for (int f = 0; f < 4; ++f) {
+                const TetId w = m.neighbor(t, f);
+                if (w != kNone && std::binary_search(out.tets.begin(), out.tets.end(), w)) continue;
+                if (w == kNone && is_split(t, f)) continue;
+                const double qn = coned_quality(m, t, f, p, q);
+                if (!(qn > 0)) return false;
+                out.worst_new = std::min(out.worst_new, qn);
+                out.new_tets.push_back(coned(m, t, f));
+            }
+        if (out.new_tets.empty()) return false;
+        if (!opt.keep_vertices) return true;
+        // Vertices of I that no tet of J keeps would be deleted by the
+        // insertion: not allowed with keep_vertices (size control).
+        std::vector<VertexId> kept;
+        for (const auto& t : out.new_tets)
+            for (VertexId v : t)
+                if (v != kNone) kept.push_back(v);
+        std::sort(kept.begin(), kept.end());
+        deleted.clear();
+        for (TetId t : out.tets)
+            for (VertexId v : m.tet(t))
+                if (!std::binary_search(kept.begin(), kept.end(), v)) deleted.push_back(v);
+        if (deleted.empty()) return true;
+        if (round >= opt.keep_vertices_rounds) return false;
+        std::sort(deleted.begin(), deleted.end());
+        deleted.erase(std::unique(deleted.begin(), deleted.end()), deleted.end());
+        // Keep each such vertex by making its deepest non-root cavity tet
+        // anti-cavity: a face at the vertex then bounds the cavity.
+        bool progress = false;
+        for (VertexId v : deleted) {
+            int best = -1;
+            for (TetId t : out.tets) {
+                if (m.local_index(t, v) < 0) continue;
+                const int n = node_of.at(t);
+                if (g.depth[n] == 0) continue;
+                if (best < 0 || g.depth[n] > g.depth[best]) best = n;
+            }
+            if (best < 0) return false;  // only roots hold it: cannot be kept
+            forced.push_back(best);
+            progress = true;
+        }
+        if (!progress) return false;
+    }
 }
 
 }  // namespace remesh

@@ -12,6 +12,13 @@ struct CavityOptions {
     int max_depth = 6;  ///< directed path length limit from the roots (§3.4.4)
     /// Table 3.3: factor on the quality of edges leaving a tet of depth 0,1,2,3,4+.
     std::array<double, 5> depth_factor = {1.0, 1.6, 2.3, 2.9, 3.3};
+    /// Size control (Listing 6.2): the cavity may delete no vertex, so that an
+    /// insertion always adds one. (Off: as before, interior vertices may be
+    /// deleted, fixed ones included; the dynamic schedule guards those itself.)
+    bool keep_vertices = false;
+    /// Rounds of the keep-vertices repair: a deleted vertex makes one of its
+    /// tets anti-cavity and the labelling is redone.
+    int keep_vertices_rounds = 12;
 };
 
 struct Cavity {

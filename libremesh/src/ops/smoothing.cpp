@@ -3,6 +3,7 @@
 #include "ops/smoothing.hpp"
 
 #include "ops/min_norm_point.hpp"
+#include "size/size_limits.hpp"
 
 #include <remesh/predicates.hpp>
 
@@ -411,6 +412,33 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
 
     if (!(f - f0 > std::max(kMinAcceptedGain, opt.min_accepted_gain)) || x == x0) return finish(false);
     if (!star_valid(x, ws)) return finish(false);  // exact check: nothing inverts or degenerates
+    if (ctx.size_limits) {
+        // Size limits (§6.2): the edges at v change. If the optimum violates
+        // them, back off toward the start (halving the step) while the
+        // objective still gains; at the start every edge trivially passes.
+        mesh.vertex_neighbors(v, ws.neighbors);
+        if (!move_within_limits(mesh, *ctx.size_limits, v, x, ws.neighbors)) {
+            const double floor = f0 + std::max(kMinAcceptedGain, opt.min_accepted_gain);
+            Vec3 step = x - x0;
+            bool found = false;
+            for (int k = 0; k < 12 && !found; ++k) {
+                step *= 0.5;
+                const Vec3 xk = project_point(s, x0 + step);
+                if (xk == x0) break;
+                if (!move_within_limits(mesh, *ctx.size_limits, v, xk, ws.neighbors)) continue;
+                const double fk = evaluate_objective(qo, s, xk, ws, floor, hint);
+                if (!(fk > floor)) break;
+                if (!star_valid(xk, ws)) continue;
+                x = xk;
+                f = fk;
+                found = true;
+            }
+            if (!found) {
+                ctx.size_limits->count_rejection();
+                return finish(false);
+            }
+        }
+    }
 
     const Checkpoint cp = mesh.checkpoint();
     mesh.move_vertex(v, x);

@@ -34,6 +34,9 @@
 // move is made for rounding noise) and every incident tet is positively
 // oriented at the final position (exact orient3d), inside a TetMesh
 // checkpoint so that OpContext::accept can veto it (then it is rolled back).
+// With OpContext::size_limits the edges at v must satisfy the size rule
+// (size/size_limits.hpp); if the optimum violates it, the step is halved back
+// toward the start while the objective still gains.
 // In fixed and constrained modes the objective is the worst incident tet
 // quality, which therefore strictly improves.
 #include "ops/operation.hpp"

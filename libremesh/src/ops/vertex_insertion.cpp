@@ -1,7 +1,9 @@
 // Vertex insertion, §3.4 and §4.2.4.
 #include "ops/vertex_insertion.hpp"
 
+#include "ops/edge_removal.hpp"
 #include "ops/smoothing_pass.hpp"
+#include "size/size_limits.hpp"
 
 #include <remesh/predicates.hpp>
 
@@ -44,7 +46,11 @@ void setup_boundary_vertex(TetMesh& m, VertexId v, const Vec3& home, const Bound
 // which decides success, §3.4.3); smoothing the others cannot make the
 // insertion succeed, and the schedule's global smoothing passes follow anyway.
 double improve_cavity(TetMesh& m, VertexId p, std::vector<TetId>& K, double q_target, const InsertionOptions& opt,
-                      const OpContext& ctx) {
+                      const OpContext& outer) {
+    // Cavity improvement is hill climbing even when the insertion itself is
+    // quality-insensitive (size control, Listing 6.2).
+    OpContext ctx = outer;
+    ctx.require_improvement = true;
     int attempts = opt.improve_attempts;
     double qk = 0, qk2 = worst_quality(m, K, ctx.quality);
     do {
@@ -76,8 +82,13 @@ double improve_cavity(TetMesh& m, VertexId p, std::vector<TetId>& K, double q_ta
 
 }  // namespace
 
-OpOutcome attempt_insert(TetMesh& m, const Vec3& p, const Vec3& home, const std::vector<TetId>& roots,
-                         const std::vector<FaceRef>& split, const InsertionOptions& opt, const OpContext& ctx) {
+namespace {
+
+// AttemptInsert; if (forbid_a, forbid_b) is given, the insertion also fails
+// when that edge exists afterwards (Listing 6.2: the long edge must go).
+OpOutcome insert_impl(TetMesh& m, const Vec3& p, const Vec3& home, const std::vector<TetId>& roots,
+                      const std::vector<FaceRef>& split, const InsertionOptions& opt, const OpContext& ctx,
+                      VertexId forbid_a, VertexId forbid_b) {
     const auto t0 = std::chrono::steady_clock::now();
     OpOutcome out;
     auto record = [&]() {
@@ -97,6 +108,19 @@ OpOutcome attempt_insert(TetMesh& m, const Vec3& p, const Vec3& home, const std:
     }
     const double q_i = worst_quality(m, cav.tets, ctx.quality);
     const bool on_boundary = !split.empty();
+    SizeBounds bounds;  // size limits: N = the edges of the cavity
+    if (ctx.size_limits) {
+        bounds = neighbourhood_bounds(m, *ctx.size_limits, cav.tets);
+        // The coned edges (p, x) are created first: checked before anything
+        // else, so that cavity improvement starts from a state within the
+        // rule (its own operations are then judged against valid edges).
+        for (const auto& t : cav.new_tets)
+            for (VertexId x : t)
+                if (x != kNone && !bounds.within(ctx.size_limits->ratio(p, m.point(x)))) {
+                    ctx.size_limits->count_rejection();
+                    return record(), out;
+                }
+    }
 
     Checkpoint cp = m.checkpoint();
     VertexData data;
@@ -107,10 +131,20 @@ OpOutcome attempt_insert(TetMesh& m, const Vec3& p, const Vec3& home, const std:
         for (auto& x : t)
             if (x == kNone) x = v;
     std::vector<TetId> K;
+    // Vertices strictly inside the cavity lose their tets and stay as
+    // isolated vertices (none with keep_vertices).
     m.replace_tets(cav.tets, fresh, &K);
     if (on_boundary) setup_boundary_vertex(m, v, home, opt.classification);
     const double q_k = improve_cavity(m, v, K, q_i, opt, ctx);
-    const bool ok = (!ctx.require_improvement || q_k > q_i) && (!ctx.accept || ctx.accept(m, K));
+    bool ok = !ctx.require_improvement || q_k > q_i;
+    if (ok && forbid_a != kNone && m.find_edge_tet(forbid_a, forbid_b) != kNone) ok = false;
+    // Size limits: every edge at the new vertex is created (§6.2); the flips
+    // and smoothing of cavity improvement were checked one by one.
+    if (ok && ctx.size_limits && !vertex_edges_within(m, *ctx.size_limits, v, bounds)) {
+        ctx.size_limits->count_rejection();
+        ok = false;
+    }
+    ok = ok && (!ctx.accept || ctx.accept(m, K));
     if (!ok) {
         m.rollback(cp);
         return record(), out;
@@ -120,6 +154,30 @@ OpOutcome attempt_insert(TetMesh& m, const Vec3& p, const Vec3& home, const std:
     out.removed = std::move(cav.tets);
     out.created = std::move(K);
     return record(), out;
+}
+
+}  // namespace
+
+OpOutcome attempt_insert(TetMesh& m, const Vec3& p, const Vec3& home, const std::vector<TetId>& roots,
+                         const std::vector<FaceRef>& split, const InsertionOptions& opt, const OpContext& ctx) {
+    return insert_impl(m, p, home, roots, split, opt, ctx, kNone, kNone);
+}
+
+OpOutcome split_edge(TetMesh& m, VertexId a, VertexId b, const InsertionOptions& opt, const OpContext& ctx) {
+    const TetId t = m.find_edge_tet(a, b);
+    if (t == kNone) return {};
+    EdgeRing ring;
+    detail::ring_from_tet(m, t, a, b, ring);
+    const Vec3 p = 0.5 * (m.point(a) + m.point(b));
+    if (!ring.boundary) return insert_impl(m, p, p, ring.tets, {}, opt, ctx, a, b);
+    if (!opt.boundary_insertion) return {};
+    // The two boundary faces of the edge: in the first and last ring tets,
+    // opposite the ring's second and second-to-last vertices.
+    const TetId t_first = ring.tets.front(), t_last = ring.tets.back();
+    const std::vector<FaceRef> split = {{t_first, m.local_index(t_first, ring.ring[1])},
+                                        {t_last, m.local_index(t_last, ring.ring[ring.ring.size() - 2])}};
+    const Vec3 home = 0.5 * (m.vertex_data(a).home + m.vertex_data(b).home);
+    return insert_impl(m, p, home, ring.tets, split, opt, ctx, a, b);
 }
 
 std::vector<TetId> insertion_pass(TetMesh& m, const std::vector<TetId>& K, const InsertionOptions& opt,

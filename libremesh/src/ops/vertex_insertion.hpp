@@ -31,8 +31,20 @@ struct InsertionOptions {
 /// result only if the worst tet of K beats the worst deleted tet (§3.4.3).
 /// `home` is the vertex's home position for quadric smoothing (== p inside).
 /// `split` lists the boundary faces p lies on (empty for an interior point).
+/// Vertices strictly inside the cavity are left isolated (with
+/// opt.cavity.keep_vertices there are none).
+/// Cavity improvement always hill-climbs; with ctx.require_improvement ==
+/// false (size control) the final quality test is skipped. ctx.size_limits,
+/// if set, must accept every edge at the new vertex (size/size_limits.hpp).
 OpOutcome attempt_insert(TetMesh& mesh, const Vec3& p, const Vec3& home, const std::vector<TetId>& roots,
                          const std::vector<FaceRef>& split, const InsertionOptions& opt, const OpContext& ctx);
+
+/// VertexInsertSize (Listing 6.2): insertion at the midpoint of edge (a, b)
+/// (roots: the tets around it; a boundary edge splits its two boundary faces,
+/// unless opt.boundary_insertion is false: then no-op). Fails if the edge
+/// still exists afterwards. Size control calls it with
+/// ctx.require_improvement = false and opt.cavity.keep_vertices = true.
+OpOutcome split_edge(TetMesh& mesh, VertexId a, VertexId b, const InsertionOptions& opt, const OpContext& ctx);
 
 /// InsertionPass (Listing 4.4): for each tet of K still alive, try its
 /// boundary-face barycenters, then its barycenter, then its boundary-edge

@@ -11,6 +11,8 @@
 #include "ops/smoothing_pass.hpp"
 #include "ops/topological_pass.hpp"
 #include "ops/vertex_insertion.hpp"
+#include "size/size_control.hpp"
+#include "size/size_limits.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -38,6 +40,16 @@ void validate(const ImproveOptions& o) {
     if (o.quadric_scale < 0 || !std::isfinite(o.quadric_offset)) throw OptionError("invalid quadric parameters");
     if (o.max_rounds < 0 || o.max_failed_rounds < 1) throw OptionError("invalid round limits");
     if (!(o.worst_fraction > 0 && o.worst_fraction <= 1)) throw OptionError("worst fraction must be in (0, 1]");
+    if (o.keep_sizes && o.size_field)
+        throw OptionError("keep-sizes (ideal length = the input's median edge) and a size field exclude each other");
+    const bool sized = o.keep_sizes || o.size_field;
+    if (!sized && (o.size_shortest != 0 || o.size_longest != 0))
+        throw OptionError("a size range (s, l) needs a size field or keep-sizes");
+    if (o.size_shortest != 0 && !(o.size_shortest > 0 && o.size_shortest <= 1))
+        throw OptionError("size range: s must be in (0, 1], got " + std::to_string(o.size_shortest));
+    if (o.size_longest != 0 && !(o.size_longest >= 1 && std::isfinite(o.size_longest)))
+        throw OptionError("size range: l must be a finite number >= 1, got " + std::to_string(o.size_longest));
+    if (o.size_max_rounds < 0) throw OptionError("size_max_rounds must be >= 0");
 }
 
 bool goal_requested(const ImproveOptions& o) { return o.min_angle_goal > 0 || o.max_angle_goal < 180; }
@@ -100,6 +112,20 @@ public:
         // Switching smoothing off switches it off inside contraction and insertion too.
         m_contract.smooth_merged_vertex = o.smoothing;
         m_insert.smooth_cavity = o.smoothing;
+        // Size control (ch. 6): ℓ, s, l; the limits apply to every operation.
+        if (o.keep_sizes || o.size_field) {
+            SizeField field = o.size_field;
+            if (o.keep_sizes) {
+                const double median = median_edge_length(mesh);
+                if (!(median > 0)) throw OptionError("keep-sizes: the mesh has no edge of positive length");
+                field = SizeField::constant(median);
+                field.set_description("median input edge length " + std::to_string(median));
+            }
+            const double s = o.size_shortest != 0 ? o.size_shortest : o.keep_sizes ? 1.0 : 0.5;
+            const double l = o.size_longest != 0 ? o.size_longest : o.keep_sizes ? 2.5 : 1.5;
+            m_limits.emplace(field, s, l);
+            m_ctx.size_limits = &*m_limits;
+        }
     }
 
     ImproveResult run() {
@@ -107,7 +133,16 @@ public:
         r.before = summarize_quality(m_mesh, m_opt.quality);
         m_current = r.before;
         m_best = r.before;
-        if (goal_met(m_opt, m_current)) return finish(r, "goal met by the input");
+        if (m_limits) {
+            r.size.active = true;
+            r.size.field = m_limits->field.description();
+            r.size.shortest = m_limits->shortest;
+            r.size.longest = m_limits->longest;
+            r.size.before = summarize_edge_lengths(m_mesh, m_limits->field, m_limits->shortest, m_limits->longest);
+            r.size.after_phase = r.size.before;
+            if (m_opt.size_field && m_opt.size_control_phase) run_size_phase(r);
+        }
+        if (goal_met(m_opt, m_current)) return finish(r, r.size.phase_ran ? "goal met" : "goal met by the input");
         // Listing 4.5 lines 1-3: the easy repairs, once each over the whole mesh.
         run_pass(r, Pass::smoothing, std::nullopt);
         run_pass(r, Pass::topological, std::nullopt);
@@ -150,6 +185,60 @@ private:
         if (m_opt.time_limit > 0 && elapsed() >= m_opt.time_limit) return "time limit reached";
         if (m_cancelled) return "cancelled by the caller";
         return {};
+    }
+
+    // The size-control phase (§6.3) before the schedule. Its passes are
+    // recorded like the others but may lower the quality (not regressions).
+    void run_size_phase(ImproveResult& r) {
+        const auto t0 = Clock::now();
+        SizeControlSettings st;
+        st.smoothing = m_smooth;
+        st.topological = m_topo;
+        st.contraction = m_contract;
+        st.insertion = m_insert;
+        st.smoothing_enabled = enabled(Pass::smoothing);
+        st.topological_enabled = enabled(Pass::topological);
+        st.contraction_enabled = m_opt.contraction;
+        st.insertion_enabled = m_opt.insertion;
+        st.max_rounds = m_opt.size_max_rounds;
+        st.stop = [this] {
+            return m_cancelled || (m_opt.time_limit > 0 && elapsed() >= m_opt.time_limit);
+        };
+        st.after_pass = [this, &r](const std::string& name, long successes) {
+            if (m_opt.check_each_pass) {
+                auto rep = check_mesh(m_mesh);
+                if (!rep.ok()) throw std::logic_error("mesh invalid after " + name + " pass: " + rep.problems.front());
+            }
+            m_current = summarize_quality(m_mesh, m_opt.quality);
+            PassRecord p;
+            p.name = name;
+            p.elapsed = elapsed();
+            p.min_dihedral = m_current.min_dihedral_deg;
+            p.max_dihedral = m_current.max_dihedral_deg;
+            p.worst_quality = worst_of(m_current, m_opt.quality.measure);
+            p.tets = m_current.tets;
+            p.success = successes > 0;
+            r.passes.push_back(p);
+            std::ostringstream status;
+            status << std::fixed << std::setprecision(2) << name << " pass: " << successes << " changes, dihedral "
+                   << p.min_dihedral << "-" << p.max_dihedral << " deg, " << p.tets << " tets, " << p.elapsed << " s";
+            m_log.info(status.str());
+            if (m_progress && !m_progress("improve", -1.0, status.str())) m_cancelled = true;
+        };
+        const SizeControlResult res = run_size_control(m_mesh, *m_limits, st, m_ctx);
+        r.size.phase_ran = res.ran;
+        r.size.phase_rounds = res.rounds;
+        r.size.phase_contractions = res.contractions;
+        r.size.phase_insertions = res.insertions;
+        r.size.phase_equalized = res.equalized;
+        r.size.phase_stop_reason = res.stop_reason;
+        r.size.phase_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+        r.size.after_phase = summarize_edge_lengths(m_mesh, m_limits->field, m_limits->shortest, m_limits->longest);
+        m_resized = res.contractions + res.insertions + res.equalized > 0;
+        // The schedule judges progress from here on.
+        m_current = summarize_quality(m_mesh, m_opt.quality);
+        m_best = m_current;
+        m_phase_end = m_current;
     }
 
     enum class Pass { smoothing, topological, contraction, insertion };
@@ -313,11 +402,18 @@ private:
         r.after = m_current;
         r.seconds = elapsed();
         r.stop_reason = why;
-        const double w0 = worst_of(r.before, m_opt.quality.measure), w1 = worst_of(r.after, m_opt.quality.measure);
+        // With a size-control phase the schedule's baseline is the resized mesh.
+        const QualitySummary& base = m_phase_end ? *m_phase_end : r.before;
+        const double w0 = worst_of(base, m_opt.quality.measure), w1 = worst_of(r.after, m_opt.quality.measure);
         r.status = goal_met(m_opt, r.after) ? ImproveStatus::goal_met
-                   : (r.passes.empty() || (w1 <= w0 && r.before.thresholded_means == r.after.thresholded_means))
+                   : m_resized ? ImproveStatus::improved
+                   : (r.passes.empty() || (w1 <= w0 && base.thresholded_means == r.after.thresholded_means))
                        ? ImproveStatus::unchanged
                        : ImproveStatus::improved;
+        if (m_limits) {
+            r.size.after = summarize_edge_lengths(m_mesh, m_limits->field, m_limits->shortest, m_limits->longest);
+            r.size.rejections = m_limits->rejections.load();
+        }
         for (int k = 0; k < static_cast<int>(OpKind::count); ++k) {
             const auto& c = m_stats.ops[k];
             if (c.attempts == 0) continue;
@@ -339,6 +435,9 @@ private:
     ContractionOptions m_contract;
     InsertionOptions m_insert;
     QualitySummary m_current, m_best;
+    std::optional<QualitySummary> m_phase_end;  // quality right after the size-control phase
+    std::optional<SizeLimits> m_limits;          // size control, if requested
+    bool m_resized = false;                      // the size-control phase changed the mesh
     bool m_cancelled = false;
     std::unordered_set<std::uint64_t> m_failed_insertions;
 };
@@ -367,6 +466,33 @@ std::string improve_result_to_json(const ImproveResult& r) {
     summary(r.before);
     o << ", \"after\": ";
     summary(r.after);
+    if (r.size.active) {
+        auto edges = [&](const EdgeLengthSummary& e) {
+            o << "{\"edges\": " << e.edges << ", \"min_length\": " << e.min_length
+              << ", \"median_length\": " << e.median_length << ", \"max_length\": " << e.max_length
+              << ", \"min_ratio\": " << e.min_ratio << ", \"median_ratio\": " << e.median_ratio
+              << ", \"max_ratio\": " << e.max_ratio << ", \"too_short\": " << e.too_short
+              << ", \"too_long\": " << e.too_long << ", \"fraction_in_range\": " << e.fraction_in_range << "}";
+        };
+        std::string field;
+        for (char c : r.size.field) {
+            if (c == '"' || c == '\\') field += '\\';
+            field += c;
+        }
+        o << ", \"size\": {\"field\": \"" << field << "\", \"shortest\": " << r.size.shortest
+          << ", \"longest\": " << r.size.longest << ", \"phase_ran\": " << (r.size.phase_ran ? "true" : "false")
+          << ", \"phase_rounds\": " << r.size.phase_rounds << ", \"phase_contractions\": " << r.size.phase_contractions
+          << ", \"phase_insertions\": " << r.size.phase_insertions << ", \"phase_equalized\": " << r.size.phase_equalized
+          << ", \"phase_seconds\": " << r.size.phase_seconds
+          << ", \"phase_stop_reason\": \"" << r.size.phase_stop_reason << "\", \"rejections\": " << r.size.rejections
+          << ", \"before\": ";
+        edges(r.size.before);
+        o << ", \"after_phase\": ";
+        edges(r.size.after_phase);
+        o << ", \"after\": ";
+        edges(r.size.after);
+        o << "}";
+    }
     o << ", \"operations\": [";
     for (size_t i = 0; i < r.operations.size(); ++i) {
         const auto& c = r.operations[i];
