@@ -69,13 +69,6 @@ else
     fail=1
 fi
 
-# ---- BEGIN step-API escape hatch: remove this block once libremesh/src/dynamic/ has landed ----
-nmflags="-C --defined-only"; [ "${lib##*.}" = so ] && nmflags="$nmflags -D"
-if ! nm $nmflags "$lib" 2>/dev/null | grep -q 'remesh::DynamicMesher::DynamicMesher('; then
-    echo "skip step_api: the installed library does not define remesh::DynamicMesher yet (step API not implemented)"
-    exit $fail
-fi
-# ---- END step-API escape hatch ----
 
 # 3. step_api: the dynamic step API on a twisted box.
 if consumer step_api; then
