@@ -54,7 +54,9 @@ double dihedral_extreme(const MeshData& m, bool want_min) {
 
 TEST_CASE("DynamicMesher: transfer maps are partitions of unity and conserve integrals", "[dynamic]") {
     DynamicOptions o;
-    o.boundary = BoundaryMode::fixed;  // the domain is kept exactly: conservation must be exact
+    // Both modes keep the domain exactly (constrained: only flat facets and
+    // straight ridges slide): conservation must be exact.
+    o.boundary = GENERATE(BoundaryMode::fixed, BoundaryMode::constrained);
     o.min_dihedral = 15;
     o.max_dihedral = 160;
     o.check_each_step = true;
