@@ -36,6 +36,17 @@ for f in frames[1:]:
     assert abs(q["volume"] - ref["volume"]) < 2e-3 * ref["volume"], (f, q["volume"], ref["volume"])
 print("ok   deform twist: 12 steps, cumulative remeshed volume %.2f%%" % (100 * cum))
 PY
+"$REMESH" deform "$DATA/cube1k.node" -o "$tmp/pinch" --motion pinch --pinch-depth 0.6 --steps 8 --check --no-vtu --quiet \
+    || { echo "FAIL deform pinch"; fail=1; }
+/usr/bin/python3 - "$tmp/pinch/steps.csv" <<'PY' || fail=1
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 8
+for r in rows:
+    assert int(r["inverted"]) == 0, r
+    assert float(r["min_dihedral"]) >= 10 - 1e-9 and float(r["max_dihedral"]) <= 170 + 1e-9, r
+print("ok   deform pinch: 8 steps within 10-170, cumulative remeshed volume %.2f%%" % (100 * float(rows[-1]["remeshed_volume_cumulative"])))
+PY
 "$REMESH" deform "$DATA/cube1k.node" -o "$tmp/none" --motion pinch --steps 3 --schedule none --prepare none --no-vtu --quiet \
     || { echo "FAIL deform --schedule none"; fail=1; }
 [ -e "$tmp/none/steps.csv" ] && [ ! -e "$tmp/none/deform.pvd" ] || { echo "FAIL --no-vtu outputs"; fail=1; }
