@@ -51,6 +51,40 @@ double abs_volume(const std::array<Vec3, 4>& p) {
     return std::abs((p[1] - p[0]).dot((p[2] - p[0]).cross(p[3] - p[0]))) / 6.0;
 }
 
+/// Makes the overlap volumes consistent: every new tet's row sums to its
+/// volume and every old tet's column to its volume, by alternating scaling
+/// (Sinkhorn). Clipping slivers is accurate only to ~1e-6 relative, and
+/// normalizing rows alone would let such errors break the conservation of
+/// Σ V f. Only where the region kept its volume (fixed or constrained
+/// boundary); elsewhere the rows are normalized as they are.
+template <class Rows>
+void balance_overlaps(Rows& rows, const std::vector<double>& new_volume, const std::vector<double>& old_volume) {
+    double vn = 0.0, vo = 0.0;
+    for (double v : new_volume) vn += v;
+    for (double v : old_volume) vo += v;
+    if (!(std::abs(vn - vo) <= 1e-9 * vo)) return;
+    std::vector<double> col(old_volume.size());
+    for (int iter = 0; iter < 50; ++iter) {
+        double worst = 0.0;
+        for (size_t k = 0; k < rows.size(); ++k) {
+            double r = 0.0;
+            for (const auto& o : rows[k]) r += o.w;
+            worst = std::max(worst, std::abs(r - new_volume[k]) / new_volume[k]);
+            if (r > 0.0)
+                for (auto& o : rows[k]) o.w *= new_volume[k] / r;
+        }
+        std::fill(col.begin(), col.end(), 0.0);
+        for (const auto& row : rows)
+            for (const auto& o : row) col[o.old_local] += o.w;
+        for (size_t i = 0; i < col.size(); ++i)
+            if (col[i] > 0.0) worst = std::max(worst, std::abs(col[i] - old_volume[i]) / old_volume[i]);
+        if (worst < 1e-15) break;
+        for (auto& row : rows)
+            for (auto& o : row)
+                if (col[o.old_local] > 0.0) o.w *= old_volume[o.old_local] / col[o.old_local];
+    }
+}
+
 /// Weights for a point outside the old domain (quadric smoothing moved a
 /// boundary vertex off it). Linear extrapolation from the best-shaped old tet
 /// at the vertex (or the nearest one), so that linear fields — positions, a
@@ -108,39 +142,50 @@ void build_transfer_maps(const TetMesh& mesh, const RemeshedRegion& region, cons
     const TetLocator locator(indexed);
 
     // Per-tet map: the kept tets 1:1, the remeshed ones by volume overlap.
+    // First the overlap volumes W(k, i) of every remeshed new tet k with the
+    // old remeshed tets i.
+    struct Overlap {
+        int old_local;
+        double w;
+    };
+    const size_t nk = region.new_tets.size();
+    std::vector<std::vector<Overlap>> rows(nk);
+    std::vector<double> new_volume(nk, 0.0), old_volume(region.old_tets.size(), 0.0);
+    for (size_t i = 0; i < old_geom.size(); ++i) old_volume[i] = abs_volume(old_geom[i]);
+    std::vector<int> cand;
+    for (size_t k = 0; k < nk; ++k) {
+        const std::array<Vec3, 4> g = corners(mesh, mesh.tet(region.new_tets[k]));
+        new_volume[k] = abs_volume(g);
+        Vec3 lo = g[0], hi = g[0];
+        for (const Vec3& p : g) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+        locator.candidates(lo, hi, cand);
+        for (int i : cand) {
+            const double w = tet_intersection_volume(g, old_geom[i]);
+            if (w > 1e-14 * new_volume[k]) rows[k].push_back({i, w});
+        }
+        if (rows[k].empty()) {
+            // Outside the old domain (quadric smoothing moved the boundary
+            // out): the old tet nearest to the centroid.
+            rows[k].push_back({locator.locate((g[0] + g[1] + g[2] + g[3]) / 4.0).id, new_volume[k]});
+        }
+    }
+    balance_overlaps(rows, new_volume, old_volume);
     std::vector<std::int32_t> changed_row(new_num.tets, -1);
-    for (size_t k = 0; k < region.new_tets.size(); ++k) changed_row[new_num.tet_index[region.new_tets[k]]] = static_cast<int>(k);
+    for (size_t k = 0; k < nk; ++k) changed_row[new_num.tet_index[region.new_tets[k]]] = static_cast<int>(k);
     maps.tet_offsets.reserve(new_num.tets + 1);
     maps.tet_offsets.push_back(0);
-    std::vector<int> cand;
     for (TetId t = 0; t < mesh.tet_capacity(); ++t) {
         if (!mesh.tet_alive(t)) continue;
-        const int j = new_num.tet_index[t];
-        if (changed_row[j] < 0) {
+        const int k = changed_row[new_num.tet_index[t]];
+        if (k < 0) {
             maps.tet_sources.push_back(old_num.tet_index[t]);
             maps.tet_weights.push_back(1.0);
         } else {
-            const std::array<Vec3, 4> g = corners(mesh, mesh.tet(t));
-            Vec3 lo = g[0], hi = g[0];
-            for (const Vec3& p : g) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-            locator.candidates(lo, hi, cand);
-            const size_t row_start = maps.tet_sources.size();
             double total = 0.0;
-            for (int i : cand) {
-                const double w = tet_intersection_volume(g, old_geom[i]);
-                if (!(w > 1e-14 * abs_volume(g))) continue;
-                maps.tet_sources.push_back(old_num.tet_index[region.old_handles[i]]);
-                maps.tet_weights.push_back(w);
-                total += w;
-            }
-            if (total > 0.0) {
-                for (size_t e = row_start; e < maps.tet_sources.size(); ++e) maps.tet_weights[e] /= total;
-            } else {
-                // Outside the old domain (quadric smoothing moved the boundary
-                // out): take the old tet nearest to the centroid.
-                const auto loc = locator.locate((g[0] + g[1] + g[2] + g[3]) / 4.0);
-                maps.tet_sources.push_back(old_num.tet_index[region.old_handles[loc.id]]);
-                maps.tet_weights.push_back(1.0);
+            for (const Overlap& o : rows[k]) total += o.w;
+            for (const Overlap& o : rows[k]) {
+                maps.tet_sources.push_back(old_num.tet_index[region.old_handles[o.old_local]]);
+                maps.tet_weights.push_back(o.w / total);
             }
         }
         maps.tet_offsets.push_back(static_cast<std::int32_t>(maps.tet_sources.size()));
