@@ -68,10 +68,13 @@ Scan scan(const TetMesh& mesh, const QualityBound& bound) {
     for (TetId t = 0; t < mesh.tet_capacity(); ++t) {
         if (!mesh.tet_alive(t)) continue;
         const TetVertices& v = mesh.tet(t);
-        if (!positively_oriented(mesh, v)) ++s.inverted;
-        if (bound.bad(mesh, t)) ++s.bad;
+        const bool positive = positively_oriented(mesh, v);
+        s.inverted += !positive;
+        // One angle evaluation per tet serves both the bound and the extremes
+        // (this scan is the whole cost of a step without bad tets).
         const auto a = dihedral_angles(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
         const auto [lo, hi] = std::minmax_element(a.begin(), a.end());
+        s.bad += bound.min_quality > 0.0 ? bound.bad(mesh, t) : !positive || *lo < bound.min_angle || *hi > bound.max_angle;
         s.min_dihedral = std::min(s.min_dihedral, *lo / kDeg);
         s.max_dihedral = std::max(s.max_dihedral, *hi / kDeg);
         s.volume += mesh.volume(t);

@@ -30,14 +30,7 @@ struct Census {
 
 Census census(const TetMesh& mesh, const SizeLimits& limits) {
     std::vector<std::pair<VertexId, VertexId>> edges;
-    edges.reserve(static_cast<size_t>(mesh.num_tets()) * 6);
-    for (TetId t = 0; t < mesh.tet_capacity(); ++t) {
-        if (!mesh.tet_alive(t)) continue;
-        const auto& v = mesh.tet(t);
-        for (const auto& e : kEdgeVertex) edges.emplace_back(std::min(v[e[0]], v[e[1]]), std::max(v[e[0]], v[e[1]]));
-    }
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    unique_edges(mesh, edges);
     Census c;
     c.edges = static_cast<long>(edges.size());
     for (const auto& [a, b] : edges) {

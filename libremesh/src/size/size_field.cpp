@@ -6,6 +6,7 @@
 #include <remesh/size_field.hpp>
 
 #include "io/text_input.hpp"
+#include "size/size_limits.hpp"
 #include "io/vtk_support.hpp"
 
 #include <vtkDataArray.h>
@@ -224,17 +225,6 @@ std::vector<double> read_text_sizes(const std::string& path, std::size_t vertice
     return v;
 }
 
-void collect_edges(const TetMesh& mesh, std::vector<std::pair<VertexId, VertexId>>& edges) {
-    edges.clear();
-    edges.reserve(static_cast<size_t>(mesh.num_tets()) * 6);
-    for (TetId t = 0; t < mesh.tet_capacity(); ++t) {
-        if (!mesh.tet_alive(t)) continue;
-        const auto& v = mesh.tet(t);
-        for (const auto& e : kEdgeVertex) edges.emplace_back(std::min(v[e[0]], v[e[1]]), std::max(v[e[0]], v[e[1]]));
-    }
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-}
 
 double median_of(std::vector<double>& x) {
     if (x.empty()) return 0.0;
@@ -246,6 +236,18 @@ double median_of(std::vector<double>& x) {
 }
 
 }  // namespace
+
+void unique_edges(const TetMesh& mesh, std::vector<std::pair<VertexId, VertexId>>& edges) {
+    edges.clear();
+    edges.reserve(static_cast<size_t>(mesh.num_tets()) * 6);
+    for (TetId t = 0; t < mesh.tet_capacity(); ++t) {
+        if (!mesh.tet_alive(t)) continue;
+        const auto& v = mesh.tet(t);
+        for (const auto& e : kEdgeVertex) edges.emplace_back(std::min(v[e[0]], v[e[1]]), std::max(v[e[0]], v[e[1]]));
+    }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+}
 
 SizeField SizeField::constant(double length) {
     if (!positive_finite(length)) throw OptionError("ideal edge length must be a positive number, got " + num(length));
@@ -343,7 +345,7 @@ EdgeLengthSummary summarize_edge_lengths(const TetMesh& mesh, const SizeField& f
                                          double longest) {
     EdgeLengthSummary s;
     std::vector<std::pair<VertexId, VertexId>> edges;
-    collect_edges(mesh, edges);
+    unique_edges(mesh, edges);
     s.edges = static_cast<long>(edges.size());
     if (edges.empty()) return s;
     std::vector<double> len, ratio;

@@ -136,4 +136,7 @@ struct VertexEdgeSnapshot {
 bool vertex_edges_within_limits(const TetMesh& mesh, const SizeLimits& limits, VertexId v,
                                 const VertexEdgeSnapshot& before, const SizeBounds& bounds);
 
+/// Every edge of the alive tets once, as (smaller id, larger id), ascending.
+void unique_edges(const TetMesh& mesh, std::vector<std::pair<VertexId, VertexId>>& edges);
+
 }  // namespace remesh
