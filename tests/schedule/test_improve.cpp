@@ -127,3 +127,21 @@ TEST_CASE("impossible options are rejected", "[schedule][improve]") {
     o.quality.obtuse_bias = 0;
     CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
 }
+
+TEST_CASE("on a curved domain the schedule improves without inflating the mesh", "[schedule][improve]") {
+    // octopus: a curved surface whose worst tets the (fixed) surface vertices
+    // pin; the desperation pass used to insert into most of the mesh and
+    // tripled it (1140 -> 5221 tets) for no change of the worst angle.
+    TetMesh m = load_mesh(test::data_path("octopus.node"));
+    const double vol = test::mesh_volume(m);
+    ImproveOptions o;
+    ImproveResult r = improve_mesh(m, o);
+    INFO("tets " << r.before.tets << " -> " << r.after.tets << ", " << r.after.min_dihedral_deg << "/"
+                 << r.after.max_dihedral_deg);
+    CHECK(r.quality_regressions == 0);
+    CHECK(r.after.min_dihedral_deg > r.before.min_dihedral_deg + 5);
+    CHECK(r.after.max_dihedral_deg < r.before.max_dihedral_deg - 10);
+    CHECK(r.after.tets <= 3 * r.before.tets);
+    CHECK(check_mesh(m).ok());
+    CHECK(test::mesh_volume(m) == Approx(vol).epsilon(1e-10));
+}

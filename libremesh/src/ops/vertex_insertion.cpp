@@ -65,6 +65,13 @@ double improve_cavity(TetMesh& m, VertexId p, std::vector<TetId>& K, double q_ta
         qk2 = worst_quality(m, K, ctx.quality);
     } while (--attempts > 0 && qk2 > qk);
     if (!opt.smooth_cavity) return qk2;
+    // Deviation for speed: the smoothing phase rarely lifts a cavity from far
+    // below the target to above it, and it is most of an attempt's cost
+    // (cube1k, lshape: of the attempts below 0.75 q_target here, ~1 in 700
+    // succeeded — about 3 % of all successes — while they were ~half the failures).
+    // Not under size limits: there insertion is what balances the schedule's
+    // contractions, and cutting it short let keep-sizes coarsen a mesh by 70 %.
+    if (outer.require_improvement && !outer.size_limits && qk2 < opt.abandon_ratio * q_target) return qk2;
     std::vector<TetId> lagging;
     do {
         qk = qk2;

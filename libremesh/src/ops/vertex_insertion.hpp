@@ -23,6 +23,11 @@ struct InsertionOptions {
     /// Cavity smoothing visits the vertices of tets of K with quality at most
     /// this factor times the worst deleted tet's (the ones success depends on).
     double smoothing_margin = 1.25;
+    /// Cavity improvement skips its smoothing phase (and the insertion fails)
+    /// when the topological phase leaves the cavity's worst quality below this
+    /// fraction of the worst deleted tet's; 0 never skips. Only consulted
+    /// when the insertion must improve quality and no size limits are set.
+    double abandon_ratio = 0.75;
     BoundaryOptions classification{};     ///< for classifying new boundary vertices
 };
 

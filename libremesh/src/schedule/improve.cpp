@@ -73,18 +73,41 @@ double worst_of(const QualitySummary& s, Measure m) {
 // tet; smoothing then "succeeds" forever by nudging it by 1e-12 and the
 // aggressive passes never run, so we ask the worst quality to rise by 1e-5 too.
 constexpr double kMeanGain = 1e-4, kWorstGain = 1e-5;
-bool pass_succeeded(const QualitySummary& before, const QualitySummary& after, Measure m) {
-    for (size_t i = 0; i < before.thresholded_means.size(); ++i)
-        if (after.thresholded_means[i] >= before.thresholded_means[i] + kMeanGain) return true;
-    return worst_of(after, m) >= worst_of(before, m) + kWorstGain;
+constexpr int kSmoothingChain = 3;
+// The two deviations for speed (the smoothing chain cut above and the early
+// abandonment of insertions, InsertionOptions::abandon_ratio) apply to meshes
+// of at least this many tets. On smaller ones a pass costs milliseconds, and
+// the random meshes' last degrees come from the full schedule: with the
+// deviations rand1 ended at 37.2° instead of 41.2°, rand2 at 31.7° instead of 36.4°.
+constexpr long kFastScheduleMinTets = 2000;
+
+// Which thresholded means count. Those whose threshold lies below the worst
+// quality are constant (every tet is above them); those far above it move
+// whenever anything anywhere improves — on curved domains, whose worst tets
+// are pinned by the surface, insertion then kept "succeeding" for minutes
+// while it refined good regions and tripled the mesh (octopus: 1140 → 5221
+// tets for 11.36° that was reached in 3 s). So, deviating from §4.3, a pass is
+// judged by the worst quality and by the means up to the first threshold
+// above the worst quality: progress in the bad tets, as §4.3 intends.
+struct Progress {
+    std::array<double, 7> thresholds{};
+    std::array<double, 7> means{};
+    double worst = 0.0;
+};
+
+Progress progress_of(const QualitySummary& s) {
+    Progress p;
+    p.thresholds = thresholded_mean_thresholds(s.measure);
+    p.means = s.thresholded_means;
+    p.worst = worst_of(s, s.measure);
+    return p;
 }
 
-std::vector<TetId> all_tets(const TetMesh& mesh) {
-    std::vector<TetId> k;
-    k.reserve(mesh.num_tets());
-    for (TetId t = 0; t < mesh.tet_capacity(); ++t)
-        if (mesh.tet_alive(t)) k.push_back(t);
-    return k;
+bool pass_succeeded(const Progress& before, const Progress& after) {
+    if (after.worst >= before.worst + kWorstGain) return true;
+    for (size_t i = 0; i < before.means.size(); ++i)
+        if (after.means[i] >= before.means[i] + kMeanGain) return true;
+    return false;
 }
 
 class Schedule {
@@ -109,6 +132,7 @@ public:
         m_insert.smoothing = m_smooth;
         m_insert.topological = m_topo;
         m_insert.boundary_insertion = o.boundary_insertion;
+        m_abandon_ratio = m_insert.abandon_ratio;
         // Switching smoothing off switches it off inside contraction and insertion too.
         m_contract.smooth_merged_vertex = o.smoothing;
         m_insert.smooth_cavity = o.smoothing;
@@ -132,7 +156,7 @@ public:
         ImproveResult r;
         r.before = summarize_quality(m_mesh, m_opt.quality);
         m_current = r.before;
-        m_best = r.before;
+        m_best = progress_of(r.before);
         if (m_limits) {
             r.size.active = true;
             r.size.field = m_limits->field.description();
@@ -147,19 +171,26 @@ public:
         run_pass(r, Pass::smoothing, std::nullopt);
         run_pass(r, Pass::topological, std::nullopt);
         run_pass(r, Pass::contraction, std::nullopt);
-        int failed = 0;
+        int failed = 0, smoothing_chain = 0;
         for (int round = 0; round < m_opt.max_rounds && failed < m_opt.max_failed_rounds; ++round) {
             if (auto why = stop_reason(); !why.empty()) return finish(r, why);
             // Progress is measured against the best value each indicator has
             // reached so far, not against the start of the round: thresholded
             // means can fall and rise again (smoothing trades good tets for the
             // worst), and such an oscillation must not count as progress forever.
-            const QualitySummary start = m_best;
-            auto improved = [&] { return pass_succeeded(start, m_current, m_opt.quality.measure); };
-            if (run_pass(r, Pass::smoothing, std::nullopt) && improved()) {
+            const Progress start = m_best;
+            auto improved = [&] { return pass_succeeded(start, progress()); };
+            // A chain of successful smoothing passes is cut after
+            // kSmoothingChain: its tail gains ~0.01° per pass (Gauss-Seidel
+            // converging), while the topological and insertion passes that
+            // follow make the real jumps and the loop returns to smoothing.
+            const bool chain_cut = smoothing_chain >= kSmoothingChain && m_current.tets >= kFastScheduleMinTets;
+            if (!chain_cut && run_pass(r, Pass::smoothing, std::nullopt) && improved()) {
                 failed = 0;
+                ++smoothing_chain;
                 continue;
             }
+            smoothing_chain = 0;
             if (run_pass(r, Pass::topological, std::nullopt) && improved()) {
                 failed = 0;
                 continue;
@@ -237,7 +268,7 @@ private:
         m_resized = res.contractions + res.insertions + res.equalized > 0;
         // The schedule judges progress from here on.
         m_current = summarize_quality(m_mesh, m_opt.quality);
-        m_best = m_current;
+        m_best = progress();
         m_phase_end = m_current;
     }
 
@@ -263,11 +294,16 @@ private:
     }
 
     // The worst worst_fraction of tets, or (desperate) every tet with a
-    // dihedral angle below 40 or above 140 degrees (Listing 4.5).
+    // dihedral angle below 40 or above 140 degrees (Listing 4.5) — among those
+    // whose quality is below desperation_cap(). On curved domains, whose
+    // worst tets are pinned by the surface, most tets fail the angle test, and
+    // inserting into all of them doubled the mesh in one pass for nothing
+    // (octopus: 1343 → 2936 tets, then → 5119, worst angle unchanged).
     std::vector<TetId> target_tets(bool desperate) const {
         std::vector<std::pair<double, TetId>> q;
         q.reserve(m_mesh.num_tets());
         const double lo = 40.0 * M_PI / 180.0, hi = 140.0 * M_PI / 180.0;
+        const double cap = desperation_cap();
         for (TetId t = 0; t < m_mesh.tet_capacity(); ++t) {
             if (!m_mesh.tet_alive(t)) continue;
             if (desperate) {
@@ -276,7 +312,9 @@ private:
                 const auto [mn, mx] = std::minmax_element(ang.begin(), ang.end());
                 if (*mn >= lo && *mx <= hi) continue;
             }
-            q.emplace_back(tet_quality(m_mesh, t, m_opt.quality), t);
+            const double qt = tet_quality(m_mesh, t, m_opt.quality);
+            if (desperate && qt >= cap) continue;
+            q.emplace_back(qt, t);
         }
         std::sort(q.begin(), q.end());
         size_t n = q.size();
@@ -285,6 +323,19 @@ private:
         std::vector<TetId> k(n);
         for (size_t i = 0; i < n; ++i) k[i] = q[i].second;
         return k;
+    }
+
+    // Quality cap of the desperation pass: while the worst tet is below the
+    // fifth threshold of Table 4.1 (25° for the sine measures) — a curved
+    // domain whose worst tets the surface pins — only tets below the first
+    // threshold above the worst; otherwise none (+inf), as in Listing 4.5.
+    double desperation_cap() const {
+        const double worst = worst_of(m_current, m_opt.quality.measure);
+        const auto x = thresholded_mean_thresholds(m_opt.quality.measure);
+        if (worst >= x[4]) return INFINITY;
+        for (double xi : x)
+            if (xi > worst) return xi;
+        return INFINITY;
     }
 
     // "The whole mesh" for a pass: every tet whose quality is below the highest
@@ -300,15 +351,13 @@ private:
         return k;
     }
 
-    // m_best: elementwise best thresholded means and worst qualities so far.
+    Progress progress() const { return progress_of(m_current); }
+
+    // m_best: elementwise best thresholded means and worst quality so far.
     void record_best() {
-        for (size_t i = 0; i < m_best.thresholded_means.size(); ++i)
-            m_best.thresholded_means[i] = std::max(m_best.thresholded_means[i], m_current.thresholded_means[i]);
-        m_best.worst_min_sine = std::max(m_best.worst_min_sine, m_current.worst_min_sine);
-        m_best.worst_biased_min_sine = std::max(m_best.worst_biased_min_sine, m_current.worst_biased_min_sine);
-        m_best.worst_volume_length = std::max(m_best.worst_volume_length, m_current.worst_volume_length);
-        m_best.worst_radius_ratio = std::max(m_best.worst_radius_ratio, m_current.worst_radius_ratio);
-        m_best.worst_sqrt_radius_ratio = std::max(m_best.worst_sqrt_radius_ratio, m_current.worst_sqrt_radius_ratio);
+        const Progress now = progress();
+        for (size_t i = 0; i < m_best.means.size(); ++i) m_best.means[i] = std::max(m_best.means[i], now.means[i]);
+        m_best.worst = std::max(m_best.worst, now.worst);
     }
 
     // Hash of a tet's neighbourhood: its vertices and those of its face
@@ -367,7 +416,10 @@ private:
             case Pass::smoothing: m_smoother.run(m_mesh, K, m_ctx); break;
             case Pass::topological: topological_pass(m_mesh, K, m_ctx, m_topo); break;
             case Pass::contraction: edge_contraction_pass(m_mesh, K, m_contract, m_ctx); break;
-            case Pass::insertion: run_insertion(K); break;
+            case Pass::insertion:
+                m_insert.abandon_ratio = m_current.tets >= kFastScheduleMinTets ? m_abandon_ratio : 0.0;
+                run_insertion(K);
+                break;
         }
         const std::string n = pass_name(pass);
         if (m_opt.check_each_pass) {
@@ -384,7 +436,7 @@ private:
         p.max_dihedral = m_current.max_dihedral_deg;
         p.worst_quality = worst_of(m_current, m_opt.quality.measure);
         p.tets = m_current.tets;
-        p.success = pass_succeeded(before, m_current, m_opt.quality.measure);
+        p.success = pass_succeeded(progress_of(before), progress());
         if (p.worst_quality < worst_of(before, m_opt.quality.measure)) {
             ++r.quality_regressions;  // never expected: every operation only accepts improvements
             m_log.error("worst quality fell during the " + n + " pass");
@@ -434,11 +486,13 @@ private:
     SmoothingPass m_smoother;
     ContractionOptions m_contract;
     InsertionOptions m_insert;
-    QualitySummary m_current, m_best;
+    QualitySummary m_current;
+    Progress m_best;  // best progress indicators reached so far
     std::optional<QualitySummary> m_phase_end;  // quality right after the size-control phase
     std::optional<SizeLimits> m_limits;          // size control, if requested
     bool m_resized = false;                      // the size-control phase changed the mesh
     bool m_cancelled = false;
+    double m_abandon_ratio = 0.0;  // InsertionOptions' default, used on large meshes
     std::unordered_set<std::uint64_t> m_failed_insertions;
 };
 
