@@ -73,31 +73,25 @@ double worst_of(const QualitySummary& s, Measure m) {
 // tet; smoothing then "succeeds" forever by nudging it by 1e-12 and the
 // aggressive passes never run, so we ask the worst quality to rise by 1e-5 too.
 constexpr double kMeanGain = 1e-4, kWorstGain = 1e-5;
+// Deviations for speed (§5.2: most of the gain comes early): a chain of
+// successful smoothing passes is cut after kSmoothingChain (see run()), and
+// cavity improvement abandons hopeless insertions (InsertionOptions::
+// abandon_ratio). Both apply to meshes of at least kFastScheduleMinTets tets.
+// On smaller ones a pass costs milliseconds, and the random meshes' last
+// degrees come from the full schedule: with the deviations rand1 ended at
+// 37.2° instead of 41.2°, rand2 at 31.7° instead of 36.4°.
 constexpr int kSmoothingChain = 3;
-// The two deviations for speed (the smoothing chain cut above and the early
-// abandonment of insertions, InsertionOptions::abandon_ratio) apply to meshes
-// of at least this many tets. On smaller ones a pass costs milliseconds, and
-// the random meshes' last degrees come from the full schedule: with the
-// deviations rand1 ended at 37.2° instead of 41.2°, rand2 at 31.7° instead of 36.4°.
 constexpr long kFastScheduleMinTets = 2000;
 
-// Which thresholded means count. Those whose threshold lies below the worst
-// quality are constant (every tet is above them); those far above it move
-// whenever anything anywhere improves — on curved domains, whose worst tets
-// are pinned by the surface, insertion then kept "succeeding" for minutes
-// while it refined good regions and tripled the mesh (octopus: 1140 → 5221
-// tets for 11.36° that was reached in 3 s). So, deviating from §4.3, a pass is
-// judged by the worst quality and by the means up to the first threshold
-// above the worst quality: progress in the bad tets, as §4.3 intends.
+// The indicators a pass is judged by (§4.3): the thresholded means and the
+// worst quality.
 struct Progress {
-    std::array<double, 7> thresholds{};
     std::array<double, 7> means{};
     double worst = 0.0;
 };
 
 Progress progress_of(const QualitySummary& s) {
     Progress p;
-    p.thresholds = thresholded_mean_thresholds(s.measure);
     p.means = s.thresholded_means;
     p.worst = worst_of(s, s.measure);
     return p;
