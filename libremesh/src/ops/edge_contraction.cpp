@@ -70,7 +70,10 @@ OpOutcome try_contract(TetMesh& m, VertexId s, VertexId r, const ContractionOpti
 
     Checkpoint cp = m.checkpoint();
     std::vector<TetId> created;
-    m.replace_tets(star_r, fresh, &created);
+    if (!try_replace_tets(m, star_r, fresh, created, ctx)) {
+        m.rollback(cp);
+        return out;
+    }
     if (m.is_boundary_vertex(r)) {
         // Guard: the region covered must not change (flat boundary rules).
         if (std::abs(total_volume(m, created) - vol_before) > 1e-12 * std::abs(vol_before)) {

@@ -173,7 +173,11 @@ bool apply_replacement(TetMesh& mesh, const std::vector<TetId>& old_tets, const 
     }
     const Checkpoint cp = mesh.checkpoint();
     std::vector<TetId> created;
-    mesh.replace_tets(old_tets, new_tets, &created);
+    if (!try_replace_tets(mesh, old_tets, new_tets, created, ctx)) {
+        mesh.rollback(cp);
+        out = OpOutcome{};
+        return false;
+    }
     if (ctx.accept && !ctx.accept(mesh, created)) {
         mesh.rollback(cp);
         out = OpOutcome{};

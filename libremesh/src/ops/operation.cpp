@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
 
 namespace remesh {
 
@@ -42,6 +43,18 @@ double worst_quality(const TetMesh& mesh, const std::vector<TetId>& tets, const 
     for (TetId t : tets)
         if (mesh.tet_alive(t)) w = std::min(w, tet_quality(mesh, t, q));
     return w;
+}
+
+bool try_replace_tets(TetMesh& mesh, const std::vector<TetId>& old_tets, const std::vector<TetVertices>& new_tets,
+                      std::vector<TetId>& created, const OpContext& ctx) {
+    try {
+        mesh.replace_tets(old_tets, new_tets, &created);
+        return true;
+    } catch (const std::logic_error& e) {  // replace_tets validates before it changes anything
+        if (ctx.logger) ctx.logger->debug(std::string("operation refused: ") + e.what());
+        created.clear();
+        return false;
+    }
 }
 
 bool positively_oriented(const TetMesh& mesh, const TetVertices& v) {

@@ -84,6 +84,12 @@ double tet_quality(const TetMesh& mesh, TetId t, const QualityOptions& q);
 double tet_quality(const TetMesh& mesh, const TetVertices& v, const QualityOptions& q);
 /// Worst quality among the alive tets of a set (+inf if none).
 double worst_quality(const TetMesh& mesh, const std::vector<TetId>& tets, const QualityOptions& q);
+/// TetMesh::replace_tets, refusing instead of throwing: false (mesh
+/// unchanged, a debug message logged) when the new tets cannot be glued in —
+/// a new face that already exists outside the cavity, which valid geometry
+/// never produces but a mesh whose surface a motion folded onto itself can.
+bool try_replace_tets(TetMesh& mesh, const std::vector<TetId>& old_tets, const std::vector<TetVertices>& new_tets,
+                      std::vector<TetId>& created, const OpContext& ctx);
 /// Exact positive orientation of a candidate tet.
 bool positively_oriented(const TetMesh& mesh, const TetVertices& v);
 

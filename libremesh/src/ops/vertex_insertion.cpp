@@ -140,7 +140,10 @@ OpOutcome insert_impl(TetMesh& m, const Vec3& p, const Vec3& home, const std::ve
     std::vector<TetId> K;
     // Vertices strictly inside the cavity lose their tets and stay as
     // isolated vertices (none with keep_vertices).
-    m.replace_tets(cav.tets, fresh, &K);
+    if (!try_replace_tets(m, cav.tets, fresh, K, ctx)) {
+        m.rollback(cp);
+        return record(), out;
+    }
     if (on_boundary) setup_boundary_vertex(m, v, home, opt.classification);
     const double q_k = improve_cavity(m, v, K, q_i, opt, ctx);
     bool ok = !ctx.require_improvement || q_k > q_i;
