@@ -178,7 +178,7 @@ const char* kStepsHeader =
 const char* kPhysicsHeader =
     "step,time,kinetic,elastic,gravity,contact,momentum_x,momentum_y,momentum_z,com_x,com_y,com_z,extent_x,extent_y,"
     "extent_z,min_J,max_J,substeps,converged,linear_iterations,energy_evaluations,prescribed_error,"
-    "transfer_energy_change,transfer_metric_l2";
+    "transfer_energy_change,transfer_metric_l2,rest_from_positions,rest_from_metric";
 
 void write_rows(std::ofstream& steps, std::ofstream& physics, const StepStats& s) {
     const StepReport& r = s.report;
@@ -191,7 +191,7 @@ void write_rows(std::ofstream& steps, std::ofstream& physics, const StepStats& s
             << ',' << s.extent.y() << ',' << s.extent.z() << ',' << s.min_J << ',' << s.max_J << ',' << r.substeps << ','
             << (r.converged ? 1 : 0) << ',' << r.linear_iterations << ',' << r.energy_evaluations << ','
             << r.prescribed_error << ',' << (r.transfer.elastic_energy_after - r.transfer.elastic_energy_before) << ','
-            << r.transfer.metric_l2_change << '\n';
+            << r.transfer.metric_l2_change << ',' << r.transfer.rest_from_positions << ',' << r.transfer.rest_from_metric << '\n';
     steps.flush();
     physics.flush();
 }
@@ -208,7 +208,12 @@ std::shared_ptr<RemeshHook> make_remesh_hook(const Scene& scene, const std::stri
         o.max_dihedral = scene.remesh.max_dihedral;
         // §9.4: the static comparison runs the static schedule until the bounds hold.
         o.schedule = mode == "static" ? remesh::DynamicSchedule::static_until_bounds : remesh::DynamicSchedule::dynamic;
-        o.boundary = remesh::BoundaryMode::quadric;  // a deforming body's faces are not flat
+        const std::string& b = scene.remesh.boundary;
+        o.boundary = b == "fixed" ? remesh::BoundaryMode::fixed
+                     : b == "constrained" ? remesh::BoundaryMode::constrained
+                                          : remesh::BoundaryMode::quadric;  // a deforming body's faces are not flat
+        o.smoothing = scene.remesh.smoothing;
+        o.boundary_insertion = scene.remesh.boundary_insertion;
         return std::make_shared<DynamicRemeshHook>(o);
     }
     throw SceneError(scene.file, "remesh.mode", "'" + mode + "' is not one of: none, static, dynamic");

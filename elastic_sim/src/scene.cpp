@@ -368,8 +368,15 @@ Scene parse_scene(const std::string& text, const std::string& file_name, const s
     }
     if (n.has("remesh")) {
         const Node r = n.child("remesh");
-        r.expect_object({"mode", "min_dihedral", "max_dihedral"});
+        r.expect_object({"mode", "min_dihedral", "max_dihedral", "boundary", "smoothing", "boundary_insertion", "transfer"});
         if (r.has("mode")) s.remesh.mode = r.child("mode").choice({"none", "static", "dynamic"});
+        if (r.has("boundary")) s.remesh.boundary = r.child("boundary").choice({"quadric", "constrained", "fixed"});
+        if (r.has("smoothing")) s.remesh.smoothing = r.child("smoothing").boolean();
+        if (r.has("boundary_insertion")) s.remesh.boundary_insertion = r.child("boundary_insertion").boolean();
+        if (r.has("transfer"))
+            s.options.rest_transfer = r.child("transfer").choice({"rest_positions", "rest_metric"}) == "rest_metric"
+                                          ? RestTransfer::rest_metric
+                                          : RestTransfer::rest_positions;
         if (r.has("min_dihedral")) s.remesh.min_dihedral = r.child("min_dihedral").non_negative();
         if (r.has("max_dihedral")) s.remesh.max_dihedral = r.child("max_dihedral").positive();
         if (!(s.remesh.min_dihedral < 70.5 && s.remesh.max_dihedral > 70.6 && s.remesh.max_dihedral <= 180.0))

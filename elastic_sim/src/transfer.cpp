@@ -120,6 +120,31 @@ TransferReport Simulation::apply_remesh(const RemeshUpdate& up) {
         if (!(det_b > 0.0) || !(dens_new[j] > 0.0)) throw SimulationError("remesh: tet " + std::to_string(j) + " has no transferred rest state");
         B_new[j] *= std::cbrt(dens_new[j] * dens_new[j] / det_b);
         rest[j] = rest_from_metric(Ds, B_new[j]);
+        // A tet carried 1:1 keeps its rest shape (the metric route above is
+        // exact for it). A changed tet takes its rest shape from the rest
+        // positions of its vertices when that is valid: the rest mesh stays
+        // compatible (no residual stress is invented, so the body can return
+        // to its rest shape; §9.4's artificial diffusion is what averaging
+        // the metric of neighbouring tets causes), and it is exact wherever
+        // the deformation is affine over the cavity.
+        const bool kept = P0r.row(j).nonZeros() == 1 && !(j < static_cast<int>(up.changed_tets.size()) && up.changed_tets[j]);
+        if (kept || m_options.rest_transfer != RestTransfer::rest_positions) continue;
+        const Vec3 X[4] = {x_initial.segment<3>(3 * tv[0]), x_initial.segment<3>(3 * tv[1]), x_initial.segment<3>(3 * tv[2]),
+                           x_initial.segment<3>(3 * tv[3])};
+        const Mat3 Dm = edge_matrix(X[0], X[1], X[2], X[3]);
+        const double vol = Dm.determinant() / 6.0;
+        // Valid: positive, and within a factor 2 of the metric's rest volume
+        // (the rest-space image of a cavity that straddles a strongly
+        // non-affine region can be a sliver or inverted).
+        if (vol > 0.5 * rest[j].volume && vol < 2.0 * rest[j].volume) {
+            const Mat3 F = Ds * Dm.inverse();
+            if (F.determinant() > m_options.solver.min_J * 10.0) {
+                rest[j] = make_tet_rest(X[0], X[1], X[2], X[3]);
+                ++rep.rest_from_positions;
+                continue;
+            }
+        }
+        ++rep.rest_from_metric;
     }
     // Diffusion measure: ∫ ‖B_old − B_new‖² over the overlaps.
     double l2 = 0.0;

@@ -53,6 +53,8 @@ struct TransferReport {
     double metric_l2_change = 0.0;
     double rest_volume_error = 0.0;      ///< relative change of Σ rest volume (mass)
     double momentum_correction = 0.0;    ///< |Δp| removed by the cavity momentum fix
+    int rest_from_positions = 0;         ///< changed tets whose rest shape came from rest positions
+    int rest_from_metric = 0;            ///< changed tets whose rest shape came from the averaged metric
 };
 
 /// @brief Called by Simulation::step after every completed step.

@@ -65,11 +65,16 @@ struct PrescribedSpec {
     double release_time = std::numeric_limits<double>::infinity();
 };
 
-/// @brief Remeshing options (only "none" runs in this build).
+/// @brief Remeshing options (scene key "remesh").
 struct RemeshSpec {
     std::string mode = "none";   ///< "none", "static" or "dynamic"
     double min_dihedral = 10.0;  ///< degrees
     double max_dihedral = 170.0; ///< degrees
+    /// "quadric" (boundary vertices slide near the surface), "constrained"
+    /// (only on flat facets / straight segments) or "fixed" (§3.2.4-3.2.5).
+    std::string boundary = "quadric";
+    bool smoothing = true;           ///< the mesher's smoothing pass (§8.1)
+    bool boundary_insertion = true;  ///< vertex insertion on boundary faces
 };
 
 /// @brief Output options.

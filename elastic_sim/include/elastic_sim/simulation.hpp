@@ -89,6 +89,16 @@ struct SolverOptions {
     int max_substep_depth = 5;          ///< a failed step is retried as 2, 4, ... 2^depth substeps
 };
 
+/// @brief How the per-tet rest shape of a remeshed tet is rebuilt (see DESIGN).
+enum class RestTransfer {
+    /// From the rest-space positions of its vertices (P1 transfer of the
+    /// rest positions, Wicke et al. 2010); falls back to rest_metric for a tet
+    /// whose rest-space image is inverted or far off the metric's volume.
+    rest_positions,
+    /// From the volume-overlap average of the rest metric (P0, Bargteil et al. 2007).
+    rest_metric,
+};
+
 /// @brief Everything that defines the physics of a run.
 struct SimulationOptions {
     Material material;
@@ -99,6 +109,7 @@ struct SimulationOptions {
     std::vector<Plane> planes;
     std::vector<PrescribedGroup> prescribed;
     SolverOptions solver;
+    RestTransfer rest_transfer = RestTransfer::rest_positions;
 };
 
 /// @brief The simulated state. Positions and velocities are stacked
@@ -108,7 +119,10 @@ struct SimState {
     std::vector<TetRest> rest;                ///< per tet rest shape
     Eigen::VectorXd x;                        ///< world positions (3n)
     Eigen::VectorXd v;                        ///< velocities (3n)
-    Eigen::VectorXd x_initial;                ///< positions at t = 0 carried by P1 transfer (for displacement output)
+    /// Rest-space position of every vertex: positions at t = 0, carried by
+    /// the P1 (barycentric) transfer; the rest shape of a remeshed tet
+    /// (RestTransfer::rest_positions) and the displacement output.
+    Eigen::VectorXd x_initial;
     Eigen::VectorXd mass;                     ///< lumped mass per vertex (n)
     Eigen::VectorXd contact_area;             ///< boundary area per vertex (n), 0 inside
     std::vector<remesh::MarkedFace> boundary; ///< boundary triangles
