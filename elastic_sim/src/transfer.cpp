@@ -146,13 +146,17 @@ TransferReport Simulation::apply_remesh(const RemeshUpdate& up) {
         }
         ++rep.rest_from_metric;
     }
-    // Diffusion measure: ∫ ‖B_old − B_new‖² over the overlaps.
+    // Diffusion measure: ∫ ‖B_old − B'‖² over the overlaps, B' the rest
+    // metric each new tet really got (averaged, or from rest positions).
     double l2 = 0.0;
     for (int j = 0; j < nt; ++j) {
         const auto& tv = d.tets[j];
-        const double vol = edge_matrix(d.points[tv[0]], d.points[tv[1]], d.points[tv[2]], d.points[tv[3]]).determinant() / 6.0;
+        const Mat3 Ds = edge_matrix(d.points[tv[0]], d.points[tv[1]], d.points[tv[2]], d.points[tv[3]]);
+        const double vol = Ds.determinant() / 6.0;
+        const Mat3 Finv = (Ds * rest[j].Dm_inv).inverse();
+        const Mat3 B = Finv.transpose() * Finv;
         for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(P0r, j); it; ++it)
-            l2 += vol * it.value() * (B_old[it.col()] - B_new[j]).squaredNorm();
+            l2 += vol * it.value() * (B_old[it.col()] - B).squaredNorm();
     }
     rep.metric_l2_change = std::sqrt(l2);
 

@@ -109,7 +109,7 @@ TEST_CASE("short twist: clamped ends follow the rotation exactly, no tet inverts
 }
 
 TEST_CASE("every scene file loads and runs a few steps", "[sim]") {
-    for (const char* name : {"bounce", "crush", "poke", "twist"}) {
+    for (const char* name : {"bounce", "bounce_hard", "crush", "poke", "twist"}) {
         const Scene s = load_scene(std::string(ELASTIC_SIM_SCENE_DIR) + "/" + name + ".json");
         CAPTURE(name);
         CHECK(s.name == name);
@@ -156,4 +156,30 @@ TEST_CASE("short twist with dynamic remeshing: clamped ends exact, bounds held",
     const RunSummary r = run_checked(s, 40);
     require_bounds(r, 15, 165);
     CHECK(r.max_prescribed_error <= 1e-12);
+}
+
+TEST_CASE("short hard bounce with dynamic remeshing: bounds held through the impact, the ball comes back up", "[sim][dynamic]") {
+    // A soft ball hits the ground at about 14 m/s (strong gravity keeps the
+    // fall short) and flattens: without remeshing the tets leave 10-170°.
+    const std::string scene = R"({"mesh": {"file": "ball2k"},
+        "material": {"youngs_modulus": 5e4, "poisson_ratio": 0.4, "density": 1000}, "gravity": [0, 0, -100],
+        "time": {"dt": 0.005, "duration": 0.3},
+        "planes": [{"name": "ground", "point": [0, 0, -2.0], "normal": [0, 0, 1]}],
+        "remesh": {"mode": "MODE", "boundary_insertion": false}})";
+    auto with_mode = [&](const std::string& mode) {
+        std::string j = scene;
+        j.replace(j.find("MODE"), 4, mode);
+        return short_scene(j);
+    };
+    const long steps = 55;
+    const RunSummary none = run_checked(with_mode("none"), steps);
+    CHECK(none.min_dihedral < 10.0);  // the impact really breaks the bounds
+    const RunSummary r = run_checked(with_mode("dynamic"), steps);
+    require_bounds(r, 10, 170);
+    CHECK(r.remeshed_volume_cumulative > 0.0);
+    CHECK(r.min_extent.z() < 0.7 * r.initial_extent.z());  // flattened
+    bool rebound = false;
+    for (const StepStats& st : r.history) rebound |= st.momentum.z() > 0.0 && st.step > 30;
+    CHECK(rebound);
+    CHECK(r.max_newton_iterations <= 40);  // no stall after remeshing
 }

@@ -118,17 +118,39 @@ TEST_CASE("apply_remesh: a 1-4 split carries the state exactly", "[sim]") {
     CHECK((sim.momentum() - p_before).norm() <= 1e-9 * p_before.norm());
 }
 
-TEST_CASE("apply_remesh: averaging different strains is measured as diffusion", "[sim]") {
-    Simulation sim(remesh::test::kuhn_cube(3), options());
+TEST_CASE("apply_remesh: rest positions rebuild the parent's rest shape exactly, the averaged metric diffuses", "[sim]") {
+    // The weights mix in another tet's (different) strain. With the default
+    // RestTransfer::rest_positions the children get the exact rest images of
+    // the split (the centroid's rest position is the rest centroid), so no
+    // strain is averaged and no energy appears or vanishes.
+    Simulation pos(remesh::test::kuhn_cube(3), options());
+    deform(pos);
+    const double e_before = pos.energies().elastic;
+    const double J_parent = pos.deformation_gradient(40).determinant();
+    const TransferReport rp = pos.apply_remesh(split_tet(pos.state(), 40, 100, 0.5));
+    CHECK(rp.rest_from_positions == 4);
+    CHECK(rp.rest_from_metric == 0);
+    CHECK(rp.metric_l2_change <= 1e-12);
+    CHECK(rp.elastic_energy_after == Approx(e_before).epsilon(1e-12));
+    CHECK(rp.rest_volume_error <= 1e-13);
+    const int nt = pos.state().num_tets();
+    for (int j = nt - 4; j < nt; ++j) CHECK(pos.deformation_gradient(j).determinant() == Approx(J_parent).epsilon(1e-12));
+
+    // Averaging the metric (RestTransfer::rest_metric) changes the state.
+    SimulationOptions o = options();
+    o.rest_transfer = RestTransfer::rest_metric;
+    Simulation sim(remesh::test::kuhn_cube(3), o);
     deform(sim);
     const TransferReport rep = sim.apply_remesh(split_tet(sim.state(), 40, 100, 0.5));
+    CHECK(rep.rest_from_metric == 0);  // counted for rest_positions only
     CHECK(rep.metric_l2_change > 1e-4);
+    CHECK(std::abs(rep.elastic_energy_after - rep.elastic_energy_before) > 1e-6 * rep.elastic_energy_before);
     CHECK(rep.rest_volume_error <= 1e-3);
     CHECK(sim.min_J() > 0.0);
 
     // Under a rigid rotation every tet is unstrained: averaging stays exact
     // (the rest metric is rotation free), so no energy appears.
-    Simulation rigid(remesh::test::kuhn_cube(3), options());
+    Simulation rigid(remesh::test::kuhn_cube(3), o);
     SimState& s = rigid.mutable_state();
     const Mat3 R = Eigen::AngleAxisd(1.1, Vec3(1, 2, 0.5).normalized()).toRotationMatrix();
     for (int i = 0; i < s.num_vertices(); ++i) s.x.segment<3>(3 * i) = R * s.x_initial.segment<3>(3 * i);
