@@ -159,11 +159,12 @@ TEST_CASE("short twist with dynamic remeshing: clamped ends exact, bounds held",
 }
 
 TEST_CASE("short hard bounce with dynamic remeshing: bounds held through the impact, the ball comes back up", "[sim][dynamic]") {
-    // A soft ball hits the ground at about 14 m/s (strong gravity keeps the
-    // fall short) and flattens: without remeshing the tets leave 10-170°.
+    // A soft ball hits the ground at about 7.7 m/s (as in scenes/bounce.json;
+    // stronger gravity keeps the fall short) and flattens: without
+    // remeshing the tets leave 10-170°.
     const std::string scene = R"({"mesh": {"file": "ball2k"},
-        "material": {"youngs_modulus": 5e4, "poisson_ratio": 0.4, "density": 1000}, "gravity": [0, 0, -100],
-        "time": {"dt": 0.005, "duration": 0.3},
+        "material": {"youngs_modulus": 1e5, "poisson_ratio": 0.4, "density": 1000}, "gravity": [0, 0, -30],
+        "time": {"dt": 0.01, "duration": 0.6},
         "planes": [{"name": "ground", "point": [0, 0, -2.0], "normal": [0, 0, 1]}],
         "remesh": {"mode": "MODE", "boundary_insertion": false}})";
     auto with_mode = [&](const std::string& mode) {
@@ -171,7 +172,7 @@ TEST_CASE("short hard bounce with dynamic remeshing: bounds held through the imp
         j.replace(j.find("MODE"), 4, mode);
         return short_scene(j);
     };
-    const long steps = 55;
+    const long steps = 60;
     const RunSummary none = run_checked(with_mode("none"), steps);
     CHECK(none.min_dihedral < 10.0);  // the impact really breaks the bounds
     const RunSummary r = run_checked(with_mode("dynamic"), steps);

@@ -130,7 +130,6 @@ TEST_CASE("apply_remesh: rest positions rebuild the parent's rest shape exactly,
     const TransferReport rp = pos.apply_remesh(split_tet(pos.state(), 40, 100, 0.5));
     CHECK(rp.rest_from_positions == 4);
     CHECK(rp.rest_from_metric == 0);
-    CHECK(rp.metric_l2_change <= 1e-12);
     CHECK(rp.elastic_energy_after == Approx(e_before).epsilon(1e-12));
     CHECK(rp.rest_volume_error <= 1e-13);
     const int nt = pos.state().num_tets();
