@@ -94,6 +94,22 @@ TEST_CASE("scene file errors name the key and the problem", "[sim]") {
     CHECK_THAT(error_of(with(R"("remesh": {"mode": "sometimes"})")),
                Catch::Contains("remesh.mode: 'sometimes' is not one of: none, static, dynamic"));
     CHECK_THAT(error_of(with(R"("remesh": {"min_dihedral": 80})")), Catch::Contains("remesh: need 0 <= min_dihedral"));
+    CHECK_THAT(error_of(with(R"("remesh": {"boundary": "free"})")),
+               Catch::Contains("remesh.boundary: 'free' is not one of: quadric, constrained, fixed"));
+    CHECK_THAT(error_of(with(R"("remesh": {"transfer": "strain"})")),
+               Catch::Contains("remesh.transfer: 'strain' is not one of: rest_positions, rest_metric"));
+    CHECK_THAT(error_of(with(R"("remesh": {"boundary_insertion": 1})")), Catch::Contains("remesh.boundary_insertion: "));
+    CHECK_THAT(error_of(with(R"("remesh": {"smoothing": "no"})")), Catch::Contains("remesh.smoothing: "));
+    CHECK_THAT(error_of(with(R"("remesh": {"transfr": "rest_metric"})")), Catch::Contains("transfr"));
+    {
+        const Scene sc = parse_scene(std::string("{") + R"("mesh": {"generate": "ball"}, "time": {"dt": 0.01, "duration": 1},
+            "remesh": {"transfer": "rest_metric", "boundary": "fixed", "smoothing": false, "boundary_insertion": false}})",
+                                     "x.json", REMESH_TEST_DATA_DIR);
+        CHECK(sc.options.rest_transfer == RestTransfer::rest_metric);
+        CHECK(sc.remesh.boundary == "fixed");
+        CHECK(!sc.remesh.smoothing);
+        CHECK(!sc.remesh.boundary_insertion);
+    }
     CHECK_THAT(error_of(with(R"("output": {"every": 0})")), Catch::Contains("output.every: must be in [1, "));
     CHECK_THAT(error_of(R"({"mesh": {"file": "no_such_mesh"}, "time": {"dt": 0.01, "duration": 1}})"),
                Catch::Contains("mesh.file: mesh file 'no_such_mesh' not found"));

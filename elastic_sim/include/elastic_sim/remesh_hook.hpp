@@ -4,11 +4,11 @@
 /// every step a RemeshHook sees the state and may hand back a new mesh with
 /// transfer maps; Simulation::apply_remesh carries every field across.
 ///
-/// Per-tet state carried across a remesh (see DESIGN in simulation.hpp):
-/// the rest metric B = F⁻ᵀF⁻¹ (a symmetric positive definite tensor in world
-/// coordinates; world edge e has rest length² eᵀBe) and the rest-volume
-/// density 1/J, both piecewise constant (P0). Per-vertex fields (velocity,
-/// initial position, prescribed membership) are piecewise linear (P1).
+/// State carried across a remesh (see DESIGN in simulation.hpp): per-vertex
+/// fields (velocity, rest-space position, prescribed membership) are
+/// piecewise linear (P1, vertex_weights); a changed tet's rest shape comes
+/// from its vertices' rest positions, or, as fallback, from the P0
+/// (tet_weights) average of the rest metric B = F⁻ᵀF⁻¹ and density 1/J.
 
 #include <remesh/mesh_data.hpp>
 

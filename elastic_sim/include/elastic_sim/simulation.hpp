@@ -7,18 +7,19 @@
 /// backtracking line search.
 ///
 /// DESIGN: per-tet rest state. Each tet stores its own rest shape (Dm⁻¹ and
-/// rest volume), not rest positions per vertex. For remeshing the rest shape
-/// is expressed intrinsically as the world-frame rest metric B = F⁻ᵀF⁻¹ plus
-/// the rest-volume density 1/J (P0 fields), in the spirit of Bargteil et al.
-/// 2007 and reference §9.4 (strain per tet, remeshing in world space only).
-/// Why not rest positions per vertex (Wicke et al. 2010): that needs every
-/// remeshing operation to be valid in rest space as well, while libremesh's
-/// operations and angle bounds live in world space; a per-tet rest shape is
-/// always valid (B is SPD, so any world tet gets a positive rest tet), and
-/// the rest metric is rotation-free, so an unstrained region stays exactly
-/// unstrained whatever its rotation (averaging F would shrink it). The price
-/// is artificial diffusion where strain varies inside a cavity; it is
-/// measured by TransferReport::metric_l2_change and the energy jump.
+/// rest volume); every vertex also carries its rest-space position
+/// (SimState::x_initial, P1-transferred). A tet created or altered by a
+/// remesh (§9.4: remeshing happens in world space only) gets its rest shape
+/// from the rest positions of its vertices (RestTransfer::rest_positions,
+/// Wicke et al. 2010): the rest configuration stays one compatible mesh, so
+/// no residual strain is invented — the crushed ball's dent after release
+/// is 1.48 % instead of 3.56 % with metric averaging. Where that rest-space
+/// image is invalid (inverted, or off by more than 2x in volume) it falls
+/// back to the volume-overlap average of the world-frame rest metric
+/// B = F⁻ᵀF⁻¹ and rest-volume density 1/J (RestTransfer::rest_metric,
+/// Bargteil et al. 2007): always valid (B is SPD) and rotation-free, but it
+/// averages neighbouring strains (artificial diffusion, measured by
+/// TransferReport::metric_l2_change and the energy jump).
 
 #include <elastic_sim/fem.hpp>
 #include <elastic_sim/path.hpp>
