@@ -5,6 +5,7 @@
 #include <remesh/improve.hpp>
 #include <remesh/mesh_io.hpp>
 #include <remesh/size_field.hpp>
+#include <remesh/tensor_field.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -35,6 +36,9 @@ struct ImproveArgs {
     // size control
     std::string size, size_field, size_array, size_ramp, size_point, size_range;
     bool keep_sizes = false, no_size_phase = false;
+    // anisotropy (ch. 7)
+    std::string tensor;
+    bool no_tensor_sizes = false;
 };
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -75,9 +79,11 @@ void check_size_options(const ImproveArgs& a) {
     if (fields > 1) throw OptionError("choose one of --size, --size-field, --size-ramp and --size-point");
     if (a.keep_sizes && fields)
         throw OptionError("--keep-sizes keeps the input's median edge length; it cannot be combined with a size target");
-    if (!a.size_range.empty() && !fields && !a.keep_sizes)
-        throw OptionError("--size-range needs --size, --size-field, --size-ramp, --size-point or --keep-sizes");
-    if (a.no_size_phase && !fields) throw OptionError("--no-size-phase needs a size target");
+    const bool tensor_sizes = !a.tensor.empty() && !a.no_tensor_sizes;
+    if (!a.size_range.empty() && !fields && !a.keep_sizes && !tensor_sizes)
+        throw OptionError("--size-range needs --size, --size-field, --size-ramp, --size-point, --keep-sizes or --tensor");
+    if (a.no_size_phase && !fields && !tensor_sizes) throw OptionError("--no-size-phase needs a size target or --tensor");
+    if (a.no_tensor_sizes && a.tensor.empty()) throw OptionError("--no-tensor-sizes needs --tensor");
     if (!a.size_array.empty() && a.size_field.empty()) throw OptionError("--size-array needs --size-field FILE.vtu");
     if (!a.size_ramp.empty()) {
         const auto p = split(a.size_ramp, ':');
@@ -189,6 +195,13 @@ Command register_improve(CLI::App& app) {
     sub->add_flag("--keep-sizes", a->keep_sizes,
                   "Improve without coarsening or refining: size limits around the median input edge length");
     sub->add_flag("--no-size-phase", a->no_size_phase, "With a size target: only limit edge lengths, no refine/coarsen phase");
+    sub->add_option("--tensor", a->tensor,
+                    "Anisotropy: scaling tensor E(x), quality and lengths measured in isotropic space: "
+                    "stretch:AXIS:S | scale-center[:X,Y,Z] | sink[:X,Y,Z] | swirl[:X,Y,Z] | "
+                    "sine[:along|normal[:S[:A[:L]]]] | matrix:XX,YY,ZZ,XY,YZ,XZ | FILE (per-vertex tensors)");
+    sub->add_flag("--no-tensor-sizes", a->no_tensor_sizes,
+                  "With --tensor and no size target: no isotropic-space size control (default: ideal length = "
+                  "median physical input edge)");
     sub->add_option("--stats", a->stats, "Write run statistics as JSON to this file");
     sub->add_flag("--check", a->check, "Run the consistency checker after every pass (slow; debugging)");
     sub->add_flag("-q,--quiet", a->quiet, "Print only errors");
@@ -225,6 +238,8 @@ Command register_improve(CLI::App& app) {
                 mesh_format(a->output);  // reject a bad output extension before the work
                 TetMesh mesh = load_mesh(a->input);
                 o.size_field = make_size_field(*a, mesh);
+                if (!a->tensor.empty()) o.quality.tensor = parse_tensor_field(a->tensor, mesh.to_data());
+                o.tensor_size_control = !a->no_tensor_sizes;
                 const bool tty = !a->quiet && isatty(STDERR_FILENO);
                 ProgressCallback progress = [tty](const std::string&, double, const std::string& status) {
                     if (tty) std::cerr << "\r\033[K" << status << std::flush;
@@ -243,6 +258,8 @@ Command register_improve(CLI::App& app) {
                     if (std::rename(tmp.c_str(), a->stats.c_str()) != 0) throw IoError(a->stats, 0, "cannot write statistics");
                 }
                 if (!a->quiet) {
+                    if (o.quality.tensor)
+                        std::cout << "tensor: " << o.quality.tensor.description() << " (angles in isotropic space)\n";
                     std::cout << "before: " << angles(r.before) << ", " << r.before.tets << " tets\n"
                               << "after:  " << angles(r.after) << ", " << r.after.tets << " tets\n"
                               << std::fixed << std::setprecision(2) << "time:   " << r.seconds << " s (" << r.stop_reason

@@ -1,8 +1,9 @@
-// remesh quality MESH [--json] [--measure M] [--bias B]
+// remesh quality MESH [--json] [--measure M] [--bias B] [--tensor SPEC]
 #include "cli.hpp"
 
 #include <remesh/mesh_io.hpp>
 #include <remesh/mesh_quality.hpp>
+#include <remesh/tensor_field.hpp>
 
 #include <iostream>
 #include <memory>
@@ -15,6 +16,7 @@ struct QualityArgs {
     bool json = false;
     std::string measure = "biasedminsine";
     double bias = 0.7;
+    std::string tensor;
 };
 }  // namespace
 
@@ -27,17 +29,32 @@ Command register_quality(CLI::App& app) {
                     "Measure for the thresholded means: minsine|biasedminsine|vlrms3|radiusratio|sqrtradiusratio")
         ->capture_default_str();
     sub->add_option("--bias", args->bias, "Factor on obtuse-angle sines for biasedminsine")->capture_default_str();
+    sub->add_option("--tensor", args->tensor,
+                    "Report quality and dihedral angles in isotropic space under a scaling tensor (see remesh improve "
+                    "--tensor: stretch:AXIS:S | scale-center | sink | swirl | sine[:...] | matrix:... | FILE)");
     return {sub, [args]() {
                 QualityOptions q;
                 q.measure = parse_measure(args->measure);
                 q.obtuse_bias = args->bias;
                 BuildReport report;
                 TetMesh mesh = load_mesh(args->input, &report);
+                if (!args->tensor.empty()) q.tensor = parse_tensor_field(args->tensor, mesh.to_data());
                 QualitySummary s = summarize_quality(mesh, q);
                 if (args->json) {
-                    std::cout << summary_to_json(s) << "\n";
+                    std::string json = summary_to_json(s);
+                    if (q.tensor) {  // angles and measures above are in isotropic space
+                        std::string d;
+                        for (char c : q.tensor.description()) {
+                            if (c == '"' || c == '\\') d += '\\';
+                            d += c;
+                        }
+                        json.insert(json.size() - 1, ", \"tensor\": \"" + d + "\"");
+                    }
+                    std::cout << json << "\n";
                 } else {
-                    std::cout << args->input << "\n" << summary_to_text(s);
+                    std::cout << args->input << "\n";
+                    if (q.tensor) std::cout << "tensor: " << q.tensor.description() << " (isotropic space)\n";
+                    std::cout << summary_to_text(s);
                     if (report.reoriented_tets)
                         std::cout << "note: " << report.reoriented_tets << " tets were listed with negative orientation and reoriented\n";
                     if (report.isolated_vertices)

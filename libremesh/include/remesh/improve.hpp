@@ -57,6 +57,15 @@ struct ImproveOptions {
     /// l of eq. 6.1, l >= 1; 0 = default: 1.5 with size_field, 2.5 with keep_sizes.
     double size_longest = 0.0;
     bool size_control_phase = true;     ///< with size_field: run the §6.3 phase first (off: limits only)
+    /// Anisotropy (ch. 7, quality.tensor set) without size_field or
+    /// keep_sizes: run size control in isotropic space with ℓ = the median
+    /// physical input edge length (s, l default 0.5, 1.5), so that tets
+    /// shrink where E stretches space (diag(3,1,1): a third as long in x) —
+    /// the quality measures alone are size invariant and cannot refine.
+    /// Off: quality improvement in isotropic space only. With size_field or
+    /// keep_sizes the tensor applies to their lengths (keep_sizes' ℓ is then
+    /// the median isotropic-space input edge length).
+    bool tensor_size_control = true;
     int size_max_rounds = 40;           ///< cap on rounds of the size-control phase
 };
 
@@ -112,6 +121,7 @@ struct ImproveResult {
     long quality_regressions = 0;  ///< passes after which the worst quality fell (always 0 unless a bug;
                                    ///< the size-control phase may lower quality and is not counted)
     SizeControlReport size;        ///< size control, if requested
+    std::string tensor;            ///< description of quality.tensor ("" if isotropic); angles are then isotropic-space
 };
 
 /// Improves the mesh in place. Progress is reported after every pass; if the

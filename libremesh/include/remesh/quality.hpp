@@ -10,6 +10,7 @@
 /// inverted one (§2.1), and is invariant under rotation, translation and
 /// uniform scaling. Larger is better.
 
+#include <remesh/tensor_field.hpp>
 #include <remesh/types.hpp>
 
 #include <array>
@@ -42,7 +43,21 @@ struct QualityOptions {
     /// -1e-12, so that right angles with rounding error stay unbiased). The reference text (§2.1.2) uses 0.7; Stellar 1.0
     /// shipped with 0.75.
     double obtuse_bias = 0.7;
+    /// Anisotropy (reference ch. 7): a scaling-tensor field E(x), or empty
+    /// (default) for isotropic quality. When set, every measure, gradient
+    /// and dihedral angle below is that of the tet's image in isotropic
+    /// space, (E a, E b, E c, E d) with E evaluated at the barycenter
+    /// (a+b+c+d)/4 (§7.1); size limits measure edges as |E(midpoint)(b−a)|.
+    /// Orientation (validity) stays a physical-space exact predicate.
+    TensorField tensor{};
 };
+
+/// @brief The image of tet abcd in isotropic space (§7.1): E (p − a) for
+/// each vertex p, E = @p tensor at the barycenter (translated so that a maps
+/// to the origin: the measures are translation invariant and this avoids
+/// cancellation). With an empty @p tensor: the vertices translated by −a.
+std::array<Vec3, 4> isotropic_image(const TensorField& tensor, const Vec3& a, const Vec3& b, const Vec3& c,
+                                    const Vec3& d);
 
 /// @brief Signed volume of tet abcd: (b-a)x(c-a).(d-a) / 6 (floating point).
 double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
@@ -55,6 +70,12 @@ double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
 /// mirror image). Degenerate faces give angle 0 for the edges they touch.
 std::array<double, 6> dihedral_angles(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 
+/// @brief dihedral_angles of the tet's isotropic-space image when
+/// @p opt.tensor is set (§7.2: angles are reported in isotropic space),
+/// otherwise exactly dihedral_angles(a, b, c, d).
+std::array<double, 6> dihedral_angles(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c,
+                                      const Vec3& d);
+
 /// @brief Quality of tet abcd under @p opt.measure (Table 2.1).
 double tet_quality(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 
@@ -62,6 +83,10 @@ double tet_quality(const QualityOptions& opt, const Vec3& a, const Vec3& b, cons
 /// (Tables 2.1, 2.2). For the (biased) minimum sine measure this is the
 /// gradient of the currently smallest (biased) sine, the first one in
 /// kEdgeVertex order on ties. Zero for a tet with a zero-area face.
+/// With a tensor field the gradient is taken through the map by the chain
+/// rule: Eᵀ ∇' for the moving image vertex, plus the dependence of E on the
+/// barycenter when E varies (central finite differences of E, step 1e-4
+/// times the tet's longest edge).
 Vec3 tet_quality_gradient(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 
 /// @brief The smooth quality functions a tet contributes to nonsmooth
@@ -100,6 +125,12 @@ struct TetMeasures {
 /// @param with_angles compute TetMeasures::dihedral (six atan2 calls, the
 ///        dominant cost); the cosines are computed regardless.
 TetMeasures tet_measures(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, double obtuse_bias = 0.7,
+                         bool with_angles = true);
+
+/// @brief As above with @p opt.obtuse_bias; with @p opt.tensor set, the
+/// measures, angles and cosines are those of the isotropic-space image while
+/// TetMeasures::volume stays the physical signed volume.
+TetMeasures tet_measures(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
                          bool with_angles = true);
 
 /// @brief The seven thresholds of the thresholded means (Table 4.1):

@@ -28,6 +28,7 @@
 /// as long as a user callback is.
 
 #include <remesh/mesh_data.hpp>
+#include <remesh/tensor_field.hpp>
 #include <remesh/tet_mesh.hpp>
 #include <remesh/types.hpp>
 
@@ -112,12 +113,14 @@ struct EdgeLengthSummary {
     double fraction_in_range = 1.0;  ///< (edges − too_short − too_long) / edges
 };
 
-/// Median length of the distinct edges of the alive tets (0 for an empty mesh).
-double median_edge_length(const TetMesh& mesh);
+/// Median length of the distinct edges of the alive tets (0 for an empty
+/// mesh); in isotropic space (tensor_length) when `tensor` is not empty.
+double median_edge_length(const TetMesh& mesh, const TensorField& tensor = {});
 
 /// Lengths of every distinct edge; ratios and range counts when `field` is
 /// not empty (edges where ℓ is not finite and positive count as in range).
+/// With a `tensor` every length is measured in isotropic space (§7.1).
 EdgeLengthSummary summarize_edge_lengths(const TetMesh& mesh, const SizeField& field = {}, double shortest = 0.5,
-                                         double longest = 1.5);
+                                         double longest = 1.5, const TensorField& tensor = {});
 
 }  // namespace remesh

@@ -72,7 +72,7 @@ Scan scan(const TetMesh& mesh, const QualityBound& bound) {
         s.inverted += !positive;
         // One angle evaluation per tet serves both the bound and the extremes
         // (this scan is the whole cost of a step without bad tets).
-        const auto a = dihedral_angles(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
+        const auto a = dihedral_angles(bound.quality, mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
         const auto [lo, hi] = std::minmax_element(a.begin(), a.end());
         s.bad += bound.min_quality > 0.0 ? bound.bad(mesh, t) : !positive || *lo < bound.min_angle || *hi > bound.max_angle;
         s.min_dihedral = std::min(s.min_dihedral, *lo / kDeg);
@@ -106,11 +106,14 @@ struct DynamicMesher::Impl {
         bound.min_angle = opt.min_dihedral * kDeg;
         bound.max_angle = opt.max_dihedral * kDeg;
         if (opt.size_field)
-            size_limits = std::make_unique<SizeLimits>(SizeField::from_function(opt.size_field), opt.shortest, opt.longest);
+            size_limits = std::make_unique<SizeLimits>(SizeField::from_function(opt.size_field), opt.shortest, opt.longest,
+                                                       opt.quality.tensor);
         else if (opt.ideal_edge_length > 0.0)
-            size_limits = std::make_unique<SizeLimits>(SizeField::constant(opt.ideal_edge_length), opt.shortest, opt.longest);
+            size_limits = std::make_unique<SizeLimits>(SizeField::constant(opt.ideal_edge_length), opt.shortest, opt.longest,
+                                                       opt.quality.tensor);
         else if (opt.keep_input_sizes)
-            size_limits = std::make_unique<SizeLimits>(SizeField::constant(median_edge_length(mesh)), opt.shortest, opt.longest);
+            size_limits = std::make_unique<SizeLimits>(SizeField::constant(median_edge_length(mesh, opt.quality.tensor)),
+                                                       opt.shortest, opt.longest, opt.quality.tensor);
         refresh();
     }
 

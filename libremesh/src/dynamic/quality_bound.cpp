@@ -8,7 +8,7 @@ bool QualityBound::bad(const TetMesh& mesh, TetId t) const {
     const TetVertices& v = mesh.tet(t);
     if (!positively_oriented(mesh, v)) return true;
     if (min_quality > 0.0) return tet_quality(mesh, t, quality) < min_quality;
-    const auto a = dihedral_angles(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
+    const auto a = dihedral_angles(quality, mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
     const auto [lo, hi] = std::minmax_element(a.begin(), a.end());
     return *lo < min_angle || *hi > max_angle;
 }

@@ -117,7 +117,9 @@ QualitySummary summarize_quality(const TetMesh& mesh, const QualityOptions& opt)
             const Vec3& b = mesh.point(tv[1]);
             const Vec3& c = mesh.point(tv[2]);
             const Vec3& d = mesh.point(tv[3]);
-            const TetMeasures m = tet_measures(a, b, c, d, opt.obtuse_bias, /*with_angles=*/false);
+            // With a tensor (ch. 7) measures and angles are those of the
+            // isotropic-space image; volume and orientation stay physical.
+            const TetMeasures m = tet_measures(opt, a, b, c, d, /*with_angles=*/false);
             ++p.tets;
             if (orient_sign(a, b, c, d) <= 0) ++p.inverted;
             p.volume += m.volume;
@@ -130,7 +132,7 @@ QualitySummary summarize_quality(const TetMesh& mesh, const QualityOptions& opt)
             // The accurate (atan2) angles only for tets that may hold the
             // extreme angle of the chunk: few tets after the first ones.
             if (mx > p.max_cos || mn < p.min_cos) {
-                const std::array<double, 6> angles = dihedral_angles(a, b, c, d);
+                const std::array<double, 6> angles = dihedral_angles(opt, a, b, c, d);
                 const auto [lo, hi] = std::minmax_element(angles.begin(), angles.end());
                 if (mx > p.max_cos) {
                     p.max_cos = mx;

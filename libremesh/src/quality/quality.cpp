@@ -250,7 +250,17 @@ std::array<double, 6> dihedral_angles(const Vec3& a, const Vec3& b, const Vec3& 
     return out;
 }
 
-double tet_quality(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+std::array<double, 6> dihedral_angles(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c,
+                                      const Vec3& d) {
+    if (!opt.tensor) return dihedral_angles(a, b, c, d);
+    const auto p = isotropic_image(opt.tensor, a, b, c, d);  // §7.2: angles in isotropic space
+    return dihedral_angles(p[0], p[1], p[2], p[3]);
+}
+
+namespace {
+
+/// The isotropic measure (no tensor).
+double iso_quality(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
     Geometry g;
     compute_geometry(a, b, c, d, g);
     switch (opt.measure) {
@@ -263,8 +273,31 @@ double tet_quality(const QualityOptions& opt, const Vec3& a, const Vec3& b, cons
     return 0.0;
 }
 
-int quality_functions(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
-                      double values[6], Vec3 gradients[6]) {
+/// The values of the isotropic quality functions (no gradients).
+int iso_values(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+               double values[6]) {
+    Geometry g;
+    compute_geometry(a, b, c, d, g);
+    switch (opt.measure) {
+        case Measure::min_sine:
+        case Measure::biased_min_sine: {
+            const bool biased = opt.measure == Measure::biased_min_sine;
+            for (int e = 0; e < 6; ++e) {
+                values[e] = edge_sine(g, e);
+                if (biased && edge_obtuse(g, e)) values[e] *= opt.obtuse_bias;
+            }
+            return 6;
+        }
+        case Measure::volume_length: values[0] = volume_length_value(g); return 1;
+        case Measure::radius_ratio: values[0] = radius_ratio_value(g, circum_w(g).norm()); return 1;
+        case Measure::sqrt_radius_ratio: values[0] = sqrt_radius_ratio_value(g, circum_w(g).norm()); return 1;
+    }
+    return 0;
+}
+
+/// The isotropic quality functions and their gradients (no tensor).
+int iso_functions(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+                  double values[6], Vec3 gradients[6]) {
     Geometry g;
     compute_geometry(a, b, c, d, g);
     const Vec3 gv = grad_volume(g);
@@ -301,6 +334,57 @@ int quality_functions(const QualityOptions& opt, const Vec3& a, const Vec3& b, c
         }
     }
     return 0;
+}
+
+inline Mat3 tensor_at_barycenter(const TensorField& f, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    return f.is_constant() ? f(a) : f(0.25 * (a + b + c + d));
+}
+
+/// Relative step of the central differences of E(x) in anisotropic gradients.
+constexpr double kTensorStep = 1e-4;
+
+}  // namespace
+
+std::array<Vec3, 4> isotropic_image(const TensorField& tensor, const Vec3& a, const Vec3& b, const Vec3& c,
+                                    const Vec3& d) {
+    if (!tensor) return {Vec3::Zero(), Vec3(b - a), Vec3(c - a), Vec3(d - a)};
+    const Mat3 E = tensor_at_barycenter(tensor, a, b, c, d);  // §7.1: one E for the whole tet
+    return {Vec3::Zero(), Vec3(E * (b - a)), Vec3(E * (c - a)), Vec3(E * (d - a))};
+}
+
+double tet_quality(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    if (!opt.tensor) return iso_quality(opt, a, b, c, d);
+    // §7.1: the quality of the image (E a, E b, E c, E d) in isotropic space.
+    const auto p = isotropic_image(opt.tensor, a, b, c, d);
+    return iso_quality(opt, p[0], p[1], p[2], p[3]);
+}
+
+int quality_functions(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+                      double values[6], Vec3 gradients[6]) {
+    if (!opt.tensor) return iso_functions(opt, a, b, c, d, values, gradients);
+    // Chain rule through the map d' = E(m)(d − a), m = (a+b+c+d)/4 (§7.1):
+    //   ∂f/∂d = Eᵀ ∇_{d'} f + (1/4) ∂f/∂m |_{vertices fixed}.
+    // E is symmetric, so Eᵀ = E. The second term (E varies with the
+    // barycenter) is a central difference of f over E(m ± h e_k).
+    const Mat3 E = tensor_at_barycenter(opt.tensor, a, b, c, d);
+    const Vec3 pb = b - a, pc = c - a, pd = d - a;
+    const int n = iso_functions(opt, Vec3::Zero(), E * pb, E * pc, E * pd, values, gradients);
+    for (int i = 0; i < n; ++i) gradients[i] = E.transpose() * gradients[i];
+    if (opt.tensor.is_constant()) return n;
+    const double longest = std::max({pb.norm(), pc.norm(), pd.norm(), (c - b).norm(), (d - b).norm(), (d - c).norm()});
+    const double h = kTensorStep * longest;
+    if (!(h > 0)) return n;
+    const Vec3 m = 0.25 * (a + b + c + d);
+    double plus[6], minus[6];
+    for (int k = 0; k < 3; ++k) {
+        Vec3 dm = Vec3::Zero();
+        dm[k] = h;
+        const Mat3 Ep = opt.tensor(m + dm), Em = opt.tensor(m - dm);
+        iso_values(opt, Vec3::Zero(), Ep * pb, Ep * pc, Ep * pd, plus);
+        iso_values(opt, Vec3::Zero(), Em * pb, Em * pc, Em * pd, minus);
+        for (int i = 0; i < n; ++i) gradients[i][k] += 0.25 * (plus[i] - minus[i]) / (2.0 * h);
+    }
+    return n;
 }
 
 Vec3 tet_quality_gradient(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
@@ -344,6 +428,15 @@ TetMeasures tet_measures(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3
     const double z = circum_w(g).norm();
     m.radius_ratio = radius_ratio_value(g, z);
     m.sqrt_radius_ratio = sqrt_radius_ratio_value(g, z);
+    return m;
+}
+
+TetMeasures tet_measures(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+                         bool with_angles) {
+    if (!opt.tensor) return tet_measures(a, b, c, d, opt.obtuse_bias, with_angles);
+    const auto p = isotropic_image(opt.tensor, a, b, c, d);
+    TetMeasures m = tet_measures(p[0], p[1], p[2], p[3], opt.obtuse_bias, with_angles);
+    m.volume = signed_volume(a, b, c, d);  // physical
     return m;
 }
 

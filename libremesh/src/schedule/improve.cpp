@@ -42,7 +42,7 @@ void validate(const ImproveOptions& o) {
     if (!(o.worst_fraction > 0 && o.worst_fraction <= 1)) throw OptionError("worst fraction must be in (0, 1]");
     if (o.keep_sizes && o.size_field)
         throw OptionError("keep-sizes (ideal length = the input's median edge) and a size field exclude each other");
-    const bool sized = o.keep_sizes || o.size_field;
+    const bool sized = o.keep_sizes || o.size_field || (o.quality.tensor && o.tensor_size_control);
     if (!sized && (o.size_shortest != 0 || o.size_longest != 0))
         throw OptionError("a size range (s, l) needs a size field or keep-sizes");
     if (o.size_shortest != 0 && !(o.size_shortest > 0 && o.size_shortest <= 1))
@@ -131,17 +131,29 @@ public:
         m_contract.smooth_merged_vertex = o.smoothing;
         m_insert.smooth_cavity = o.smoothing;
         // Size control (ch. 6): ℓ, s, l; the limits apply to every operation.
-        if (o.keep_sizes || o.size_field) {
+        // Anisotropy (ch. 7): edge lengths are measured in isotropic space;
+        // with a tensor and no size target, size control runs with ℓ = the
+        // median physical input edge length (Fig. 7.1 passes its meshes
+        // through size control and quality improvement).
+        m_tensor_sizes = o.quality.tensor && o.tensor_size_control && !o.keep_sizes && !o.size_field;
+        if (o.keep_sizes || o.size_field || m_tensor_sizes) {
             SizeField field = o.size_field;
             if (o.keep_sizes) {
-                const double median = median_edge_length(mesh);
+                const double median = median_edge_length(mesh, o.quality.tensor);
                 if (!(median > 0)) throw OptionError("keep-sizes: the mesh has no edge of positive length");
                 field = SizeField::constant(median);
-                field.set_description("median input edge length " + std::to_string(median));
+                field.set_description(std::string("median input edge length ") +
+                                      (o.quality.tensor ? "(isotropic space) " : "") + std::to_string(median));
+            } else if (m_tensor_sizes) {
+                const double median = median_edge_length(mesh);
+                if (!(median > 0)) throw OptionError("tensor size control: the mesh has no edge of positive length");
+                field = SizeField::constant(median);
+                field.set_description("median physical input edge length " + std::to_string(median) +
+                                      " (isotropic space, tensor " + o.quality.tensor.description() + ")");
             }
             const double s = o.size_shortest != 0 ? o.size_shortest : o.keep_sizes ? 1.0 : 0.5;
             const double l = o.size_longest != 0 ? o.size_longest : o.keep_sizes ? 2.5 : 1.5;
-            m_limits.emplace(field, s, l);
+            m_limits.emplace(field, s, l, o.quality.tensor);
             m_ctx.size_limits = &*m_limits;
         }
     }
@@ -156,9 +168,9 @@ public:
             r.size.field = m_limits->field.description();
             r.size.shortest = m_limits->shortest;
             r.size.longest = m_limits->longest;
-            r.size.before = summarize_edge_lengths(m_mesh, m_limits->field, m_limits->shortest, m_limits->longest);
+            r.size.before = summarize_edge_lengths(m_mesh, m_limits->field, m_limits->shortest, m_limits->longest, m_limits->tensor);
             r.size.after_phase = r.size.before;
-            if (m_opt.size_field && m_opt.size_control_phase) run_size_phase(r);
+            if ((m_opt.size_field || m_tensor_sizes) && m_opt.size_control_phase) run_size_phase(r);
         }
         if (goal_met(m_opt, m_current)) return finish(r, r.size.phase_ran ? "goal met" : "goal met by the input");
         // Listing 4.5 lines 1-3: the easy repairs, once each over the whole mesh.
@@ -258,7 +270,7 @@ private:
         r.size.phase_equalized = res.equalized;
         r.size.phase_stop_reason = res.stop_reason;
         r.size.phase_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-        r.size.after_phase = summarize_edge_lengths(m_mesh, m_limits->field, m_limits->shortest, m_limits->longest);
+        r.size.after_phase = summarize_edge_lengths(m_mesh, m_limits->field, m_limits->shortest, m_limits->longest, m_limits->tensor);
         m_resized = res.contractions + res.insertions + res.equalized > 0;
         // The schedule judges progress from here on.
         m_current = summarize_quality(m_mesh, m_opt.quality);
@@ -302,7 +314,8 @@ private:
             if (!m_mesh.tet_alive(t)) continue;
             if (desperate) {
                 const auto& v = m_mesh.tet(t);
-                auto ang = dihedral_angles(m_mesh.point(v[0]), m_mesh.point(v[1]), m_mesh.point(v[2]), m_mesh.point(v[3]));
+                auto ang = dihedral_angles(m_opt.quality, m_mesh.point(v[0]), m_mesh.point(v[1]), m_mesh.point(v[2]),
+                                           m_mesh.point(v[3]));
                 const auto [mn, mx] = std::minmax_element(ang.begin(), ang.end());
                 if (*mn >= lo && *mx <= hi) continue;
             }
@@ -448,6 +461,7 @@ private:
         r.after = m_current;
         r.seconds = elapsed();
         r.stop_reason = why;
+        if (m_opt.quality.tensor) r.tensor = m_opt.quality.tensor.description();
         // With a size-control phase the schedule's baseline is the resized mesh.
         const QualitySummary& base = m_phase_end ? *m_phase_end : r.before;
         const double w0 = worst_of(base, m_opt.quality.measure), w1 = worst_of(r.after, m_opt.quality.measure);
@@ -457,7 +471,7 @@ private:
                        ? ImproveStatus::unchanged
                        : ImproveStatus::improved;
         if (m_limits) {
-            r.size.after = summarize_edge_lengths(m_mesh, m_limits->field, m_limits->shortest, m_limits->longest);
+            r.size.after = summarize_edge_lengths(m_mesh, m_limits->field, m_limits->shortest, m_limits->longest, m_limits->tensor);
             r.size.rejections = m_limits->rejections.load();
         }
         for (int k = 0; k < static_cast<int>(OpKind::count); ++k) {
@@ -485,6 +499,7 @@ private:
     std::optional<QualitySummary> m_phase_end;  // quality right after the size-control phase
     std::optional<SizeLimits> m_limits;          // size control, if requested
     bool m_resized = false;                      // the size-control phase changed the mesh
+    bool m_tensor_sizes = false;                 // size control implied by the tensor field
     bool m_cancelled = false;
     double m_abandon_ratio = 0.0;  // InsertionOptions' default, used on large meshes
     std::unordered_set<std::uint64_t> m_failed_insertions;
@@ -510,7 +525,13 @@ std::string improve_result_to_json(const ImproveResult& r) {
     o << "{\"status\": \""
       << (r.status == ImproveStatus::goal_met ? "goal_met" : r.status == ImproveStatus::improved ? "improved" : "unchanged")
       << "\", \"stop_reason\": \"" << r.stop_reason << "\", \"seconds\": " << r.seconds
-      << ", \"quality_regressions\": " << r.quality_regressions << ", \"before\": ";
+      << ", \"quality_regressions\": " << r.quality_regressions;
+    if (!r.tensor.empty()) {
+        o << ", \"tensor\": \"";
+        for (char c : r.tensor) o << ((c == '"' || c == '\\') ? "\\" : "") << c;
+        o << "\"";
+    }
+    o << ", \"before\": ";
     summary(r.before);
     o << ", \"after\": ";
     summary(r.after);

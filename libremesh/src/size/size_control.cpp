@@ -75,7 +75,10 @@ bool edge_contract_size(TetMesh& mesh, VertexId a, VertexId b, const Contraction
     detail::ring_from_tet(mesh, t, a, b, ring);
     std::vector<std::tuple<double, VertexId, VertexId>> tries;  // (length, keep, remove)
     for (VertexId x : ring.ring)
-        for (VertexId r : {a, b}) tries.emplace_back((mesh.point(x) - mesh.point(r)).norm(), x, r);
+        for (VertexId r : {a, b})
+            tries.emplace_back(ctx.size_limits ? tensor_length(ctx.size_limits->tensor, mesh.point(x), mesh.point(r))
+                                               : (mesh.point(x) - mesh.point(r)).norm(),
+                               x, r);
     std::sort(tries.begin(), tries.end());
     for (const auto& [len, keep, remove] : tries) {
         if (!mesh.vertex_alive(remove) || !mesh.vertex_alive(keep)) continue;
@@ -95,7 +98,7 @@ void equalize(TetMesh& mesh, const SizeLimits& limits, const SizeControlSettings
     ctx.size_limits = &limits;
     ContractionOptions co = st.contraction;
     co.insensitive_floor = st.equalize_quality_floor;
-    const SizeLimits below(limits.field, st.equalize_below, std::numeric_limits<double>::infinity());
+    const SizeLimits below(limits.field, st.equalize_below, std::numeric_limits<double>::infinity(), limits.tensor);
     for (int sweep = 0; sweep < 3 && !stop(); ++sweep) {
         const Census c = census(mesh, below);
         long ok = 0;
@@ -132,8 +135,8 @@ SizeControlResult run_size_control(TetMesh& mesh, const SizeLimits& limits, cons
     OpContext limited_ctx = base;  // hill climbing under [s, l] (lines 14-15)
     limited_ctx.require_improvement = true;
     limited_ctx.size_limits = &limits;
-    const SizeLimits upper(limits.field, 0.0, limits.longest);
-    const SizeLimits lower(limits.field, limits.shortest, std::numeric_limits<double>::infinity());
+    const SizeLimits upper(limits.field, 0.0, limits.longest, limits.tensor);
+    const SizeLimits lower(limits.field, limits.shortest, std::numeric_limits<double>::infinity(), limits.tensor);
     OpContext contract_ctx = base;  // Listing 6.1
     contract_ctx.require_improvement = false;
     contract_ctx.size_limits = &upper;

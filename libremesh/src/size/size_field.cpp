@@ -339,10 +339,12 @@ SizeField load_size_field(const std::string& path, const MeshData& mesh, const s
     return f;
 }
 
-double median_edge_length(const TetMesh& mesh) { return summarize_edge_lengths(mesh).median_length; }
+double median_edge_length(const TetMesh& mesh, const TensorField& tensor) {
+    return summarize_edge_lengths(mesh, {}, 0.5, 1.5, tensor).median_length;
+}
 
 EdgeLengthSummary summarize_edge_lengths(const TetMesh& mesh, const SizeField& field, double shortest,
-                                         double longest) {
+                                         double longest, const TensorField& tensor) {
     EdgeLengthSummary s;
     std::vector<std::pair<VertexId, VertexId>> edges;
     unique_edges(mesh, edges);
@@ -353,7 +355,7 @@ EdgeLengthSummary summarize_edge_lengths(const TetMesh& mesh, const SizeField& f
     if (field) ratio.reserve(edges.size());
     for (const auto& [a, b] : edges) {
         const Vec3 &pa = mesh.point(a), &pb = mesh.point(b);
-        const double l = (pb - pa).norm();
+        const double l = tensor_length(tensor, pa, pb);
         len.push_back(l);
         if (!field) continue;
         const double ideal = field.at_edge(pa, pb);

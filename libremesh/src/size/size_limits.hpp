@@ -43,6 +43,7 @@
 //   again after it (the flips and smoothing of cavity improvement are
 //   checked one by one).
 #include <remesh/size_field.hpp>
+#include <remesh/tensor_field.hpp>
 #include <remesh/tet_mesh.hpp>
 
 #include <atomic>
@@ -55,6 +56,9 @@ namespace remesh {
 
 struct SizeLimits {
     SizeField field;          ///< ℓ(x); must not be empty
+    /// Anisotropy (§7.1): lengths are measured in isotropic space,
+    /// |E(midpoint)(b − a)|, against the isotropic-space ℓ. Empty: physical.
+    TensorField tensor;
     double shortest = 0.5;    ///< s (0: no lower bound)
     double longest = 1.5;     ///< l (+inf: no upper bound)
     /// Operations rejected by the limits (diagnostics; relaxed atomic so that
@@ -62,10 +66,12 @@ struct SizeLimits {
     mutable std::atomic<long> rejections{0};
 
     SizeLimits() = default;
-    SizeLimits(SizeField f, double s, double l) : field(std::move(f)), shortest(s), longest(l) {}
-    SizeLimits(const SizeLimits& o) : field(o.field), shortest(o.shortest), longest(o.longest) {}
+    SizeLimits(SizeField f, double s, double l, TensorField e = {})
+        : field(std::move(f)), tensor(std::move(e)), shortest(s), longest(l) {}
+    SizeLimits(const SizeLimits& o) : field(o.field), tensor(o.tensor), shortest(o.shortest), longest(o.longest) {}
     SizeLimits& operator=(const SizeLimits& o) {
         field = o.field;
+        tensor = o.tensor;
         shortest = o.shortest;
         longest = o.longest;
         return *this;
@@ -75,7 +81,7 @@ struct SizeLimits {
     double ratio(const Vec3& a, const Vec3& b) const {
         const double ideal = field.at_edge(a, b);
         if (!(std::isfinite(ideal) && ideal > 0)) return std::numeric_limits<double>::quiet_NaN();
-        return (b - a).norm() / ideal;
+        return tensor_length(tensor, a, b) / ideal;
     }
     bool in_range(double rho) const { return std::isnan(rho) || (rho >= shortest && rho <= longest); }
     /// A new edge ab, judged against [s, l] alone (no neighbourhood).
