@@ -66,6 +66,13 @@ struct ImproveOptions {
     /// keep_sizes the tensor applies to their lengths (keep_sizes' ℓ is then
     /// the median isotropic-space input edge length).
     bool tensor_size_control = true;
+    /// With a tensor and size control (not keep_sizes): approach E in n
+    /// stages E^(k/n), k = 1..n, each a size-control phase plus the schedule
+    /// (intermediate ones stop after one round without progress). 0 = auto:
+    /// n = ⌈log κ / log tensor_stage_ratio⌉ (1..8), κ = the largest
+    /// eigenvalue ratio of E at the input's vertices; 1 = no stages.
+    int tensor_stages = 0;
+    double tensor_stage_ratio = 1.5;    ///< anisotropy added per automatic stage (> 1)
     int size_max_rounds = 40;           ///< cap on rounds of the size-control phase
 };
 
@@ -122,6 +129,7 @@ struct ImproveResult {
                                    ///< the size-control phase may lower quality and is not counted)
     SizeControlReport size;        ///< size control, if requested
     std::string tensor;            ///< description of quality.tensor ("" if isotropic); angles are then isotropic-space
+    int tensor_stages = 0;         ///< stages E^(k/n) run (ImproveOptions::tensor_stages; 0 without a tensor)
 };
 
 /// Improves the mesh in place. Progress is reported after every pass; if the

@@ -14,6 +14,8 @@
 #include "size/size_control.hpp"
 #include "size/size_limits.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -50,6 +52,9 @@ void validate(const ImproveOptions& o) {
     if (o.size_longest != 0 && !(o.size_longest >= 1 && std::isfinite(o.size_longest)))
         throw OptionError("size range: l must be a finite number >= 1, got " + std::to_string(o.size_longest));
     if (o.size_max_rounds < 0) throw OptionError("size_max_rounds must be >= 0");
+    if (o.tensor_stages < 0 || o.tensor_stages > 100) throw OptionError("tensor stages must be in 0..100 (0 = auto)");
+    if (!(o.tensor_stage_ratio > 1) || !std::isfinite(o.tensor_stage_ratio))
+        throw OptionError("tensor stage ratio must be a finite number > 1");
 }
 
 bool goal_requested(const ImproveOptions& o) { return o.min_angle_goal > 0 || o.max_angle_goal < 180; }
@@ -507,11 +512,143 @@ private:
 
 }  // namespace
 
+namespace {
+
+/// E(x)^t, by the eigendecomposition of eq. 7.1: U diag(S_i^t) Uᵀ.
+Mat3 spd_power(const Mat3& m, double t) {
+    const Eigen::SelfAdjointEigenSolver<Mat3> es(m);
+    const Vec3 lambda = es.eigenvalues().cwiseMax(1e-300).array().pow(t).matrix();
+    return es.eigenvectors() * lambda.asDiagonal() * es.eigenvectors().transpose();
+}
+
+TensorField tensor_power(const TensorField& e, double t) {
+    std::ostringstream d;
+    d << "(" << e.description() << ")^" << t;
+    if (e.is_constant()) {
+        TensorField f = TensorField::constant(spd_power(e(Vec3::Zero()), t));
+        f.set_description(d.str());
+        return f;
+    }
+    return TensorField::from_function([e, t](const Vec3& x) { return spd_power(e(x), t); }, d.str());
+}
+
+/// Largest eigenvalue ratio λmax/λmin of E at the mesh's vertices.
+double max_anisotropy(const TetMesh& mesh, const TensorField& e) {
+    auto ratio = [](const Mat3& m) {
+        const Eigen::SelfAdjointEigenSolver<Mat3> es(m, Eigen::EigenvaluesOnly);
+        return es.eigenvalues().maxCoeff() / es.eigenvalues().minCoeff();
+    };
+    if (e.is_constant()) return ratio(e(Vec3::Zero()));
+    double k = 1.0;
+    for (VertexId v = 0; v < mesh.vertex_capacity(); ++v)
+        if (mesh.vertex_alive(v)) k = std::max(k, ratio(e(mesh.point(v))));
+    return k;
+}
+
+}  // namespace
+
 ImproveResult improve_mesh(TetMesh& mesh, const ImproveOptions& options, const Logger& logger,
                            const ProgressCallback& progress) {
     validate(options);
-    Schedule s(mesh, options, logger, progress);
-    return s.run();
+    // Anisotropy with size control (ch. 7): approach E through the stages
+    // E^(k/n), k = 1..n, each with size control and the schedule (the last
+    // one in full). Refining a mesh straight into a strongly anisotropic
+    // metric splits tets that are slivers in isotropic space and settles at
+    // poor quality (cube1k, diag(3,1,1): 16° in one stage, 24.5° in two);
+    // each stage is only mildly anisotropic relative to the previous mesh.
+    const bool sized = options.quality.tensor && !options.keep_sizes &&
+                       (options.size_field || options.tensor_size_control) && options.size_control_phase;
+    int stages = 1;
+    if (sized) {
+        if (options.tensor_stages > 0) {
+            stages = options.tensor_stages;
+        } else {
+            const double k = max_anisotropy(mesh, options.quality.tensor);
+            stages = std::clamp(static_cast<int>(std::ceil(std::log(k) / std::log(options.tensor_stage_ratio) - 1e-9)),
+                                1, 8);
+        }
+    }
+    if (stages <= 1) {
+        Schedule s(mesh, options, logger, progress);
+        ImproveResult r = s.run();
+        r.tensor_stages = options.quality.tensor ? 1 : 0;
+        return r;
+    }
+    const auto t0 = Clock::now();
+    auto since = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+    ImproveOptions base = options;
+    if (!base.size_field) {  // the ideal length is fixed once, from the input
+        const double median = median_edge_length(mesh);
+        if (!(median > 0)) throw OptionError("tensor size control: the mesh has no edge of positive length");
+        base.size_field = SizeField::constant(median);
+        base.size_field.set_description("median physical input edge length " + std::to_string(median) +
+                                        " (isotropic space, tensor " + options.quality.tensor.description() + ")");
+    }
+    const double s = base.size_shortest != 0 ? base.size_shortest : 0.5;
+    const double l = base.size_longest != 0 ? base.size_longest : 1.5;
+    const QualitySummary before = summarize_quality(mesh, options.quality);
+    const EdgeLengthSummary edges_before = summarize_edge_lengths(mesh, base.size_field, s, l, options.quality.tensor);
+    std::vector<PassRecord> passes;
+    std::vector<OperationCount> ops;
+    auto merge = [&](const ImproveResult& r, const std::string& prefix, double offset) {
+        for (PassRecord p : r.passes) {
+            p.name = prefix + p.name;
+            p.elapsed += offset;
+            passes.push_back(p);
+        }
+        for (const OperationCount& c : r.operations) {
+            auto it = std::find_if(ops.begin(), ops.end(), [&](const OperationCount& x) { return x.name == c.name; });
+            if (it == ops.end()) {
+                ops.push_back(c);
+            } else {
+                it->attempts += c.attempts;
+                it->successes += c.successes;
+                it->seconds += c.seconds;
+            }
+        }
+    };
+    long regressions = 0;
+    for (int k = 1; k < stages; ++k) {
+        ImproveOptions o = base;
+        o.quality.tensor = tensor_power(options.quality.tensor, static_cast<double>(k) / stages);
+        o.min_angle_goal = 0.0;  // the goals are for the final mesh
+        o.max_angle_goal = 180.0;
+        o.max_failed_rounds = 1;  // an intermediate stage need not converge
+        if (options.time_limit > 0) {
+            o.time_limit = options.time_limit - since();
+            if (o.time_limit <= 0) break;
+        }
+        logger.info("anisotropy stage " + std::to_string(k) + "/" + std::to_string(stages) + ": tensor " +
+                    o.quality.tensor.description());
+        const double offset = since();
+        Schedule sk(mesh, o, logger, progress);
+        const ImproveResult rk = sk.run();
+        regressions += rk.quality_regressions;
+        merge(rk, "stage " + std::to_string(k) + "/" + std::to_string(stages) + " ", offset);
+        if (rk.stop_reason == "cancelled by the caller") break;
+    }
+    ImproveOptions o = base;
+    if (options.time_limit > 0) o.time_limit = std::max(1e-9, options.time_limit - since());
+    const double offset = since();
+    Schedule last(mesh, o, logger, progress);
+    ImproveResult r = last.run();
+    std::vector<PassRecord> own = std::move(r.passes);
+    std::vector<OperationCount> own_ops = std::move(r.operations);
+    r.passes.clear();
+    r.operations.clear();
+    ImproveResult tmp;
+    tmp.passes = std::move(own);
+    tmp.operations = std::move(own_ops);
+    merge(tmp, "", offset);
+    r.passes = std::move(passes);
+    r.operations = std::move(ops);
+    r.before = before;
+    r.size.before = edges_before;
+    r.quality_regressions += regressions;
+    r.seconds = since();
+    r.tensor_stages = stages;
+    if (r.status == ImproveStatus::unchanged) r.status = ImproveStatus::improved;
+    return r;
 }
 
 std::string improve_result_to_json(const ImproveResult& r) {
@@ -529,7 +666,7 @@ std::string improve_result_to_json(const ImproveResult& r) {
     if (!r.tensor.empty()) {
         o << ", \"tensor\": \"";
         for (char c : r.tensor) o << ((c == '"' || c == '\\') ? "\\" : "") << c;
-        o << "\"";
+        o << "\", \"tensor_stages\": " << r.tensor_stages;
     }
     o << ", \"before\": ";
     summary(r.before);
