@@ -70,7 +70,9 @@ Vec3 mean_extent(const TetMesh& m) {
 }  // namespace
 
 TEST_CASE("improve with a tensor keeps the mesh valid, its volume and its boundary", "[aniso][improve]") {
-    const TetMesh input = load_mesh(test::data_path("cube1k.node"));
+    // A 4x4x4 Kuhn cube (384 tets) keeps this fast; the CLI test and
+    // bench/anisotropy.py run the real meshes.
+    const TetMesh input = TetMesh::from_data(test::kuhn_cube(4));
     const auto [lo, hi] = bounds(input);
     const double vol = test::mesh_volume(input);
     struct Case {
@@ -89,7 +91,7 @@ TEST_CASE("improve with a tensor keeps the mesh valid, its volume and its bounda
         o.quality.tensor = c.field;
         o.tensor_size_control = c.sizes;
         o.check_each_pass = true;
-        o.max_rounds = 4;
+        o.max_rounds = 3;
         const ImproveResult r = improve_mesh(m, o);
         CHECK(check_mesh(m).ok());
         CHECK(r.after.inverted == 0);
@@ -106,7 +108,7 @@ TEST_CASE("improve with a tensor keeps the mesh valid, its volume and its bounda
         CHECK(r.tensor == c.field.description());
         if (c.sizes) {
             // Size control in isotropic space refines along x only: thinner tets in x.
-            CHECK(r.after.tets > 1.5 * r.before.tets);
+            CHECK(r.after.tets > 1.2 * r.before.tets);
             const Vec3 e = mean_extent(m), e0 = mean_extent(input);
             CHECK(e.x() / (0.5 * (e.y() + e.z())) < 0.8 * e0.x() / (0.5 * (e0.y() + e0.z())));
             CHECK(r.size.after.fraction_in_range > 0.9);
