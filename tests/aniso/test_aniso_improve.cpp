@@ -15,6 +15,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <unistd.h>
 #include <fstream>
 
 using namespace remesh;
@@ -158,7 +160,8 @@ TEST_CASE("size limits measure edges in isotropic space", "[aniso][size]") {
 
 TEST_CASE("tensor files: text (6 or 9 components) and errors naming the line", "[aniso][field][io]") {
     MeshData d = test::kuhn_cube(1);
-    const std::string path = std::tmpnam(nullptr) + std::string("_tensors.txt");
+    const std::string path =
+        (std::filesystem::temp_directory_path() / ("remesh_tensors_" + std::to_string(::getpid()) + ".txt")).string();
     {
         std::ofstream f(path);
         f << "# XX YY ZZ XY YZ XZ\n";
@@ -197,7 +200,7 @@ TEST_CASE("tensor files: text (6 or 9 components) and errors naming the line", "
     std::remove(path.c_str());
 }
 
-TEST_CASE("--tensor specs: built-ins and clear errors", "[aniso][field]") {
+TEST_CASE("tensor specs (the --tensor syntax): built-ins and clear errors", "[aniso][field]") {
     const MeshData d = test::kuhn_cube(1);
     CHECK(parse_tensor_field("stretch:x:3", d)(Vec3::Zero())(0, 0) == 3.0);
     CHECK(parse_tensor_field("stretch:z:0.5", d)(Vec3::Zero())(2, 2) == 0.5);
