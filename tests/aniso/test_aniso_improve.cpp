@@ -83,7 +83,7 @@ TEST_CASE("improve with a tensor keeps the mesh valid, its volume and its bounda
         bool sizes;
     };
     const Case cases[] = {
-        {"stretch x 2 with size control", TensorField::stretch(0, 2.0), true},
+        {"stretch x 3 with size control, 2 stages", TensorField::stretch(0, 3.0), true},
         {"sink, quality only", TensorField::sink(Vec3(0.5, 0.5, 0.5)), false},
     };
     for (const Case& c : cases) {
@@ -92,6 +92,7 @@ TEST_CASE("improve with a tensor keeps the mesh valid, its volume and its bounda
         ImproveOptions o;
         o.quality.tensor = c.field;
         o.tensor_size_control = c.sizes;
+        o.tensor_stages = c.sizes ? 2 : 0;
         o.check_each_pass = true;
         o.max_rounds = 3;
         const ImproveResult r = improve_mesh(m, o);
@@ -107,6 +108,7 @@ TEST_CASE("improve with a tensor keeps the mesh valid, its volume and its bounda
         const QualitySummary iso = summarize_quality(m, o.quality);
         CHECK(iso.min_dihedral_deg == Approx(r.after.min_dihedral_deg));
         CHECK(r.size.active == c.sizes);
+        CHECK(r.tensor_stages == (c.sizes ? 2 : 1));
         CHECK(r.tensor == c.field.description());
         if (c.sizes) {
             // Size control in isotropic space refines along x only: thinner tets in x.
