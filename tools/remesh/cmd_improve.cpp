@@ -39,7 +39,7 @@ struct ImproveArgs {
     // anisotropy (ch. 7)
     std::string tensor;
     bool no_tensor_sizes = false;
-    int tensor_stages = 0;
+    int tensor_stages = 1;
 };
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -85,7 +85,7 @@ void check_size_options(const ImproveArgs& a) {
         throw OptionError("--size-range needs --size, --size-field, --size-ramp, --size-point, --keep-sizes or --tensor");
     if (a.no_size_phase && !fields && !tensor_sizes) throw OptionError("--no-size-phase needs a size target or --tensor");
     if (a.no_tensor_sizes && a.tensor.empty()) throw OptionError("--no-tensor-sizes needs --tensor");
-    if (a.tensor_stages != 0 && a.tensor.empty()) throw OptionError("--tensor-stages needs --tensor");
+    if (a.tensor_stages != 1 && a.tensor.empty()) throw OptionError("--tensor-stages needs --tensor");
     if (!a.size_array.empty() && a.size_field.empty()) throw OptionError("--size-array needs --size-field FILE.vtu");
     if (!a.size_ramp.empty()) {
         const auto p = split(a.size_ramp, ':');
@@ -205,8 +205,8 @@ Command register_improve(CLI::App& app) {
                   "With --tensor and no size target: no isotropic-space size control (default: ideal length = "
                   "median physical input edge)");
     sub->add_option("--tensor-stages", a->tensor_stages,
-                    "With --tensor and size control: approach E in N stages E^(k/N) (0 = auto, about x1.5 "
-                    "anisotropy per stage; 1 = at once)")
+                    "With --tensor and size control: approach E in N stages E^(k/N) (1 = at once; 0 = auto, "
+                    "about x1.5 anisotropy per stage)")
         ->capture_default_str();
     sub->add_option("--stats", a->stats, "Write run statistics as JSON to this file");
     sub->add_flag("--check", a->check, "Run the consistency checker after every pass (slow; debugging)");

@@ -68,10 +68,12 @@ struct ImproveOptions {
     bool tensor_size_control = true;
     /// With a tensor and size control (not keep_sizes): approach E in n
     /// stages E^(k/n), k = 1..n, each a size-control phase plus the schedule
-    /// (intermediate ones stop after one round without progress). 0 = auto:
-    /// n = ⌈log κ / log tensor_stage_ratio⌉ (1..8), κ = the largest
-    /// eigenvalue ratio of E at the input's vertices; 1 = no stages.
-    int tensor_stages = 0;
+    /// (intermediate ones stop after one round without progress). 1
+    /// (default) = E at once; 0 = auto: n = ⌈log κ / log tensor_stage_ratio⌉
+    /// (1..8), κ = the largest eigenvalue ratio of E at the input's vertices.
+    /// On cube1k with diag(3,1,1) one stage reached 39.3°/115.3° and three
+    /// 39.6°/114.4° in twice the time (docs/performance.md).
+    int tensor_stages = 1;
     double tensor_stage_ratio = 1.5;    ///< anisotropy added per automatic stage (> 1)
     int size_max_rounds = 40;           ///< cap on rounds of the size-control phase
 };

@@ -550,12 +550,11 @@ double max_anisotropy(const TetMesh& mesh, const TensorField& e) {
 ImproveResult improve_mesh(TetMesh& mesh, const ImproveOptions& options, const Logger& logger,
                            const ProgressCallback& progress) {
     validate(options);
-    // Anisotropy with size control (ch. 7): approach E through the stages
-    // E^(k/n), k = 1..n, each with size control and the schedule (the last
-    // one in full). Refining a mesh straight into a strongly anisotropic
-    // metric splits tets that are slivers in isotropic space and settles at
-    // poor quality (cube1k, diag(3,1,1): 16° in one stage, 24.5° in two);
-    // each stage is only mildly anisotropic relative to the previous mesh.
+    // Anisotropy with size control (ch. 7), optionally in stages: approach E
+    // through E^(k/n), k = 1..n, each with size control and the schedule
+    // (the last one in full), so that each stage is only mildly anisotropic
+    // relative to the previous mesh. Not needed for diag(3,1,1) on cube1k
+    // (one stage is as good, in half the time), hence off by default.
     const bool sized = options.quality.tensor && !options.keep_sizes &&
                        (options.size_field || options.tensor_size_control) && options.size_control_phase;
     int stages = 1;
