@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages libremesh needs. Idempotent: a fast no-op
-# when everything is present. Used by both README commands and by CI.
+# when everything is present. Used by both README commands and by CI;
+# `install-deps.sh --tsan` adds what tools/tsan.sh needs.
 set -euo pipefail
 
 PACKAGES=(
@@ -9,6 +10,12 @@ PACKAGES=(
   libvtk9-dev libbenchmark-dev nlohmann-json3-dev
   python3 python3-numpy python3-vtk9 python3-matplotlib xvfb
 )
+# tools/tsan.sh builds the tests with clang's ThreadSanitizer and LLVM's
+# OpenMP runtime (libomp, with the Archer tool that tells TSan about OpenMP's
+# synchronization); CI does not need them.
+if [ "${1:-}" = "--tsan" ]; then
+  PACKAGES+=(clang libomp-dev)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

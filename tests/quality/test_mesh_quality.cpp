@@ -12,9 +12,6 @@
 #include <cstdlib>
 #include <numeric>
 #include <random>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 using namespace remesh;
 
@@ -259,20 +256,17 @@ TEST_CASE("summary skips dead tets and vertices without tets", "[quality]") {
 }
 
 TEST_CASE("summary is deterministic across thread counts", "[quality]") {
-    TetMesh mesh = TetMesh::from_data(test::kuhn_cube(16));  // 24576 tets: several chunks
+    TetMesh mesh = TetMesh::from_data(test::kuhn_cube(18));  // 34992 tets: enough chunks to run in parallel
     std::mt19937 rng(4);
     std::uniform_real_distribution<double> u(-0.01, 0.01);
     for (VertexId v = 0; v < mesh.vertex_capacity(); ++v)
         if (!mesh.is_boundary_vertex(v)) mesh.move_vertex(v, mesh.point(v) + Vec3(u(rng), u(rng), u(rng)));
     const std::string reference = summary_to_json(summarize_quality(mesh));
-#ifdef _OPENMP
-    const int saved = omp_get_max_threads();
     for (int threads : {1, 2, 3}) {
-        omp_set_num_threads(threads);
-        CHECK(summary_to_json(summarize_quality(mesh)) == reference);
+        QualityOptions o;
+        o.threads = threads;  // a num_threads clause inside; OpenMP's global setting is left alone
+        CHECK(summary_to_json(summarize_quality(mesh, o)) == reference);
     }
-    omp_set_num_threads(saved);
-#endif
     CHECK(summary_to_json(summarize_quality(mesh)) == reference);
 }
 

@@ -7,6 +7,13 @@
 
 namespace remesh::cli {
 
+void add_threads_option(CLI::App* sub, int& threads) {
+    sub->add_option("--threads", threads,
+                    "Threads for whole-mesh work (0 = all cores, or OMP_NUM_THREADS); the output is the same for any count")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+}
+
 int guarded(const std::function<int()>& fn) {
     try {
         return fn();

@@ -22,6 +22,11 @@ Command register_convert(CLI::App& app);
 Command register_improve(CLI::App& app);
 Command register_deform(CLI::App& app);
 
+/// Adds --threads N to a subcommand: threads of the library's whole-mesh
+/// loops (0, the default, = all cores, or OMP_NUM_THREADS when set). The
+/// output never depends on it.
+void add_threads_option(CLI::App* sub, int& threads);
+
 /// Runs fn, turning library exceptions into one "remesh: error: ..." line on
 /// stderr and the matching exit code.
 int guarded(const std::function<int()>& fn);

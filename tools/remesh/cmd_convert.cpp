@@ -12,6 +12,7 @@ namespace {
 struct ConvertArgs {
     std::string input, output;
     bool quiet = false;
+    int threads = 0;
 };
 }  // namespace
 
@@ -21,11 +22,12 @@ Command register_convert(CLI::App& app) {
     sub->add_option("input", args->input, "Input mesh")->required();
     sub->add_option("output", args->output, "Output mesh; the format follows the extension")->required();
     sub->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
+    add_threads_option(sub, args->threads);
     return {sub, [args]() {
                 mesh_format(args->output);  // reject an unknown output extension before reading
                 BuildReport report;
                 // Validate through TetMesh so that broken input never produces output.
-                TetMesh mesh = load_mesh(args->input, &report);
+                TetMesh mesh = load_mesh(args->input, &report, args->threads);
                 MeshData data = mesh.to_data();
                 write_mesh(args->output, data);
                 if (!args->quiet) {

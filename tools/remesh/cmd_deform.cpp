@@ -32,6 +32,7 @@ struct DeformArgs {
     double prepare_time = 120;
     int steps = 90, every = 1;
     bool back = false, quiet = false, no_vtu = false, check = false;
+    int threads = 0;
     double min_angle = 10, max_angle = 170;
     double angle = 360, fixed_fraction = 0.25, pinch_depth = 0.5, stretch_factor = 5, bow_amplitude = 0.25;
 };
@@ -112,6 +113,7 @@ int run_deform(const DeformArgs& a) {
     opt.schedule = parse_schedule(a.schedule);
     opt.boundary = parse_boundary_mode(a.boundary);
     opt.check_each_step = a.check;
+    opt.quality.threads = a.threads;
 
     validate_dynamic_options(opt);
     if (a.prepare != "static" && a.prepare != "none")
@@ -121,9 +123,10 @@ int run_deform(const DeformArgs& a) {
         // Start from a well-shaped mesh, as the reference's experiments do
         // (§9.1): slivers of a Delaunay input inside a fixed region could
         // never be repaired once their vertices are fixed.
-        TetMesh m = TetMesh::from_data(input);
+        TetMesh m = TetMesh::from_data(input, nullptr, a.threads);
         ImproveOptions io;
         io.time_limit = a.prepare_time;
+        io.quality.threads = a.threads;
         const ImproveResult ir = improve_mesh(m, io);
         if (!a.quiet)
             std::cout << std::fixed << std::setprecision(2) << "prepared the input with the static schedule: dihedral "
@@ -238,6 +241,7 @@ Command register_deform(CLI::App& app) {
     sub->add_option("--every", a->every, "Write a VTU every this many steps")->capture_default_str();
     sub->add_flag("--no-vtu", a->no_vtu, "Write only steps.csv");
     sub->add_flag("--check", a->check, "Run the consistency checker after every step");
+    add_threads_option(sub, a->threads);
     sub->add_flag("--quiet", a->quiet, "No progress or summary");
     return {sub, [a] { return run_deform(*a); }};
 }

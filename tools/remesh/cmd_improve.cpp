@@ -35,6 +35,7 @@ struct ImproveArgs {
     // size control
     std::string size, size_field, size_array, size_ramp, size_point, size_range;
     bool keep_sizes = false, no_size_phase = false;
+    int threads = 0;
 };
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -192,10 +193,12 @@ Command register_improve(CLI::App& app) {
     sub->add_option("--stats", a->stats, "Write run statistics as JSON to this file");
     sub->add_flag("--check", a->check, "Run the consistency checker after every pass (slow; debugging)");
     sub->add_flag("-q,--quiet", a->quiet, "Print only errors");
+    add_threads_option(sub, a->threads);
     return {sub, [a]() {
                 ImproveOptions o;
                 o.quality.measure = parse_measure(a->measure);
                 o.quality.obtuse_bias = a->bias;
+                o.quality.threads = a->threads;
                 o.boundary = parse_boundary(a->boundary);
                 o.min_angle_goal = a->min_angle;
                 o.max_angle_goal = a->max_angle;
@@ -223,7 +226,7 @@ Command register_improve(CLI::App& app) {
                 o.keep_sizes = a->keep_sizes;
                 o.size_control_phase = !a->no_size_phase;
                 mesh_format(a->output);  // reject a bad output extension before the work
-                TetMesh mesh = load_mesh(a->input);
+                TetMesh mesh = load_mesh(a->input, nullptr, a->threads);
                 o.size_field = make_size_field(*a, mesh);
                 const bool tty = !a->quiet && isatty(STDERR_FILENO);
                 ProgressCallback progress = [tty](const std::string&, double, const std::string& status) {

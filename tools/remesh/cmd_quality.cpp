@@ -15,6 +15,7 @@ struct QualityArgs {
     bool json = false;
     std::string measure = "biasedminsine";
     double bias = 0.7;
+    int threads = 0;
 };
 }  // namespace
 
@@ -27,12 +28,14 @@ Command register_quality(CLI::App& app) {
                     "Measure for the thresholded means: minsine|biasedminsine|vlrms3|radiusratio|sqrtradiusratio")
         ->capture_default_str();
     sub->add_option("--bias", args->bias, "Factor on obtuse-angle sines for biasedminsine")->capture_default_str();
+    add_threads_option(sub, args->threads);
     return {sub, [args]() {
                 QualityOptions q;
                 q.measure = parse_measure(args->measure);
                 q.obtuse_bias = args->bias;
+                q.threads = args->threads;
                 BuildReport report;
-                TetMesh mesh = load_mesh(args->input, &report);
+                TetMesh mesh = load_mesh(args->input, &report, args->threads);
                 QualitySummary s = summarize_quality(mesh, q);
                 if (args->json) {
                     std::cout << summary_to_json(s) << "\n";

@@ -27,6 +27,9 @@ struct BoundaryOptions {
     /// Faces with different markers are never merged into one facet, so the
     /// ridge between two marked regions is a segment even when flat.
     bool respect_markers = true;
+    /// Threads of classify_boundary (parallel.hpp: 0 = OpenMP's default); the
+    /// classification does not depend on it.
+    int threads = 0;
 };
 
 /// Counts of the classification.

@@ -55,7 +55,10 @@ struct DynamicOptions {
     /// If > 0, the bound is a quality value instead: tets with quality below
     /// it (under `quality`) are repaired and the angle bounds are ignored.
     double min_quality = 0.0;
-    QualityOptions quality{Measure::min_sine, 0.7};  ///< objective the operations maximize
+    /// Objective the operations maximize; quality.threads also sets the
+    /// threads of whole-mesh work (the mesh build, quality summaries; 0 = all
+    /// cores, parallel.hpp), which never changes a result.
+    QualityOptions quality{Measure::min_sine, 0.7};
     BoundaryMode boundary = BoundaryMode::quadric;   ///< how boundary vertices may move (§3.2.5)
     double quadric_offset = 0.8;   ///< α of quadric smoothing
     double quadric_scale = 500.0;  ///< β of quadric smoothing

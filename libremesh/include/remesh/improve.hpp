@@ -19,7 +19,10 @@ namespace remesh {
 /// Options of improve_mesh. Defaults follow the reference's best settings:
 /// biased minimum sine, constrained boundary smoothing, every operation on.
 struct ImproveOptions {
-    QualityOptions quality{};                           ///< objective (default biased min sine, bias 0.7)
+    /// Objective (default biased min sine, bias 0.7). quality.threads sets the
+    /// threads of the schedule's whole-mesh work (quality summaries; 0 = all
+    /// cores, parallel.hpp); the result does not depend on it.
+    QualityOptions quality{};
     BoundaryMode boundary = BoundaryMode::constrained;  ///< how boundary vertices may move
     double quadric_offset = 0.8;                        ///< α of quadric smoothing (§3.2.5)
     double quadric_scale = 500.0;                       ///< β of quadric smoothing (§3.2.5)

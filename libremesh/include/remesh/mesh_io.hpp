@@ -71,9 +71,10 @@ void write_mesh(const std::string& path, const MeshData& data);
 void write_vtu(const std::string& path, const MeshData& data, const std::vector<NamedArray>& cell_data,
                const std::vector<NamedArray>& point_data);
 
-/// @brief read_mesh followed by TetMesh::from_data.
+/// @brief read_mesh followed by TetMesh::from_data (with @p threads, see
+/// parallel.hpp: 0 = OpenMP's default; the mesh does not depend on it).
 /// @throws IoError from read_mesh, or IoError(path, 0, message) when the mesh is
 ///         not a valid tetrahedral mesh (InvalidMeshError).
-TetMesh load_mesh(const std::string& path, BuildReport* report = nullptr);
+TetMesh load_mesh(const std::string& path, BuildReport* report = nullptr, int threads = 0);
 
 }  // namespace remesh

@@ -42,6 +42,11 @@ struct QualityOptions {
     /// -1e-12, so that right angles with rounding error stay unbiased). The reference text (§2.1.2) uses 0.7; Stellar 1.0
     /// shipped with 0.75.
     double obtuse_bias = 0.7;
+    /// Threads of whole-mesh evaluations with these options (summarize_quality,
+    /// tet_qualities); 0 = OpenMP's default (all cores, OMP_NUM_THREADS
+    /// respected), see parallel.hpp. Never changes a result, and per-tet
+    /// functions ignore it.
+    int threads = 0;
 };
 
 /// @brief Signed volume of tet abcd: (b-a)x(c-a).(d-a) / 6 (floating point).

@@ -84,10 +84,13 @@ public:
     TetMesh() = default;
 
     /// Build from arrays; reorients negative tets and builds adjacency.
+    /// @param threads threads of the build (parallel.hpp: 0 = OpenMP's
+    ///        default); the mesh, the report and any error message are the
+    ///        same for every thread count.
     /// @throws InvalidMeshError naming the elements on a degenerate or duplicate
     ///         tet, a fold, a face shared by more than two tets, a non-manifold
     ///         boundary edge or vertex, a bad index or a non-finite coordinate.
-    static TetMesh from_data(const MeshData& data, BuildReport* report = nullptr);
+    static TetMesh from_data(const MeshData& data, BuildReport* report = nullptr, int threads = 0);
 
     /// Compacted copy (dead slots dropped, ids renumbered in handle order).
     /// Boundary faces are emitted as MarkedFace (marker may be 0).
@@ -226,7 +229,7 @@ private:
     TetId allocate_tet();
     void free_tet(TetId t);
     void set_adj(TetId t, int f, std::int32_t code);
-    void build_adjacency();  // used by from_data
+    void build_adjacency(int threads);  // used by from_data; threads already resolved
 
     std::vector<TetRecord> m_tets;
     std::vector<VertexRecord> m_vertices;

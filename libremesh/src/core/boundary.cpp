@@ -1,7 +1,10 @@
 // Boundary classification, §3.2.4 (facet / segment / corner) and §3.2.5
 // (per-vertex quadrics of the original boundary faces).
 #include <remesh/boundary.hpp>
+#include <remesh/parallel.hpp>
 #include <remesh/predicates.hpp>
+
+#include "core/parallel_util.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -137,18 +140,30 @@ BoundaryClassification classify_boundary(TetMesh& mesh, const BoundaryOptions& o
             for (VertexId v : faces[i].v) incident[fill[v]++] = i;
     }
 
-    std::vector<const BFace*> at_v;
+    // Each vertex's classification reads only the (fixed) boundary faces, so
+    // vertices are classified in parallel into `result`; the mesh is written
+    // afterwards, serially and in handle order (set_vertex_data journals).
+    std::vector<VertexData> result(static_cast<size_t>(nv));
+    par::for_chunks(nv, resolve_threads(opt.threads), [&](long begin, long end, long) {
+        std::vector<const BFace*> at_v;
+        for (long i = begin; i < end; ++i) {
+            const auto v = static_cast<VertexId>(i);
+            if (!mesh.vertex_alive(v)) continue;
+            VertexData& d = result[static_cast<size_t>(v)];
+            d = mesh.vertex_data(v);
+            d.dir = Vec3::Zero();
+            d.quadric = Quadric{};
+            d.home = mesh.point(v);
+            at_v.clear();
+            for (int k = start[v]; k < start[v + 1]; ++k) at_v.push_back(&faces[incident[k]]);
+            for (const BFace* x : at_v)
+                d.quadric += triangle_plane_quadric(mesh.point(x->v[0]), mesh.point(x->v[1]), mesh.point(x->v[2]));
+            d.kind = kind_from_faces(mesh, v, at_v, opt, d.dir);
+        }
+    });
     for (VertexId v = 0; v < nv; ++v) {
         if (!mesh.vertex_alive(v)) continue;
-        VertexData d = mesh.vertex_data(v);
-        d.dir = Vec3::Zero();
-        d.quadric = Quadric{};
-        d.home = mesh.point(v);
-        at_v.clear();
-        for (int i = start[v]; i < start[v + 1]; ++i) at_v.push_back(&faces[incident[i]]);
-        for (const BFace* x : at_v)
-            d.quadric += triangle_plane_quadric(mesh.point(x->v[0]), mesh.point(x->v[1]), mesh.point(x->v[2]));
-        d.kind = kind_from_faces(mesh, v, at_v, opt, d.dir);
+        const VertexData& d = result[static_cast<size_t>(v)];
         switch (d.kind) {
             case VertexKind::interior: break;
             case VertexKind::facet: ++out.facet_vertices; break;

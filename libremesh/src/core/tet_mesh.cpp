@@ -2,6 +2,7 @@
 // every operation is a transaction over these arrays).
 #include <remesh/boundary.hpp>
 #include <remesh/error.hpp>
+#include <remesh/parallel.hpp>
 #include <remesh/predicates.hpp>
 #include <remesh/tet_mesh.hpp>
 
@@ -12,6 +13,8 @@
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
+
+#include "core/parallel_util.hpp"
 
 namespace remesh {
 
@@ -49,10 +52,11 @@ std::string tet_name(TetId t, const TetVertices& v) {
 
 // ---------------------------------------------------------------- build ----
 
-TetMesh TetMesh::from_data(const MeshData& data, BuildReport* report) {
+TetMesh TetMesh::from_data(const MeshData& data, BuildReport* report, int threads) {
     BuildReport local;
     BuildReport& rep = report ? *report : local;
     rep = BuildReport{};
+    const int nt = resolve_threads(threads);
     const auto nv = static_cast<long>(data.points.size());
     if (nv == 0) throw InvalidMeshError("mesh has no vertices");
     if (data.tets.empty()) throw InvalidMeshError("mesh has no tetrahedra");
@@ -61,51 +65,86 @@ TetMesh TetMesh::from_data(const MeshData& data, BuildReport* report) {
     if (!data.point_markers.empty() && static_cast<long>(data.point_markers.size()) != nv)
         throw InvalidMeshError("point marker count does not match vertex count");
 
+    // The parallel loops below cannot throw: they record what is wrong, and
+    // the smallest bad index is reported, the element a serial scan would
+    // have stopped at, so messages do not depend on the thread count.
     TetMesh m;
     m.m_vertices.resize(nv);
     m.m_points.resize(nv);
-    for (long i = 0; i < nv; ++i) {
+    const long bad_point = par::first_index(nv, nt, [&](long i) {
         const Vec3& p = data.points[i];
-        if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
-            throw InvalidMeshError("vertex " + std::to_string(i) + " has a non-finite coordinate");
-        m.m_points[i] = p;
-        m.m_vertices[i].alive = true;
-        if (!data.point_markers.empty()) m.m_vertices[i].data.marker = data.point_markers[i];
-    }
-    m.m_tets.resize(data.tets.size());
-    for (size_t t = 0; t < data.tets.size(); ++t) {
-        TetVertices v = data.tets[t];
-        for (int k = 0; k < 4; ++k)
-            if (v[k] < 0 || v[k] >= nv)
-                throw InvalidMeshError(tet_name(static_cast<TetId>(t), v) + " has an out-of-range vertex index");
-        for (int i = 0; i < 4; ++i)
-            for (int j = i + 1; j < 4; ++j)
-                if (v[i] == v[j]) throw InvalidMeshError(tet_name(static_cast<TetId>(t), v) + " repeats a vertex");
-        const int o = orient3d(data.points[v[0]], data.points[v[1]], data.points[v[2]], data.points[v[3]]);
-        if (o == 0) throw InvalidMeshError(tet_name(static_cast<TetId>(t), v) + " is degenerate (zero volume)");
-        if (o < 0) {
-            std::swap(v[0], v[1]);
-            ++rep.reoriented_tets;
+        return !std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z());
+    });
+    if (bad_point < nv) throw InvalidMeshError("vertex " + std::to_string(bad_point) + " has a non-finite coordinate");
+    par::for_chunks(nv, nt, [&](long begin, long end, long) {
+        for (long i = begin; i < end; ++i) {
+            m.m_points[i] = data.points[i];
+            m.m_vertices[i].alive = true;
+            if (!data.point_markers.empty()) m.m_vertices[i].data.marker = data.point_markers[i];
         }
-        auto& r = m.m_tets[t];
-        r.v = v;
-        r.alive = true;
-        r.label = data.tet_labels.empty() ? 0 : data.tet_labels[t];
+    });
+
+    const auto ntets = static_cast<long>(data.tets.size());
+    m.m_tets.resize(ntets);
+    enum : unsigned char { ok = 0, out_of_range, repeated, degenerate };
+    std::vector<unsigned char> status(static_cast<size_t>(ntets), ok);
+    std::vector<long> flipped(static_cast<size_t>(par::chunk_count(ntets)), 0);
+    par::for_chunks(ntets, nt, [&](long begin, long end, long chunk) {
+        long flips = 0;
+        for (long t = begin; t < end; ++t) {
+            TetVertices v = data.tets[t];
+            unsigned char st = ok;
+            for (int k = 0; k < 4; ++k)
+                if (v[k] < 0 || v[k] >= nv) st = out_of_range;
+            for (int i = 0; i < 4 && st == ok; ++i)
+                for (int j = i + 1; j < 4; ++j)
+                    if (v[i] == v[j]) st = repeated;
+            if (st == ok) {
+                const int o = orient3d(data.points[v[0]], data.points[v[1]], data.points[v[2]], data.points[v[3]]);
+                if (o == 0) st = degenerate;
+                if (o < 0) {
+                    std::swap(v[0], v[1]);
+                    ++flips;
+                }
+            }
+            status[t] = st;
+            if (st != ok) continue;
+            auto& r = m.m_tets[t];
+            r.v = v;
+            r.alive = true;
+            r.label = data.tet_labels.empty() ? 0 : data.tet_labels[t];
+        }
+        flipped[chunk] = flips;
+    });
+    const long bad_tet = par::first_index(ntets, nt, [&](long t) { return status[t] != ok; });
+    if (bad_tet < ntets) {
+        const std::string name = tet_name(static_cast<TetId>(bad_tet), data.tets[bad_tet]);
+        switch (status[bad_tet]) {
+            case out_of_range: throw InvalidMeshError(name + " has an out-of-range vertex index");
+            case repeated: throw InvalidMeshError(name + " repeats a vertex");
+            default: throw InvalidMeshError(name + " is degenerate (zero volume)");
+        }
     }
+    for (long f : flipped) rep.reoriented_tets += f;
     // Duplicates first: they would otherwise surface as faces shared by 3+ tets.
+    // (sorted vertices, handle) is a total order: the sorted list, and so the
+    // first duplicate pair reported, is unique.
     {
         std::vector<std::pair<TetVertices, TetId>> sorted(m.m_tets.size());
-        for (size_t t = 0; t < m.m_tets.size(); ++t) {
-            sorted[t] = {m.m_tets[t].v, static_cast<TetId>(t)};
-            std::sort(sorted[t].first.begin(), sorted[t].first.end());
-        }
-        std::sort(sorted.begin(), sorted.end());
-        for (size_t i = 1; i < sorted.size(); ++i)
-            if (sorted[i].first == sorted[i - 1].first)
-                throw InvalidMeshError("duplicate tets " + tet_name(sorted[i - 1].second, data.tets[sorted[i - 1].second]) +
-                                       " and " + tet_name(sorted[i].second, data.tets[sorted[i].second]));
+        par::for_chunks(ntets, nt, [&](long begin, long end, long) {
+            for (long t = begin; t < end; ++t) {
+                sorted[t] = {m.m_tets[t].v, static_cast<TetId>(t)};
+                std::sort(sorted[t].first.begin(), sorted[t].first.end());
+            }
+        });
+        par::sort(sorted, std::less<>(), nt);
+        const long n = static_cast<long>(sorted.size());
+        const long i = 1 + par::first_index(n - 1, nt, [&](long k) { return sorted[k + 1].first == sorted[k].first; });
+        if (i < n)
+            throw InvalidMeshError("duplicate tets " + tet_name(sorted[i - 1].second, data.tets[sorted[i - 1].second]) +
+                                   " and " + tet_name(sorted[i].second, data.tets[sorted[i].second]));
     }
-    m.build_adjacency();
+    m.build_adjacency(nt);
 
     // Boundary face markers from the file.
     if (!data.faces.empty()) {
@@ -130,39 +169,43 @@ TetMesh TetMesh::from_data(const MeshData& data, BuildReport* report) {
     }
     for (VertexId v = 0; v < m.vertex_capacity(); ++v)
         if (m.m_vertices[v].tet == kNone) ++rep.isolated_vertices;
-    classify_boundary(m);
+    BoundaryOptions bopt;
+    bopt.threads = nt;
+    classify_boundary(m, bopt);
     return m;
 }
 
-void TetMesh::build_adjacency() {
-    // Sort all faces by their vertex set; pairs are interior faces.
+void TetMesh::build_adjacency(int threads) {
+    // Sort all faces by their vertex set; pairs are interior faces. Called by
+    // from_data only, where every slot is alive: face 4t+f sits at index 4t+f.
     struct F {
         FaceKey key;
         std::int32_t code;
     };
-    std::vector<F> faces;
-    faces.reserve(m_tets.size() * 4);
-    for (TetId t = 0; t < tet_capacity(); ++t) {
-        if (!m_tets[t].alive) continue;
-        for (int f = 0; f < 4; ++f) {
-            auto fv = face_vertices(t, f);
-            faces.push_back({sorted_key(fv[0], fv[1], fv[2]), t * 4 + f});
-        }
-    }
-    std::sort(faces.begin(), faces.end(), [](const F& a, const F& b) {
-        return a.key < b.key || (a.key == b.key && a.code < b.code);
+    const long ntets = tet_capacity();
+    std::vector<F> faces(static_cast<size_t>(4 * ntets));
+    par::for_chunks(ntets, threads, [&](long begin, long end, long) {
+        for (long t = begin; t < end; ++t)
+            for (int f = 0; f < 4; ++f) {
+                auto fv = face_vertices(static_cast<TetId>(t), f);
+                faces[4 * t + f] = {sorted_key(fv[0], fv[1], fv[2]), static_cast<std::int32_t>(4 * t + f)};
+            }
     });
-    for (size_t i = 0; i < faces.size();) {
-        size_t j = i + 1;
-        while (j < faces.size() && faces[j].key == faces[i].key) ++j;
+    // (key, code) is a total order (codes are unique): the order, and so the
+    // first bad face reported, is the same for any thread count.
+    par::sort(faces, [](const F& a, const F& b) { return a.key < b.key || (a.key == b.key && a.code < b.code); },
+              threads);
+    auto face_name = [&](const FaceKey& k) {
+        return "face (" + std::to_string(k.v[0]) + " " + std::to_string(k.v[1]) + " " + std::to_string(k.v[2]) + ")";
+    };
+    // One group of equal keys [i, j): glue a pair, or describe what is wrong
+    // (empty string: fine). Groups write disjoint adjacency slots.
+    auto glue_group = [&](size_t i, size_t j) -> std::string {
         const size_t n = j - i;
-        auto face_name = [&](const FaceKey& k) {
-            return "face (" + std::to_string(k.v[0]) + " " + std::to_string(k.v[1]) + " " + std::to_string(k.v[2]) + ")";
-        };
         if (n > 2) {
             std::string msg = face_name(faces[i].key) + " is shared by " + std::to_string(n) + " tets:";
             for (size_t k = i; k < j && k < i + 4; ++k) msg += " " + std::to_string(faces[k].code >> 2);
-            throw InvalidMeshError(msg);
+            return msg;
         }
         if (n == 2) {
             const TetId t0 = faces[i].code >> 2, t1 = faces[i + 1].code >> 2;
@@ -170,20 +213,42 @@ void TetMesh::build_adjacency() {
             const auto& v0 = m_tets[t0].v;
             const auto& v1 = m_tets[t1].v;
             if (std::is_permutation(v0.begin(), v0.end(), v1.begin()))
-                throw InvalidMeshError("duplicate tets " + tet_name(t0, v0) + " and " + tet_name(t1, v1));
+                return "duplicate tets " + tet_name(t0, v0) + " and " + tet_name(t1, v1);
             // Both positively oriented: a conforming pair sees the shared face with
             // opposite induced orientations, i.e. the apexes are on opposite sides.
             auto fv = face_vertices(t0, f0);
-            const int s = orient3d(m_points[fv[0]], m_points[fv[1]], m_points[fv[2]],
-                                   m_points[v1[f1]]);
+            const int s = orient3d(m_points[fv[0]], m_points[fv[1]], m_points[fv[2]], m_points[v1[f1]]);
             if (s <= 0)
-                throw InvalidMeshError("fold: " + tet_name(t0, v0) + " and " + tet_name(t1, v1) +
-                                       " lie on the same side of their shared " + face_name(faces[i].key));
+                return "fold: " + tet_name(t0, v0) + " and " + tet_name(t1, v1) + " lie on the same side of their shared " +
+                       face_name(faces[i].key);
             m_tets[t0].adj[f0] = t1 * 4 + f1;
             m_tets[t1].adj[f1] = t0 * 4 + f0;
         }
-        i = j;
-    }
+        return {};
+    };
+    // A chunk handles the groups that start inside it (a group may run past
+    // its end) and keeps its first problem; the first chunk with one holds
+    // the first bad group in sorted order.
+    const long nfaces = static_cast<long>(faces.size());
+    std::vector<std::string> problem(static_cast<size_t>(par::chunk_count(nfaces)));
+    par::for_chunks(nfaces, threads, [&](long begin, long end, long chunk) {
+        size_t i = static_cast<size_t>(begin);
+        while (i > 0 && i < faces.size() && faces[i].key == faces[i - 1].key) ++i;
+        while (i < static_cast<size_t>(end)) {
+            size_t j = i + 1;
+            while (j < faces.size() && faces[j].key == faces[i].key) ++j;
+            std::string msg = glue_group(i, j);
+            if (!msg.empty()) {
+                problem[chunk] = std::move(msg);
+                return;
+            }
+            i = j;
+        }
+    });
+    for (const std::string& msg : problem)
+        if (!msg.empty()) throw InvalidMeshError(msg);
+    // First incident tet of each vertex: the smallest handle, as a serial
+    // loop over the tets would set.
     for (auto& vr : m_vertices) vr.tet = kNone;
     for (TetId t = 0; t < tet_capacity(); ++t)
         if (m_tets[t].alive)
@@ -196,15 +261,21 @@ void TetMesh::build_adjacency() {
     for (TetId t = 0; t < tet_capacity(); ++t)
         if (m_tets[t].alive)
             for (VertexId v : m_tets[t].v) ++incident[v];
-    std::vector<TetId> star;
-    for (VertexId v = 0; v < vertex_capacity(); ++v) {
-        if (m_vertices[v].tet == kNone) continue;
-        vertex_star(v, star);
-        if (static_cast<int>(star.size()) != incident[v])
-            throw InvalidMeshError("non-manifold vertex " + std::to_string(v) + ": its " + std::to_string(incident[v]) +
-                                   " tets form more than one fan (only " + std::to_string(star.size()) +
-                                   " reachable through faces)");
-    }
+    const long nv = vertex_capacity();
+    std::vector<int> reachable(static_cast<size_t>(nv), 0);
+    par::for_chunks(nv, threads, [&](long begin, long end, long) {
+        std::vector<TetId> star;
+        for (long v = begin; v < end; ++v) {
+            if (m_vertices[v].tet == kNone) continue;
+            vertex_star(static_cast<VertexId>(v), star);
+            reachable[v] = static_cast<int>(star.size());
+        }
+    });
+    const long bad = par::first_index(nv, threads, [&](long v) { return reachable[v] != incident[v]; });
+    if (bad < nv)
+        throw InvalidMeshError("non-manifold vertex " + std::to_string(bad) + ": its " + std::to_string(incident[bad]) +
+                               " tets form more than one fan (only " + std::to_string(reachable[bad]) +
+                               " reachable through faces)");
     std::vector<std::pair<VertexId, VertexId>> bedges;
     for (TetId t = 0; t < tet_capacity(); ++t)
         if (m_tets[t].alive)

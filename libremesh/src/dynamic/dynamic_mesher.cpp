@@ -100,7 +100,7 @@ struct DynamicMesher::Impl {
 
     Impl(const MeshData& d, DynamicOptions o, Logger l) : opt(std::move(o)), log(std::move(l)) {
         validate_dynamic_options(opt);
-        mesh = TetMesh::from_data(d);
+        mesh = TetMesh::from_data(d, nullptr, opt.quality.threads);
         bound.quality = opt.quality;
         bound.min_quality = opt.min_quality;
         bound.min_angle = opt.min_dihedral * kDeg;

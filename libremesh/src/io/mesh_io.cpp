@@ -85,10 +85,10 @@ void write_vtu(const std::string& path, const MeshData& data, const std::vector<
     io::write_vtu_file(path, data, cell_data, point_data);
 }
 
-TetMesh load_mesh(const std::string& path, BuildReport* report) {
+TetMesh load_mesh(const std::string& path, BuildReport* report, int threads) {
     const MeshData data = read_mesh(path);
     try {
-        return TetMesh::from_data(data, report);
+        return TetMesh::from_data(data, report, threads);
     } catch (const InvalidMeshError& e) {
         throw IoError(path, 0, e.what());
     }

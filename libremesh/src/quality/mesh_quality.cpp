@@ -4,7 +4,10 @@
 // bit-identical for any number of threads.
 #include <remesh/mesh_quality.hpp>
 
+#include <remesh/parallel.hpp>
 #include <remesh/predicates.hpp>
+
+#include "core/parallel_util.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -97,12 +100,16 @@ QualitySummary summarize_quality(const TetMesh& mesh, const QualityOptions& opt)
     std::vector<Partial> partials(static_cast<std::size_t>(nchunks));
     std::vector<unsigned char> used(static_cast<std::size_t>(mesh.vertex_capacity()), 0);
     const HistogramBins bins;
+    const int threads = resolve_threads(opt.threads);
 
 #ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) if (nchunks > 1)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (threads > 1 && nchunks >= par::kMinParallelChunks)
 #endif
     for (int chunk = 0; chunk < nchunks; ++chunk) {
-        Partial& p = partials[static_cast<std::size_t>(chunk)];
+        // Accumulate on this thread's stack: neighbouring entries of
+        // `partials` share cache lines, and writing them per tet from two
+        // threads would make the lines bounce between cores.
+        Partial p;
         const int end = std::min(capacity, (chunk + 1) * kChunk);
         for (TetId t = chunk * kChunk; t < end; ++t) {
             if (!mesh.tet_alive(t)) continue;
@@ -150,6 +157,7 @@ QualitySummary summarize_quality(const TetMesh& mesh, const QualityOptions& opt)
             for (int i = 0; i < 7; ++i)
                 if (q < thresholds[i]) p.threshold_deficits[i] += thresholds[i] - q;
         }
+        partials[static_cast<std::size_t>(chunk)] = p;
     }
 
     // Merge in chunk order (deterministic).
@@ -168,8 +176,15 @@ QualitySummary summarize_quality(const TetMesh& mesh, const QualityOptions& opt)
     QualitySummary s;
     s.measure = opt.measure;
     s.tets = total.tets;
-    for (VertexId v = 0; v < mesh.vertex_capacity(); ++v)
-        if (used[static_cast<std::size_t>(v)] && mesh.vertex_alive(v)) ++s.vertices;
+    // Integer counts per chunk: any order of addition gives the same total.
+    const long nv = mesh.vertex_capacity();
+    std::vector<long> used_count(static_cast<std::size_t>(par::chunk_count(nv)), 0);
+    par::for_chunks(nv, threads, [&](long begin, long end, long c) {
+        long k = 0;
+        for (long v = begin; v < end; ++v) k += used[static_cast<std::size_t>(v)] && mesh.vertex_alive(static_cast<VertexId>(v));
+        used_count[static_cast<std::size_t>(c)] = k;
+    });
+    for (long k : used_count) s.vertices += k;
     s.inverted = total.inverted;
     s.volume = total.volume;
     s.dihedral_histogram = total.histogram;
@@ -192,27 +207,40 @@ QualitySummary summarize_quality(const TetMesh& mesh, const QualityOptions& opt)
 std::vector<double> tet_qualities(const TetMesh& mesh, const QualityOptions& opt) {
     const int capacity = mesh.tet_capacity();
     std::vector<double> q(static_cast<std::size_t>(capacity), kInf);
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static) if (capacity > 65536)
-#endif
-    for (TetId t = 0; t < capacity; ++t) {
-        if (!mesh.tet_alive(t)) continue;
-        const TetVertices& tv = mesh.tet(t);
-        q[static_cast<std::size_t>(t)] =
-            tet_quality(opt, mesh.point(tv[0]), mesh.point(tv[1]), mesh.point(tv[2]), mesh.point(tv[3]));
-    }
+    // Each slot is written by one chunk: the result cannot depend on the threads.
+    par::for_chunks(capacity, resolve_threads(opt.threads), [&](long begin, long end, long) {
+        for (long i = begin; i < end; ++i) {
+            const auto t = static_cast<TetId>(i);
+            if (!mesh.tet_alive(t)) continue;
+            const TetVertices& tv = mesh.tet(t);
+            q[static_cast<std::size_t>(t)] =
+                tet_quality(opt, mesh.point(tv[0]), mesh.point(tv[1]), mesh.point(tv[2]), mesh.point(tv[3]));
+        }
+    });
     return q;
 }
 
 double thresholded_mean(const std::vector<double>& qualities, double threshold) {
     // §4.3: tets better than the threshold count as exactly the threshold.
-    // Computed as x - Σ max(0, x - q) / n (see summarize_quality).
+    // Computed as x - Σ max(0, x - q) / n (see summarize_quality). Serial, but
+    // summed per chunk of kChunk entries and the chunks in order: the same
+    // association of the sum as summarize_quality's (whose chunks are of tet
+    // handles, like tet_qualities' indices), and the one a parallel loop
+    // over these chunks would give for any thread count.
+    static_assert(par::kChunk == kChunk, "thresholded_mean must chunk like summarize_quality");
     double deficit = 0.0;
     long n = 0;
-    for (double q : qualities) {
-        if (q == kInf) continue;
-        if (q < threshold) deficit += threshold - q;
-        ++n;
+    const long size = static_cast<long>(qualities.size());
+    for (long begin = 0; begin < size; begin += kChunk) {
+        double part = 0.0;
+        const long end = std::min(size, begin + kChunk);
+        for (long i = begin; i < end; ++i) {
+            const double q = qualities[static_cast<std::size_t>(i)];
+            if (q == kInf) continue;
+            if (q < threshold) part += threshold - q;
+            ++n;
+        }
+        deficit += part;
     }
     return n > 0 ? threshold - deficit / static_cast<double>(n) : 0.0;
 }

@@ -1,0 +1,29 @@
+#pragma once
+/// @file parallel.hpp
+/// @brief Thread control of the library's whole-mesh loops (issue 9).
+///
+/// Every option struct with a `threads` field (QualityOptions, BoundaryOptions,
+/// TetMesh::from_data's argument, ...) follows one convention: 0 means
+/// OpenMP's default for the calling thread (all cores, or OMP_NUM_THREADS when
+/// it is set, or whatever the application last passed to
+/// omp_set_num_threads); N > 0 means exactly N threads. The library applies
+/// the count with `num_threads` clauses on its own parallel regions and never
+/// changes OpenMP's global settings, so one call cannot leak its choice into
+/// the next.
+///
+/// The thread count never changes a result: work is split into chunks whose
+/// size does not depend on it, and partial results are combined in chunk
+/// order (sums of doubles included), so output is bit-identical for 1, 2 or
+/// any number of threads.
+
+namespace remesh {
+
+/// @brief Threads a library loop uses when @p requested threads are asked for:
+/// @p requested if > 0, else OpenMP's default (omp_get_max_threads()); always 1
+/// in a build without OpenMP.
+int resolve_threads(int requested);
+
+/// @brief True if the library was built with OpenMP.
+bool openmp_enabled();
+
+}  // namespace remesh

@@ -1,0 +1,30 @@
+// Thread control (parallel.hpp): resolve a requested thread count without
+// touching OpenMP's global state.
+#include <remesh/parallel.hpp>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace remesh {
+
+int resolve_threads(int requested) {
+#ifdef _OPENMP
+    if (requested > 0) return requested;
+    const int n = omp_get_max_threads();
+    return n > 0 ? n : 1;
+#else
+    (void)requested;
+    return 1;
+#endif
+}
+
+bool openmp_enabled() {
+#ifdef _OPENMP
+    return true;
+#else
+    return false;
+#endif
+}
+
+}  // namespace remesh
