@@ -22,7 +22,12 @@ get_filename_component(REMESH_SHARED_MESHES "${PROJECT_SOURCE_DIR}/../shared/mes
 target_compile_definitions(remesh_tests PRIVATE
   REMESH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   REMESH_SHARED_MESH_DIR="${REMESH_SHARED_MESHES}")
-catch_discover_tests(remesh_tests)
+# Issue 9: every test passes with 1 and with 2 threads. The discovered tests
+# run with 2 (the library's parallel loops really split; results must not
+# change), and the whole binary runs once more on one thread.
+catch_discover_tests(remesh_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+add_test(NAME threads1.remesh_tests COMMAND remesh_tests)
+set_tests_properties(threads1.remesh_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 2400)
 
 # Command-line tests (exit codes, messages, no partial output).
 if(TARGET remesh_cli)

@@ -5,6 +5,9 @@
 #include <remesh/error.hpp>
 #include <remesh/improve.hpp>
 #include <remesh/mesh_check.hpp>
+#include <remesh/parallel.hpp>
+
+#include "core/parallel_util.hpp"
 
 #include "dynamic/dynamic_schedule.hpp"
 #include "dynamic/remeshed_region.hpp"
@@ -63,21 +66,37 @@ struct Scan {
     double min_dihedral = 180.0, max_dihedral = 0.0, volume = 0.0;
 };
 
-Scan scan(const TetMesh& mesh, const QualityBound& bound) {
+Scan scan(const TetMesh& mesh, const QualityBound& bound, int threads) {
+    // Parallel over fixed chunks of tet handles, partials merged in chunk
+    // order: the volume sum associates the same way for any thread count.
+    const long capacity = mesh.tet_capacity();
+    std::vector<Scan> partial(static_cast<size_t>(par::chunk_count(capacity)));
+    par::for_chunks(capacity, resolve_threads(threads), [&](long begin, long end, long chunk) {
+        Scan s;
+        for (long i = begin; i < end; ++i) {
+            const auto t = static_cast<TetId>(i);
+            if (!mesh.tet_alive(t)) continue;
+            const TetVertices& v = mesh.tet(t);
+            const bool positive = positively_oriented(mesh, v);
+            s.inverted += !positive;
+            // One angle evaluation per tet serves both the bound and the extremes
+            // (this scan is the whole cost of a step without bad tets).
+            const auto a = dihedral_angles(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
+            const auto [lo, hi] = std::minmax_element(a.begin(), a.end());
+            s.bad += bound.min_quality > 0.0 ? bound.bad(mesh, t) : !positive || *lo < bound.min_angle || *hi > bound.max_angle;
+            s.min_dihedral = std::min(s.min_dihedral, *lo / kDeg);
+            s.max_dihedral = std::max(s.max_dihedral, *hi / kDeg);
+            s.volume += mesh.volume(t);
+        }
+        partial[static_cast<size_t>(chunk)] = s;
+    });
     Scan s;
-    for (TetId t = 0; t < mesh.tet_capacity(); ++t) {
-        if (!mesh.tet_alive(t)) continue;
-        const TetVertices& v = mesh.tet(t);
-        const bool positive = positively_oriented(mesh, v);
-        s.inverted += !positive;
-        // One angle evaluation per tet serves both the bound and the extremes
-        // (this scan is the whole cost of a step without bad tets).
-        const auto a = dihedral_angles(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
-        const auto [lo, hi] = std::minmax_element(a.begin(), a.end());
-        s.bad += bound.min_quality > 0.0 ? bound.bad(mesh, t) : !positive || *lo < bound.min_angle || *hi > bound.max_angle;
-        s.min_dihedral = std::min(s.min_dihedral, *lo / kDeg);
-        s.max_dihedral = std::max(s.max_dihedral, *hi / kDeg);
-        s.volume += mesh.volume(t);
+    for (const Scan& p : partial) {
+        s.bad += p.bad;
+        s.inverted += p.inverted;
+        s.min_dihedral = std::min(s.min_dihedral, p.min_dihedral);
+        s.max_dihedral = std::max(s.max_dihedral, p.max_dihedral);
+        s.volume += p.volume;
     }
     if (mesh.num_tets() == 0) s.min_dihedral = s.max_dihedral = 0.0;
     return s;
@@ -195,7 +214,7 @@ struct DynamicMesher::Impl {
         StepResult res;
         StepStats& st = res.stats;
         st.step = ++steps;
-        const Scan before = scan(mesh, bound);
+        const Scan before = scan(mesh, bound, opt.quality.threads);
         st.bad_tets_before = before.bad;
         st.inverted_before = before.inverted;
         RemeshedRegion region;
@@ -203,7 +222,9 @@ struct DynamicMesher::Impl {
         if (act) {
             // A deforming body's boundary is re-read at its current shape:
             // facets where it is still flat, quadrics of its current faces (§3.2.5).
-            classify_boundary(mesh);
+            BoundaryOptions boundary;
+            boundary.threads = opt.quality.threads;
+            classify_boundary(mesh, boundary);
             mesh.set_protect_fixed_tets(true);
             const Checkpoint cp = mesh.checkpoint();
             OpStatistics stats;
@@ -231,7 +252,7 @@ struct DynamicMesher::Impl {
             }
             mesh.set_protect_fixed_tets(false);
         }
-        const Scan after = act ? scan(mesh, bound) : before;
+        const Scan after = act ? scan(mesh, bound, opt.quality.threads) : before;
         st.bad_tets_after = after.bad;
         st.inverted_after = after.inverted;
         st.min_dihedral = after.min_dihedral;
