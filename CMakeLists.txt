@@ -15,7 +15,7 @@ option(REMESH_BUILD_TOOLS "Build the remesh command" ON)
 # libremesh is a shared library by default. Its CGAL (exact predicates, which
 # drag in GMP/MPFR) and VTK (VTU/VTK I/O) are private implementation details:
 # linked into a shared library they stay inside it, so an installed package
-# needs only Eigen (the public headers use it) and OpenMP (in its interface).
+# needs only Eigen (the public headers use it); OpenMP is private too.
 # A static libremesh would hand every consumer the whole CGAL/GMP/VTK link
 # line, and remeshConfig.cmake then has to find those packages too (it does,
 # when REMESH_SHARED=OFF). The object code is the same either way (the library

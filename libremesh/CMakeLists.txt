@@ -16,8 +16,11 @@ target_include_directories(remesh
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(remesh PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL ${VTK_LIBRARIES})
+# OpenMP is private: no public header uses it, and a public link would turn
+# on every client's own `#pragma omp` (and Eigen's parallel paths) behind its
+# back. Thread counts are options (parallel.hpp), not OpenMP calls.
 if(OpenMP_CXX_FOUND)
-  target_link_libraries(remesh PUBLIC OpenMP::OpenMP_CXX)
+  target_link_libraries(remesh PRIVATE OpenMP::OpenMP_CXX)
 endif()
 target_compile_options(remesh PRIVATE -Wall -Wextra -Wno-unused-parameter)
 # REMESH_SHARED (top-level CMakeLists.txt) picks shared or static. No export

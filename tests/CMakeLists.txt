@@ -9,6 +9,10 @@ if(NOT TARGET elastic_sim)
 endif()
 add_executable(remesh_tests main.cpp support/test_support.cpp ${REMESH_TEST_SOURCES})
 target_link_libraries(remesh_tests PRIVATE remesh::remesh Catch2::Catch2)
+if(OpenMP_CXX_FOUND)
+  # libremesh links OpenMP privately; the thread-control tests query omp_* themselves.
+  target_link_libraries(remesh_tests PRIVATE OpenMP::OpenMP_CXX)
+endif()
 if(TARGET elastic_sim)
   # The [sim] tests drive elastic_sim through its library and its command.
   target_link_libraries(remesh_tests PRIVATE elastic_sim::elastic_sim)
