@@ -25,6 +25,7 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <sys/resource.h>
 #include <thread>
 #include <vector>
 
@@ -41,26 +42,43 @@ std::string load_average() {
 
 struct Timing {
     double median = 0, min = 0;
+    double cpu = 0;  ///< CPU seconds of the whole process per run (all threads), mean
 };
 
-/// Runs fn `repeat` times (after one warm-up run), returns wall-time statistics.
+double process_cpu_seconds() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+           1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+/// Runs fn `repeat` times (after one warm-up run), returns wall-time statistics
+/// and the mean CPU time per run.
 Timing time_runs(int repeat, const std::function<void()>& fn) {
     fn();
     std::vector<double> s;
+    const double c0 = process_cpu_seconds();
     for (int r = 0; r < repeat; ++r) {
         const auto t0 = Clock::now();
         fn();
         s.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
     }
+    const double cpu = (process_cpu_seconds() - c0) / repeat;
     std::sort(s.begin(), s.end());
-    return {s[s.size() / 2], s.front()};
+    return {s[s.size() / 2], s.front(), cpu};
 }
 
+// cpu ratio = CPU time at N threads / CPU time at 1 thread: the work the
+// parallel version adds (runtime, spinning, merging). On a machine whose
+// other cores are busy (or where the scheduler shares CPU per session, as
+// Linux autogroup does) wall times cannot show a speed-up; N / cpu ratio is
+// then the bound on the speed-up with N free cores and balanced chunks.
 void report(const char* task, long items, int threads, const Timing& one, const Timing& many, bool same) {
-    std::printf("%-34s %9.2f %9.2f %9.2f %9.2f   %5.2fx   %6.1f M/s   %s\n", task, 1e3 * one.median, 1e3 * one.min,
-                1e3 * many.median, 1e3 * many.min, one.min / many.min, 1e-6 * static_cast<double>(items) / many.min,
+    const double ratio = one.cpu > 0 ? many.cpu / one.cpu : 0.0;
+    std::printf("%-34s %9.2f %9.2f %9.2f %9.2f   %5.2fx   %6.1f M/s   cpu %5.2f (bound %4.2fx)   %s\n", task,
+                1e3 * one.median, 1e3 * one.min, 1e3 * many.median, 1e3 * many.min, one.min / many.min,
+                1e-6 * static_cast<double>(items) / many.min, ratio, ratio > 0 ? threads / ratio : 0.0,
                 same ? "same output" : "OUTPUT DIFFERS");
-    (void)threads;
 }
 
 }  // namespace
