@@ -40,6 +40,7 @@ struct ImproveArgs {
     std::string tensor;
     bool no_tensor_sizes = false;
     int tensor_stages = 1;
+    int threads = 0;
 };
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -211,10 +212,12 @@ Command register_improve(CLI::App& app) {
     sub->add_option("--stats", a->stats, "Write run statistics as JSON to this file");
     sub->add_flag("--check", a->check, "Run the consistency checker after every pass (slow; debugging)");
     sub->add_flag("-q,--quiet", a->quiet, "Print only errors");
+    add_threads_option(sub, a->threads);
     return {sub, [a]() {
                 ImproveOptions o;
                 o.quality.measure = parse_measure(a->measure);
                 o.quality.obtuse_bias = a->bias;
+                o.quality.threads = a->threads;
                 o.boundary = parse_boundary(a->boundary);
                 o.min_angle_goal = a->min_angle;
                 o.max_angle_goal = a->max_angle;
@@ -242,7 +245,7 @@ Command register_improve(CLI::App& app) {
                 o.keep_sizes = a->keep_sizes;
                 o.size_control_phase = !a->no_size_phase;
                 mesh_format(a->output);  // reject a bad output extension before the work
-                TetMesh mesh = load_mesh(a->input);
+                TetMesh mesh = load_mesh(a->input, nullptr, a->threads);
                 o.size_field = make_size_field(*a, mesh);
                 if (!a->tensor.empty()) o.quality.tensor = parse_tensor_field(a->tensor, mesh.to_data());
                 o.tensor_size_control = !a->no_tensor_sizes;

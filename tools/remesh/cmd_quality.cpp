@@ -17,6 +17,7 @@ struct QualityArgs {
     std::string measure = "biasedminsine";
     double bias = 0.7;
     std::string tensor;
+    int threads = 0;
 };
 }  // namespace
 
@@ -32,12 +33,14 @@ Command register_quality(CLI::App& app) {
     sub->add_option("--tensor", args->tensor,
                     "Report quality and dihedral angles in isotropic space under a scaling tensor (see remesh improve "
                     "--tensor: stretch:AXIS:S | scale-center | sink | swirl | sine[:...] | matrix:... | FILE)");
+    add_threads_option(sub, args->threads);
     return {sub, [args]() {
                 QualityOptions q;
                 q.measure = parse_measure(args->measure);
                 q.obtuse_bias = args->bias;
+                q.threads = args->threads;
                 BuildReport report;
-                TetMesh mesh = load_mesh(args->input, &report);
+                TetMesh mesh = load_mesh(args->input, &report, args->threads);
                 if (!args->tensor.empty()) q.tensor = parse_tensor_field(args->tensor, mesh.to_data());
                 QualitySummary s = summarize_quality(mesh, q);
                 if (args->json) {

@@ -50,6 +50,12 @@ struct QualityOptions {
     /// (a+b+c+d)/4 (§7.1); size limits measure edges as |E(midpoint)(b−a)|.
     /// Orientation (validity) stays a physical-space exact predicate.
     TensorField tensor{};
+    /// Threads of whole-mesh evaluations with these options (summarize_quality,
+    /// tet_qualities); 0 = OpenMP's default (all cores, OMP_NUM_THREADS
+    /// respected), see parallel.hpp. Never changes a result, and per-tet
+    /// functions ignore it. A tensor callback (tensor_field.hpp) is then called
+    /// from several threads at once and must be thread-safe.
+    int threads = 0;
 };
 
 /// @brief The image of tet abcd in isotropic space (§7.1): E (p − a) for
