@@ -7,14 +7,8 @@
 
 #include "geometry/tet_locator.hpp"
 #include "io/text_input.hpp"
-#include "io/vtk_support.hpp"
+#include "io/vtu_point_array.hpp"
 
-#include <vtkDataArray.h>
-#include <vtkExecutive.h>
-#include <vtkPointData.h>
-#include <vtkSmartPointer.h>
-#include <vtkUnstructuredGrid.h>
-#include <vtkXMLUnstructuredGridReader.h>
 
 #include <Eigen/Eigenvalues>
 
@@ -93,69 +87,20 @@ private:
     TetLocator m_locator;
 };
 
-bool ends_with_vtu(const std::string& path) {
-    if (path.size() < 4) return false;
-    std::string ext = path.substr(path.size() - 4);
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    return ext == ".vtu";
-}
-
 std::vector<Mat3> read_vtu_tensors(const std::string& path, const std::string& wanted, std::size_t vertices) {
-    auto errors = vtkSmartPointer<io::VtkErrorCapture>::New();
-    auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
-    errors->watch(reader);
-    errors->watch(reader->GetExecutive());
-    reader->SetReaderErrorObserver(errors);
-    reader->SetParserErrorObserver(errors);
-    reader->SetFileName(path.c_str());
-    reader->Update();
-    if (errors->failed()) throw IoError(path, 0, "unreadable VTU file: " + errors->message());
-    vtkUnstructuredGrid* grid = reader->GetOutput();
-    vtkPointData* pd = grid ? grid->GetPointData() : nullptr;
-    if (!pd) throw IoError(path, 0, "no point data");
-    vtkDataArray* array = nullptr;
-    std::string names;
-    std::vector<vtkDataArray*> tensors;
-    for (int i = 0; i < pd->GetNumberOfArrays(); ++i) {
-        vtkDataArray* a = pd->GetArray(i);
-        if (!a) continue;
-        const std::string name = a->GetName() ? a->GetName() : "";
-        names += (names.empty() ? "" : ", ") + ("'" + name + "'");
-        if (!wanted.empty()) {
-            if (name == wanted) array = a;
-            continue;
-        }
-        const int nc = a->GetNumberOfComponents();
-        if (nc != 6 && nc != 9) continue;
-        tensors.push_back(a);
-        if (name == "tensor" || name == "E" || name == "scaling_tensor") array = a;
-    }
-    if (!wanted.empty() && !array)
-        throw IoError(path, 0, "no point array '" + wanted + "' (point arrays: " + (names.empty() ? "none" : names) + ")");
-    if (!array) {
-        if (tensors.size() != 1)
-            throw IoError(path, 0,
-                          "cannot tell which point array holds the tensors (point arrays: " +
-                              (names.empty() ? std::string("none") : names) +
-                              "); name it 'tensor' (6 or 9 components) or choose one");
-        array = tensors.front();
-    }
-    const std::string name = array->GetName() ? array->GetName() : "";
-    const int nc = array->GetNumberOfComponents();
-    if (nc != 6 && nc != 9)
-        throw IoError(path, 0, "point array '" + name + "' has " + std::to_string(nc) +
-                                   " components, expected 6 (XX YY ZZ XY YZ XZ) or 9");
-    if (static_cast<std::size_t>(array->GetNumberOfTuples()) != vertices)
-        throw IoError(path, 0, "point array '" + name + "' has " + std::to_string(array->GetNumberOfTuples()) +
-                                   " tuples, expected " + std::to_string(vertices) + " (one per vertex)");
+    io::PointArraySpec spec;
+    spec.components = {6, 9};
+    spec.default_names = {"tensor", "E", "scaling_tensor"};
+    spec.content = "tensors";
+    spec.naming_hint = "name it 'tensor' (6 or 9 components)";
+    spec.expected_components = "6 (XX YY ZZ XY YZ XZ) or 9";
+    const io::PointArray array = io::read_vtu_point_array(path, wanted, vertices, spec);
     std::vector<Mat3> out(vertices);
-    double c[9];
     for (std::size_t i = 0; i < vertices; ++i) {
-        for (int k = 0; k < nc; ++k) c[k] = array->GetComponent(static_cast<vtkIdType>(i), k);
-        const Mat3 E = from_components(c, nc);
+        const Mat3 E = from_components(&array.values[i * array.components], array.components);
         const std::string why = tensor_problem(E);
         if (!why.empty())
-            throw IoError(path, 0, "point array '" + name + "': tensor of vertex " + std::to_string(i) + " is " + why);
+            throw IoError(path, 0, "point array '" + array.name + "': tensor of vertex " + std::to_string(i) + " is " + why);
         out[i] = symmetrized(E);
     }
     return out;
@@ -360,7 +305,7 @@ TensorField TensorField::from_vertex_values(const MeshData& mesh, std::vector<Ma
 }
 
 std::vector<Mat3> read_vertex_tensors(const std::string& path, std::size_t vertices, const std::string& array) {
-    if (ends_with_vtu(path)) {
+    if (io::has_vtu_extension(path)) {
         read_mesh(path);  // full validation of the file first
         return read_vtu_tensors(path, array, vertices);
     }
@@ -369,7 +314,7 @@ std::vector<Mat3> read_vertex_tensors(const std::string& path, std::size_t verti
 }
 
 TensorField load_tensor_field(const std::string& path, const MeshData& mesh, const std::string& array) {
-    if (ends_with_vtu(path)) {
+    if (io::has_vtu_extension(path)) {
         const MeshData background = read_mesh(path);
         TensorField f = TensorField::from_vertex_values(background, read_vtu_tensors(path, array, background.points.size()));
         f.set_description("vertex values (" + path + ")");

@@ -7,14 +7,8 @@
 
 #include "io/text_input.hpp"
 #include "size/size_limits.hpp"
-#include "io/vtk_support.hpp"
+#include "io/vtu_point_array.hpp"
 
-#include <vtkDataArray.h>
-#include <vtkExecutive.h>
-#include <vtkPointData.h>
-#include <vtkSmartPointer.h>
-#include <vtkUnstructuredGrid.h>
-#include <vtkXMLUnstructuredGridReader.h>
 
 #include <Eigen/LU>
 
@@ -143,66 +137,19 @@ private:
     std::vector<int> m_offsets, m_items;
 };
 
-bool ends_with_vtu(const std::string& path) {
-    if (path.size() < 4) return false;
-    std::string ext = path.substr(path.size() - 4);
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    return ext == ".vtu";
-}
-
 std::vector<double> read_vtu_point_array(const std::string& path, const std::string& wanted, std::size_t vertices) {
-    auto errors = vtkSmartPointer<io::VtkErrorCapture>::New();
-    auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
-    errors->watch(reader);
-    errors->watch(reader->GetExecutive());
-    reader->SetReaderErrorObserver(errors);
-    reader->SetParserErrorObserver(errors);
-    reader->SetFileName(path.c_str());
-    reader->Update();
-    if (errors->failed()) throw IoError(path, 0, "unreadable VTU file: " + errors->message());
-    vtkUnstructuredGrid* grid = reader->GetOutput();
-    vtkPointData* pd = grid ? grid->GetPointData() : nullptr;
-    if (!pd) throw IoError(path, 0, "no point data");
-    vtkDataArray* array = nullptr;
-    std::string names;
-    std::vector<vtkDataArray*> scalars;
-    for (int i = 0; i < pd->GetNumberOfArrays(); ++i) {
-        vtkDataArray* a = pd->GetArray(i);
-        if (!a) continue;
-        const std::string name = a->GetName() ? a->GetName() : "";
-        names += (names.empty() ? "" : ", ") + ("'" + name + "'");
-        if (!wanted.empty()) {
-            if (name == wanted) array = a;
-            continue;
-        }
-        if (a->GetNumberOfComponents() != 1) continue;
-        scalars.push_back(a);
-        if (name == "size" || name == "sizes" || name == "ideal_edge_length" || name == "h") array = a;
-    }
-    if (!wanted.empty() && !array)
-        throw IoError(path, 0, "no point array '" + wanted + "' (point arrays: " + (names.empty() ? "none" : names) + ")");
-    if (!array) {
-        if (scalars.size() != 1)
-            throw IoError(path, 0,
-                          "cannot tell which point array holds the sizes (point arrays: " +
-                              (names.empty() ? std::string("none") : names) + "); name it 'size' or choose one");
-        array = scalars.front();
-    }
-    const std::string name = array->GetName() ? array->GetName() : "";
-    if (array->GetNumberOfComponents() != 1)
-        throw IoError(path, 0, "point array '" + name + "' has " + std::to_string(array->GetNumberOfComponents()) +
-                                   " components, expected 1");
-    if (static_cast<std::size_t>(array->GetNumberOfTuples()) != vertices)
-        throw IoError(path, 0, "point array '" + name + "' has " + std::to_string(array->GetNumberOfTuples()) +
-                                   " values, expected " + std::to_string(vertices) + " (one per vertex)");
-    std::vector<double> v(vertices);
-    for (std::size_t i = 0; i < vertices; ++i) {
-        v[i] = array->GetComponent(static_cast<vtkIdType>(i), 0);
-        if (!positive_finite(v[i]))
-            throw IoError(path, 0, "point array '" + name + "': value " + num(v[i]) + " of vertex " + std::to_string(i) +
-                                       " is not a positive finite length");
-    }
-    return v;
+    io::PointArraySpec spec;
+    spec.components = {1};
+    spec.default_names = {"size", "sizes", "ideal_edge_length", "h"};
+    spec.content = "sizes";
+    spec.naming_hint = "name it 'size'";
+    spec.expected_components = "1";
+    io::PointArray array = io::read_vtu_point_array(path, wanted, vertices, spec);
+    for (std::size_t i = 0; i < vertices; ++i)
+        if (!positive_finite(array.values[i]))
+            throw IoError(path, 0, "point array '" + array.name + "': value " + num(array.values[i]) + " of vertex " +
+                                       std::to_string(i) + " is not a positive finite length");
+    return std::move(array.values);
 }
 
 std::vector<double> read_text_sizes(const std::string& path, std::size_t vertices) {
@@ -318,7 +265,7 @@ SizeField SizeField::from_vertex_values(const MeshData& mesh, std::vector<double
 }
 
 std::vector<double> read_vertex_sizes(const std::string& path, std::size_t vertices, const std::string& array) {
-    if (ends_with_vtu(path)) {
+    if (io::has_vtu_extension(path)) {
         read_mesh(path);  // full validation of the file first (truncation, corrupt data)
         return read_vtu_point_array(path, array, vertices);
     }
@@ -327,7 +274,7 @@ std::vector<double> read_vertex_sizes(const std::string& path, std::size_t verti
 }
 
 SizeField load_size_field(const std::string& path, const MeshData& mesh, const std::string& array) {
-    if (ends_with_vtu(path)) {
+    if (io::has_vtu_extension(path)) {
         const MeshData background = read_mesh(path);
         std::vector<double> v = read_vtu_point_array(path, array, background.points.size());
         SizeField f = SizeField::from_vertex_values(background, std::move(v));
