@@ -247,25 +247,9 @@ private:
             return m_cancelled || (m_opt.time_limit > 0 && elapsed() >= m_opt.time_limit);
         };
         st.after_pass = [this, &r](const std::string& name, long successes) {
-            if (m_opt.check_each_pass) {
-                auto rep = check_mesh(m_mesh);
-                if (!rep.ok()) throw std::logic_error("mesh invalid after " + name + " pass: " + rep.problems.front());
-            }
+            check_after(name);
             m_current = summarize_quality(m_mesh, m_opt.quality);
-            PassRecord p;
-            p.name = name;
-            p.elapsed = elapsed();
-            p.min_dihedral = m_current.min_dihedral_deg;
-            p.max_dihedral = m_current.max_dihedral_deg;
-            p.worst_quality = worst_of(m_current, m_opt.quality.measure);
-            p.tets = m_current.tets;
-            p.success = successes > 0;
-            r.passes.push_back(p);
-            std::ostringstream status;
-            status << std::fixed << std::setprecision(2) << name << " pass: " << successes << " changes, dihedral "
-                   << p.min_dihedral << "-" << p.max_dihedral << " deg, " << p.tets << " tets, " << p.elapsed << " s";
-            m_log.info(status.str());
-            if (m_progress && !m_progress("improve", -1.0, status.str())) m_cancelled = true;
+            report_pass(r, name, successes > 0, std::to_string(successes) + " changes, ");
         };
         const SizeControlResult res = run_size_control(m_mesh, *m_limits, st, m_ctx);
         r.size.phase_ran = res.ran;
@@ -434,32 +418,41 @@ private:
                 break;
         }
         const std::string n = pass_name(pass);
-        if (m_opt.check_each_pass) {
-            auto rep = check_mesh(m_mesh);
-            if (!rep.ok()) throw std::logic_error("mesh invalid after " + n + " pass: " + rep.problems.front());
-        }
+        check_after(n);
         const QualitySummary before = m_current;
         m_current = summarize_quality(m_mesh, m_opt.quality);
         record_best();
+        if (worst_of(m_current, m_opt.quality.measure) < worst_of(before, m_opt.quality.measure)) {
+            ++r.quality_regressions;  // never expected: every operation only accepts improvements
+            m_log.error("worst quality fell during the " + n + " pass");
+        }
+        report_pass(r, n, pass_succeeded(progress_of(before), progress()), "");
+        return true;
+    }
+
+    // The consistency check after a pass, when asked for.
+    void check_after(const std::string& name) const {
+        if (!m_opt.check_each_pass) return;
+        auto rep = check_mesh(m_mesh);
+        if (!rep.ok()) throw std::logic_error("mesh invalid after " + name + " pass: " + rep.problems.front());
+    }
+
+    // Records the pass (quality from m_current), logs it and reports progress.
+    void report_pass(ImproveResult& r, const std::string& name, bool success, const std::string& detail) {
         PassRecord p;
-        p.name = n;
+        p.name = name;
         p.elapsed = elapsed();
         p.min_dihedral = m_current.min_dihedral_deg;
         p.max_dihedral = m_current.max_dihedral_deg;
         p.worst_quality = worst_of(m_current, m_opt.quality.measure);
         p.tets = m_current.tets;
-        p.success = pass_succeeded(progress_of(before), progress());
-        if (p.worst_quality < worst_of(before, m_opt.quality.measure)) {
-            ++r.quality_regressions;  // never expected: every operation only accepts improvements
-            m_log.error("worst quality fell during the " + n + " pass");
-        }
+        p.success = success;
         r.passes.push_back(p);
         std::ostringstream status;
-        status << std::fixed << std::setprecision(2) << n << " pass: dihedral " << p.min_dihedral << "-"
-               << p.max_dihedral << " deg, " << p.tets << " tets, " << p.elapsed << " s";
+        status << std::fixed << std::setprecision(2) << name << " pass: " << detail << "dihedral " << p.min_dihedral
+               << "-" << p.max_dihedral << " deg, " << p.tets << " tets, " << p.elapsed << " s";
         m_log.info(status.str());
         if (m_progress && !m_progress("improve", -1.0, status.str())) m_cancelled = true;
-        return true;
     }
 
     ImproveResult& finish(ImproveResult& r, const std::string& why) {
