@@ -183,6 +183,49 @@ TEST_CASE("keep_sizes keeps the median edge length while improving", "[size]") {
     CHECK(check_mesh(kept).ok());
 }
 
+TEST_CASE("keep_sizes' desperation relaxation repairs more and stays within [s/F, F*l]", "[size]") {
+    // rand1: with s = 1 and no relaxation the worst tets cannot be repaired
+    // (every repair needs an edge shorter than the median); F = 3 lets the
+    // desperation pass create them and keeps the median closer.
+    const TetMesh input = load_mesh(test::data_path("rand1.node"));
+    const double median = median_edge_length(input);
+    TetMesh strict = input, relaxed = input;
+    ImproveOptions o;
+    o.keep_sizes = true;
+    o.size_relaxation = 1.0;
+    const ImproveResult strict_run = improve_mesh(strict, o);
+    o.size_relaxation = 0.0;  // default: 3 with keep_sizes
+    o.check_each_pass = true;
+    const ImproveResult relaxed_run = improve_mesh(relaxed, o);
+    INFO("min dihedral strict " << strict_run.after.min_dihedral_deg << ", relaxed " << relaxed_run.after.min_dihedral_deg
+                                << "; median " << median << " -> " << median_edge_length(strict) << " / "
+                                << median_edge_length(relaxed));
+    CHECK(relaxed_run.after.min_dihedral_deg > strict_run.after.min_dihedral_deg);
+    CHECK(std::abs(median_edge_length(relaxed) - median) < std::abs(median_edge_length(strict) - median));
+    CHECK(check_mesh(relaxed).ok());
+}
+
+TEST_CASE("the relaxed limits bound every edge the run creates", "[size]") {
+    // cube1k starts within [1/3, 7.5] of its median (rule of size_limits.hpp:
+    // the extremes never pass [min(s', min ρ0), max(l', max ρ0)] for the
+    // loosest limits s', l' in force); with F = 1 the bound is [1, 2.5] ∪ input.
+    const TetMesh input = load_mesh(test::data_path("cube1k.node"));
+    const SizeField field = SizeField::constant(median_edge_length(input));
+    const EdgeLengthSummary e0 = summarize_edge_lengths(input, field, 1.0, 2.5);
+    for (double F : {1.0, 3.0}) {
+        TetMesh m = input;
+        ImproveOptions o;
+        o.keep_sizes = true;
+        o.size_relaxation = F;
+        const ImproveResult run = improve_mesh(m, o);
+        const EdgeLengthSummary e = summarize_edge_lengths(m, field, 1.0, 2.5);
+        INFO("F " << F << ": rho " << e0.min_ratio << ".." << e0.max_ratio << " -> " << e.min_ratio << ".." << e.max_ratio);
+        CHECK(e.min_ratio >= std::min(1.0 / F, e0.min_ratio) * (1 - 1e-12));
+        CHECK(e.max_ratio <= std::max(2.5 * F, e0.max_ratio) * (1 + 1e-12));
+        CHECK(run.after.min_dihedral_deg > run.before.min_dihedral_deg);
+    }
+}
+
 TEST_CASE("impossible size options are rejected", "[size]") {
     TetMesh m = load_mesh(test::data_path("rand1.node"));
     ImproveOptions o;
@@ -197,5 +240,10 @@ TEST_CASE("impossible size options are rejected", "[size]") {
     CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
     o.size_shortest = 0.5;
     o.size_longest = 0.9;
+    CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
+    o.size_longest = 1.5;
+    o.size_relaxation = 0.5;
+    CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
+    o.size_relaxation = std::nan("");
     CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
 }

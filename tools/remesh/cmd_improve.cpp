@@ -35,6 +35,7 @@ struct ImproveArgs {
     bool no_contraction = false, no_insertion = false, no_boundary_insertion = false;
     // size control
     std::string size, size_field, size_array, size_ramp, size_point, size_range;
+    double size_relax = 0;
     bool keep_sizes = false, no_size_phase = false;
     // anisotropy (ch. 7)
     std::string tensor;
@@ -84,6 +85,10 @@ void check_size_options(const ImproveArgs& a) {
     const bool tensor_sizes = !a.tensor.empty() && !a.no_tensor_sizes;
     if (!a.size_range.empty() && !fields && !a.keep_sizes && !tensor_sizes)
         throw OptionError("--size-range needs --size, --size-field, --size-ramp, --size-point, --keep-sizes or --tensor");
+    if (a.size_relax != 0 && !fields && !a.keep_sizes && !tensor_sizes)
+        throw OptionError("--size-relax needs --size, --size-field, --size-ramp, --size-point, --keep-sizes or --tensor");
+    if (a.size_relax != 0 && !(a.size_relax >= 1 && std::isfinite(a.size_relax)))
+        throw OptionError("--size-relax: need a factor >= 1, got " + std::to_string(a.size_relax));
     if (a.no_size_phase && !fields && !tensor_sizes) throw OptionError("--no-size-phase needs a size target or --tensor");
     if (a.no_tensor_sizes && a.tensor.empty()) throw OptionError("--no-tensor-sizes needs --tensor");
     if (a.tensor_stages != 1 && a.tensor.empty()) throw OptionError("--tensor-stages needs --tensor");
@@ -195,6 +200,8 @@ Command register_improve(CLI::App& app) {
                     "Size control: X,Y,Z:NEAR:FAR:RADIUS, length NEAR at the point growing to FAR at distance RADIUS");
     sub->add_option("--size-range", a->size_range,
                     "Acceptable lengths s,l as multiples of the ideal length (default 0.5,1.5; 1.0,2.5 with --keep-sizes)");
+    sub->add_option("--size-relax", a->size_relax,
+                    "The desperation pass may create lengths in [s/F, F*l] (default F = 3 with --keep-sizes, 1 otherwise)");
     sub->add_flag("--keep-sizes", a->keep_sizes,
                   "Improve without coarsening or refining: size limits around the median input edge length");
     sub->add_flag("--no-size-phase", a->no_size_phase, "With a size target: only limit edge lengths, no refine/coarsen phase");
@@ -243,6 +250,7 @@ Command register_improve(CLI::App& app) {
                         throw OptionError("--size-range: need 0 < s <= 1 <= l, got '" + a->size_range + "'");
                 }
                 o.keep_sizes = a->keep_sizes;
+                o.size_relaxation = a->size_relax;
                 o.size_control_phase = !a->no_size_phase;
                 mesh_format(a->output);  // reject a bad output extension before the work
                 TetMesh mesh = load_mesh(a->input, nullptr, a->threads);

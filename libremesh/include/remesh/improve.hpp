@@ -60,6 +60,15 @@ struct ImproveOptions {
     /// l of eq. 6.1, l >= 1; 0 = default: 1.5 with size_field, 2.5 with keep_sizes.
     double size_longest = 0.0;
     bool size_control_phase = true;     ///< with size_field: run the §6.3 phase first (off: limits only)
+    /// Size limits yield to quality in the desperation pass only: its
+    /// contractions and insertions (Listing 4.5, on the tets outside
+    /// 40°-140°) run with the limits widened to [s/F, F·l]. 0 = default:
+    /// F = 3 with keep_sizes (s = 1 forbids any edge shorter than the median,
+    /// and the worst tets of a lazy random mesh need ~0.35ℓ to be repaired:
+    /// rand2 ends at 19.9° with F = 1, 39.2° with F = 3), F = 1 (no
+    /// relaxation) with size_field, whose range is the user's requirement.
+    /// Must be 0 or >= 1.
+    double size_relaxation = 0.0;
     /// Anisotropy (ch. 7, quality.tensor set) without size_field or
     /// keep_sizes: run size control in isotropic space with ℓ = the median
     /// physical input edge length (s, l default 0.5, 1.5), so that tets

@@ -52,6 +52,9 @@ void validate(const ImproveOptions& o) {
     if (o.size_longest != 0 && !(o.size_longest >= 1 && std::isfinite(o.size_longest)))
         throw OptionError("size range: l must be a finite number >= 1, got " + std::to_string(o.size_longest));
     if (o.size_max_rounds < 0) throw OptionError("size_max_rounds must be >= 0");
+    if (!(o.size_relaxation == 0 || (std::isfinite(o.size_relaxation) && o.size_relaxation >= 1)))
+        throw OptionError("size relaxation: must be 0 (default) or a finite number >= 1, got " +
+                          std::to_string(o.size_relaxation));
     if (o.tensor_stages < 0 || o.tensor_stages > 100) throw OptionError("tensor stages must be in 0..100 (0 = auto)");
     if (!(o.tensor_stage_ratio > 1) || !std::isfinite(o.tensor_stage_ratio))
         throw OptionError("tensor stage ratio must be a finite number > 1");
@@ -109,6 +112,31 @@ bool pass_succeeded(const Progress& before, const Progress& after) {
     return false;
 }
 
+// The size limits widened to [s/F, F·l] for one scope (the desperation
+// pass, ImproveOptions::size_relaxation), restored on leaving it. Null or
+// F = 1: nothing.
+class RelaxedLimits {
+public:
+    RelaxedLimits(SizeLimits* limits, double factor) : m_limits(factor > 1 ? limits : nullptr) {
+        if (!m_limits) return;
+        m_s = m_limits->shortest;
+        m_l = m_limits->longest;
+        m_limits->shortest = m_s / factor;
+        m_limits->longest = m_l * factor;
+    }
+    ~RelaxedLimits() {
+        if (!m_limits) return;
+        m_limits->shortest = m_s;
+        m_limits->longest = m_l;
+    }
+    RelaxedLimits(const RelaxedLimits&) = delete;
+    RelaxedLimits& operator=(const RelaxedLimits&) = delete;
+
+private:
+    SizeLimits* m_limits;
+    double m_s = 0, m_l = 0;
+};
+
 class Schedule {
 public:
     Schedule(TetMesh& mesh, const ImproveOptions& o, const Logger& log, const ProgressCallback& progress)
@@ -160,6 +188,7 @@ public:
             const double l = o.size_longest != 0 ? o.size_longest : o.keep_sizes ? 2.5 : 1.5;
             m_limits.emplace(field, s, l, o.quality.tensor);
             m_ctx.size_limits = &*m_limits;
+            m_relaxation = o.size_relaxation != 0 ? o.size_relaxation : o.keep_sizes ? 3.0 : 1.0;
         }
     }
 
@@ -209,8 +238,11 @@ public:
             // Contraction and insertion on the worst tets; once (failed == 1) on
             // every tet with an angle below 40 or above 140 degrees: the desperation pass.
             const bool desperate = failed == 1;
-            run_pass(r, Pass::contraction, target_tets(desperate));
-            run_pass(r, Pass::insertion, target_tets(desperate));
+            {
+                const RelaxedLimits relaxed(desperate && m_limits ? &*m_limits : nullptr, m_relaxation);
+                run_pass(r, Pass::contraction, target_tets(desperate));
+                run_pass(r, Pass::insertion, target_tets(desperate));
+            }
             failed = improved() ? 0 : failed + 1;
         }
         if (auto why = stop_reason(); !why.empty()) return finish(r, why);
@@ -496,6 +528,7 @@ private:
     Progress m_best;  // best progress indicators reached so far
     std::optional<QualitySummary> m_phase_end;  // quality right after the size-control phase
     std::optional<SizeLimits> m_limits;          // size control, if requested
+    double m_relaxation = 1.0;                   // ImproveOptions::size_relaxation, resolved
     bool m_resized = false;                      // the size-control phase changed the mesh
     bool m_tensor_sizes = false;                 // size control implied by the tensor field
     bool m_cancelled = false;
