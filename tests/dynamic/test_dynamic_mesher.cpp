@@ -245,3 +245,58 @@ TEST_CASE("DynamicMesher: bad calls are rejected with a clear error", "[dynamic]
     REQUIRE_THROWS_AS(transfer_tet_field(same.transfer, std::vector<double>(3)), OptionError);
 }
 
+
+TEST_CASE("DynamicMesher: with a scaling tensor the bounds hold in isotropic space", "[dynamic][aniso]") {
+    // A Kuhn cube squeezed to x / 4 in physical space, so that under
+    // E = diag(4, 1, 1) (ch. 7) its tets are the good Kuhn tets, while
+    // physically they are flat. The mesher must judge (and repair) them in
+    // isotropic space.
+    MeshData input = test::kuhn_cube(4);
+    for (Vec3& p : input.points) p.x() /= 4.0;
+    DynamicOptions o;
+    o.quality.tensor = TensorField::stretch(0, 4.0);
+    o.min_dihedral = 15;
+    o.max_dihedral = 160;
+    o.check_each_step = true;
+    DynamicMesher mesher(input, o);
+    auto iso_extreme = [&](const MeshData& m, bool want_min) {
+        double best = want_min ? 180.0 : 0.0;
+        for (const auto& v : m.tets) {
+            const auto a = dihedral_angles(o.quality, m.points[v[0]], m.points[v[1]], m.points[v[2]], m.points[v[3]]);
+            for (double x : a) best = want_min ? std::min(best, x * 180 / M_PI) : std::max(best, x * 180 / M_PI);
+        }
+        return best;
+    };
+    REQUIRE(dihedral_extreme(input, true) < 15.0);  // physically outside the bounds ...
+    REQUIRE(iso_extreme(input, true) >= 15.0);      // ... but not in isotropic space
+    const StepResult still = mesher.step(input.points);
+    REQUIRE(still.status == StepStatus::unchanged);
+    REQUIRE(still.transfer.identity);
+
+    // Twist about the x axis by up to 12° per step at x_iso = 4 x = 1.
+    std::vector<Vec3> rest = mesher.mesh().points;
+    long repaired = 0;
+    for (int step = 1; step <= 12; ++step) {
+        INFO("step " << step);
+        std::vector<Vec3> pos(rest.size());
+        for (size_t i = 0; i < rest.size(); ++i) {
+            const Eigen::AngleAxisd R(4.0 * rest[i].x() * 12.0 * step * M_PI / 180.0, Vec3::UnitX());
+            const Vec3 c(rest[i].x(), 0.5, 0.5);
+            pos[i] = c + R * (rest[i] - c);
+        }
+        const StepResult r = mesher.step(pos);
+        INFO("status " << static_cast<int>(r.status) << " bad before " << r.stats.bad_tets_before << " after "
+                       << r.stats.bad_tets_after);
+        REQUIRE(r.stats.inverted_after == 0);
+        for (size_t t = 0; t < r.mesh.tets.size(); ++t) REQUIRE(signed_volume(r.mesh, static_cast<int>(t)) > 0.0);
+        REQUIRE(r.status != StepStatus::inverted_input);
+        if (r.status == StepStatus::bounds_not_met) REQUIRE(r.stats.bad_tets_after < r.stats.bad_tets_before);
+        if (r.status == StepStatus::repaired) {
+            ++repaired;
+            REQUIRE(iso_extreme(r.mesh, true) >= 15.0 - 1e-9);
+            REQUIRE(iso_extreme(r.mesh, false) <= 160.0 + 1e-9);
+        }
+        rest = transfer_vertex_field(r.transfer, rest);
+    }
+    REQUIRE(repaired >= 2);
+}
