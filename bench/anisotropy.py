@@ -85,6 +85,7 @@ def main():
     ap.add_argument("--remesh", default=os.path.join(ROOT, "build", "rel", "tools", "remesh"))
     ap.add_argument("--meshes", default=os.path.join(ROOT, "..", "shared", "meshes"))
     ap.add_argument("--only", nargs="*", default=None, help="stretch scale sink swirl sine")
+    ap.add_argument("--mesh", default="cube10k", help="corpus mesh of the rows (the target is on cube10k)")
     a = ap.parse_args()
     want = lambda n: a.only is None or n in a.only
     mesh = lambda n: os.path.join(a.meshes, n + ".node")
@@ -92,19 +93,19 @@ def main():
     print("| run | tets in | tets out | in min/max (iso) | out min/max (iso) | mean extent x y z | x / yz | s | target |")
     print("|---|---|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
-        e0, r0 = extents(os.path.join(a.meshes, "cube10k"))
-        print("| cube10k input (physical) | | | | | %.4f %.4f %.4f | %.3f | | |" % (e0[0], e0[1], e0[2], r0))
+        e0, r0 = extents(os.path.join(a.meshes, a.mesh))
+        print("| %s input (physical) | | | | | %.4f %.4f %.4f | %.3f | | |" % (a.mesh, e0[0], e0[1], e0[2], r0))
         if want("stretch"):
-            s = run(a.remesh, mesh("cube10k"), ["--tensor", "stretch:x:3"], tmp, "stretch")
-            all_ok &= row("cube10k --tensor stretch:x:3", s, [
+            s = run(a.remesh, mesh(a.mesh), ["--tensor", "stretch:x:3"], tmp, "stretch")
+            all_ok &= row(a.mesh + " --tensor stretch:x:3", s, [
                 ("min >= 25", s["after"]["min_dihedral"] >= 25),
                 ("max <= 140", s["after"]["max_dihedral"] <= 140),
                 ("x/yz about 1/3", 0.25 <= s["xratio"] <= 0.42)])
         for name, spec in [("scale", "scale-center:0.5,0.5,0.5"), ("sink", "sink:0.5,0.5,0.5"),
                            ("swirl", "swirl:0.5,0.5,0.5"), ("sine", "sine:along:3:0.15:1")]:
             if a.only is not None and name in a.only:
-                s = run(a.remesh, mesh("cube10k"), ["--tensor", spec], tmp, name)
-                row("cube10k --tensor " + spec, s, [])
+                s = run(a.remesh, mesh(a.mesh), ["--tensor", spec], tmp, name)
+                row(a.mesh + " --tensor " + spec, s, [])
     return 0 if all_ok else 1
 
 

@@ -18,7 +18,14 @@ assert s["quality_regressions"] == 0 and s["passes"], "bad stats"
 assert abs(s["after"]["min_dihedral"] - b["min_dihedral"]) < 1e-9, "stats disagree with the written mesh"
 print("ok   improve rand1: %.2f-%.2f -> %.2f-%.2f" % (a["min_dihedral"], a["max_dihedral"], b["min_dihedral"], b["max_dihedral"]))
 PY
-for bad in "--boundary sideways" "--measure nope" "--min-angle 95" "--time-limit -1"; do
+# --seed: the same seed writes the same file; another seed another (valid) mesh.
+for sd in 5 5 9; do
+    "$REMESH" improve "$DATA/rand1.node" -o "$tmp/seed_$sd.$RANDOM.vtu" --seed $sd -q || { echo "FAIL --seed $sd exit $?"; fail=1; }
+done
+set -- "$tmp"/seed_5.*.vtu
+if cmp -s "$1" "$2"; then echo "ok   --seed 5 twice: identical files"; else echo "FAIL --seed 5 twice differ"; fail=1; fi
+if cmp -s "$1" "$tmp"/seed_9.*.vtu; then echo "FAIL --seed 9 wrote the same mesh as --seed 5"; fail=1; else echo "ok   --seed 9 differs"; fi
+for bad in "--boundary sideways" "--measure nope" "--min-angle 95" "--time-limit -1" "--seed -3"; do
     err="$("$REMESH" improve "$DATA/rand1.node" -o "$tmp/bad.vtu" $bad 2>&1 >/dev/null)"; rc=$?
     if [ $rc -ne 2 ] || [ -e "$tmp/bad.vtu" ]; then echo "FAIL '$bad': exit $rc: $err"; fail=1; else echo "ok   '$bad': $err"; fi
 done

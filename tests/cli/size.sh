@@ -89,6 +89,8 @@ check_bad "neg.txt:2:" --size-field "$tmp/neg.txt"
 check_bad "missing.txt" --size-field "$tmp/missing.txt"
 # Impossible options.
 check_bad "cannot be combined" --keep-sizes --size 0.1
+check_bad "factor >= 1" --keep-sizes --size-relax 0.5
+check_bad "--size-relax needs" --size-relax 2
 check_bad "choose one of" --size 0.1 --size-ramp x:0.1:0.2
 check_bad "needs" --size-range 0.5,1.5
 check_bad "0 < s <= 1 <= l" --size 0.1 --size-range 1.5,2

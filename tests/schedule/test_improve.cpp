@@ -118,6 +118,47 @@ TEST_CASE("improvement is deterministic", "[schedule][improve]") {
     CHECK(a.bit_identical(b));
 }
 
+TEST_CASE("a seed renumbers the mesh: another path, the same mesh for the same seed", "[schedule][improve]") {
+    const TetMesh input = load_mesh(test::data_path("rand1.node"));
+    const double vol = test::mesh_volume(input);
+    const auto boundary = boundary_point_set(input);
+    ImproveOptions o;
+    o.max_rounds = 3;
+    o.boundary = BoundaryMode::fixed;  // the boundary faces must survive as a point set
+    o.boundary_insertion = false;
+    o.boundary_edge_removal = false;
+    o.flip_22 = false;
+    TetMesh plain = input;
+    improve_mesh(plain, o);
+    o.seed = 7;
+    TetMesh a = input, b = input;
+    const ImproveResult ra = improve_mesh(a, o);
+    improve_mesh(b, o);
+    CHECK(a.bit_identical(b));  // deterministic for a fixed seed
+    const MeshData da = a.to_data(), dp = plain.to_data();
+    CHECK((da.points != dp.points || da.tets != dp.tets));  // the seed takes effect
+    CHECK(check_mesh(a).ok());
+    CHECK(ra.after.inverted == 0);
+    CHECK(ra.after.min_dihedral_deg > ra.before.min_dihedral_deg);
+    CHECK(test::mesh_volume(a) == Approx(vol).epsilon(1e-10));
+    CHECK(boundary_point_set(a) == boundary);
+    // The renumbering alone keeps geometry, markers and vertex data.
+    o.max_rounds = 0;
+    o.smoothing = o.edge_removal = o.face_removal = o.contraction = o.insertion = false;
+    TetMesh c = input;
+    const ImproveResult rc = improve_mesh(c, o);
+    CHECK(rc.after.tets == rc.before.tets);
+    CHECK(rc.after.min_dihedral_deg == rc.before.min_dihedral_deg);
+    CHECK(boundary_point_set(c) == boundary);
+    int kinds_in[4] = {0, 0, 0, 0}, kinds_out[4] = {0, 0, 0, 0};
+    for (VertexId v = 0; v < input.vertex_capacity(); ++v)
+        if (input.vertex_alive(v)) ++kinds_in[static_cast<int>(input.vertex_data(v).kind)];
+    for (VertexId v = 0; v < c.vertex_capacity(); ++v)
+        if (c.vertex_alive(v)) ++kinds_out[static_cast<int>(c.vertex_data(v).kind)];
+    for (int k = 0; k < 4; ++k) CHECK(kinds_in[k] == kinds_out[k]);
+    CHECK(check_mesh(c).ok());
+}
+
 TEST_CASE("impossible options are rejected", "[schedule][improve]") {
     TetMesh m = load_mesh(test::data_path("rand1.node"));
     ImproveOptions o;

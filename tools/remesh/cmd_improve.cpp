@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <sstream>
@@ -36,6 +37,7 @@ struct ImproveArgs {
     // size control
     std::string size, size_field, size_array, size_ramp, size_point, size_range;
     double size_relax = 0;
+    long long seed = 0;
     bool keep_sizes = false, no_size_phase = false;
     // anisotropy (ch. 7)
     std::string tensor;
@@ -216,6 +218,11 @@ Command register_improve(CLI::App& app) {
                     "With --tensor and size control: approach E in N stages E^(k/N) (1 = at once; 0 = auto, "
                     "about x1.5 anisotropy per stage)")
         ->capture_default_str();
+    sub->add_option("--seed", a->seed,
+                    "Renumber the mesh by a permutation from N first: another deterministic hill-climbing path "
+                    "(0 = none; same N, same output)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     sub->add_option("--stats", a->stats, "Write run statistics as JSON to this file");
     sub->add_flag("--check", a->check, "Run the consistency checker after every pass (slow; debugging)");
     sub->add_flag("-q,--quiet", a->quiet, "Print only errors");
@@ -251,6 +258,7 @@ Command register_improve(CLI::App& app) {
                 }
                 o.keep_sizes = a->keep_sizes;
                 o.size_relaxation = a->size_relax;
+                o.seed = static_cast<std::uint64_t>(a->seed);
                 o.size_control_phase = !a->no_size_phase;
                 mesh_format(a->output);  // reject a bad output extension before the work
                 TetMesh mesh = load_mesh(a->input, nullptr, a->threads);

@@ -11,6 +11,7 @@
 #include <remesh/size_field.hpp>
 #include <remesh/tet_mesh.hpp>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,16 @@ struct ImproveOptions {
     int max_rounds = 1000;              ///< cap on main-loop rounds
     int max_failed_rounds = 3;          ///< stop after this many rounds without success (§4.3)
     bool check_each_pass = false;       ///< run the consistency checker after every pass (debug)
+    /// 0 (default): the handles' order decides the order in which passes try
+    /// their candidates. N != 0: the mesh is first renumbered by a
+    /// permutation drawn from N (vertices, tets and each tet's vertex order),
+    /// so that a different, still deterministic, sequence of local
+    /// optimizations runs — a restart from another starting point of the
+    /// hill climbing (the final quality of random meshes varies by a few
+    /// degrees between seeds). The same N gives the same output. With N != 0
+    /// the TetMesh is replaced by the renumbered one: earlier handles are
+    /// not valid afterwards.
+    std::uint64_t seed = 0;
 
     // ---- size control (reference ch. 6) -----------------------------------
     /// Ideal edge length ℓ(x) (size_field.hpp). If set, the size-control phase

@@ -12,6 +12,7 @@
 #include "ops/topological_pass.hpp"
 #include "ops/vertex_insertion.hpp"
 #include "size/size_control.hpp"
+#include "schedule/seeded_renumbering.hpp"
 #include "size/size_limits.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -576,6 +577,7 @@ double max_anisotropy(const TetMesh& mesh, const TensorField& e) {
 ImproveResult improve_mesh(TetMesh& mesh, const ImproveOptions& options, const Logger& logger,
                            const ProgressCallback& progress) {
     validate(options);
+    if (options.seed != 0) mesh = seeded_renumbering(mesh, options.seed, options.quality.threads);
     // Anisotropy with size control (ch. 7), optionally in stages: approach E
     // through E^(k/n), k = 1..n, each with size control and the schedule
     // (the last one in full), so that each stage is only mildly anisotropic
