@@ -75,8 +75,7 @@ double evaluate_functions(const QualityOptions& qo, const Setup& s, const Vec3& 
     int n = 0;
     worst_tet = INFINITY;
     for (int t = 0; t < nt; ++t) {
-        const auto& o = ws.opposite[t];
-        const int k = quality_functions(qo, o[0], o[1], o[2], x, values + n, grads + n);
+        const int k = quality_functions(qo, ws.opposite[t], x, values + n, grads + n);
         double tq = values[n];
         for (int i = 1; i < k; ++i) tq = std::min(tq, values[n + i]);
         worst_tet = std::min(worst_tet, tq);
@@ -106,14 +105,12 @@ double evaluate_objective(const QualityOptions& qo, const Setup& s, const Vec3& 
         if (f <= floor) return f;
     }
     if (hint >= 0 && hint < nt) {
-        const auto& o = ws.opposite[hint];
-        f = std::min(f, tet_quality(qo, o[0], o[1], o[2], x));
+        f = std::min(f, tet_quality(qo, ws.opposite[hint], x));
         if (f <= floor) return f;
     }
     for (int t = 0; t < nt; ++t) {
         if (t == hint) continue;
-        const auto& o = ws.opposite[t];
-        const double q = tet_quality(qo, o[0], o[1], o[2], x);
+        const double q = tet_quality(qo, ws.opposite[t], x);
         if (q <= floor) {
             hint = t;
             return q;
@@ -136,19 +133,26 @@ constexpr int kToleranceLevels = 10;
 /// The linearized objective along d, m(α) = min_i (v_i + α s_i), is concave
 /// and piecewise linear. Walk its lower envelope from α = 0 to the first
 /// breakpoint where its slope becomes <= 0 (at most `cap`). Returns that α;
-/// `value` receives m(α).
-double envelope_step(const double* v, const double* s, int n, double cap, double& value) {
+/// `value` receives m(α). `live` is scratch for n indices: the lines that can
+/// still meet the envelope ahead (slope below the current line's); as the
+/// current slope only decreases, a line dropped from it is never needed again.
+double envelope_step(const double* v, const double* s, int n, double cap, double& value, int* live) {
     int c = 0;
     for (int i = 1; i < n; ++i)
         if (v[i] < v[c] || (v[i] == v[c] && s[i] < s[c])) c = i;
+    int num_live = n;
+    for (int i = 0; i < n; ++i) live[i] = i;
     double a = 0.0;
     for (int guard = 0; guard < n && s[c] > 0.0; ++guard) {
         double next = cap;
         int nc = -1;
         const double vc = v[c], sc = s[c];
-        for (int i = 0; i < n; ++i) {
+        int kept = 0;
+        for (int j = 0; j < num_live; ++j) {
+            const int i = live[j];
             const double ds = sc - s[i];
             if (!(ds > 0.0)) continue;
+            live[kept++] = i;
             // Line i meets line c at t = (v_i − v_c)/ds; skip the division
             // unless t can be the next breakpoint (t <= next).
             const double dv = v[i] - vc;
@@ -159,6 +163,7 @@ double envelope_step(const double* v, const double* s, int n, double cap, double
                 nc = i;
             }
         }
+        num_live = kept;
         a = next;
         if (nc < 0) break;  // reached the cap
         c = nc;
@@ -170,22 +175,22 @@ double envelope_step(const double* v, const double* s, int n, double cap, double
 
 double worst_tet_quality(const QualityOptions& qo, const Vec3& x, const SmoothingWorkspace& ws) {
     double w = INFINITY;
-    for (const auto& o : ws.opposite) w = std::min(w, tet_quality(qo, o[0], o[1], o[2], x));
+    for (const OppositeFace& o : ws.opposite) w = std::min(w, tet_quality(qo, o, x));
     return w;
 }
 
 /// Exact validity of the star at x: every incident tet positively oriented.
 bool star_valid(const Vec3& x, const SmoothingWorkspace& ws) {
-    for (const auto& o : ws.opposite)
-        if (orient3d(o[0], o[1], o[2], x) <= 0) return false;
+    for (const OppositeFace& o : ws.opposite)
+        if (orient3d(o.a, o.b, o.c, x) <= 0) return false;
     return true;
 }
 
 /// Mean squared length of the link edges (edges of the star not containing v).
 double link_length2(const SmoothingWorkspace& ws) {
     double s = 0.0;
-    for (const auto& o : ws.opposite)
-        s += (o[0] - o[1]).squaredNorm() + (o[1] - o[2]).squaredNorm() + (o[2] - o[0]).squaredNorm();
+    for (const OppositeFace& o : ws.opposite)
+        s += (o.a - o.b).squaredNorm() + (o.b - o.c).squaredNorm() + (o.c - o.a).squaredNorm();
     return ws.opposite.empty() ? 0.0 : s / (3.0 * static_cast<double>(ws.opposite.size()));
 }
 
@@ -195,12 +200,13 @@ double link_length2(const SmoothingWorkspace& ws) {
 /// opposite local vertex k with its outward normal, i.e. with v on the
 /// negative side; reversing two of its entries puts v on the positive side.
 void gather_star(const TetMesh& mesh, VertexId v, SmoothingWorkspace& ws) {
-    ws.opposite.clear();
-    for (TetId t : ws.star) {
+    ws.opposite.resize(ws.star.size());
+    for (std::size_t i = 0; i < ws.star.size(); ++i) {
+        const TetId t = ws.star[i];
         const TetVertices& tv = mesh.tet(t);
         const int k = mesh.local_index(t, v);
         const int* f = kFaceVertex[k];
-        ws.opposite.push_back({mesh.point(tv[f[0]]), mesh.point(tv[f[2]]), mesh.point(tv[f[1]])});
+        prepare_opposite_face(mesh.point(tv[f[0]]), mesh.point(tv[f[2]]), mesh.point(tv[f[1]]), ws.opposite[i]);
     }
 }
 
@@ -293,12 +299,14 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
         ws.active.reserve(max_functions);
         ws.slopes.reserve(max_functions);
         ws.near.reserve(max_functions);
+        ws.live.reserve(max_functions);
     }
     ws.values.resize(max_functions);
     ws.gradients.resize(max_functions);
 
     const Vec3 x0 = s.x0;
-    double worst_tet = 0.0;
+    double worst_tet = 0.0;  // worst tet quality at x while worst_tet_at_x
+    bool worst_tet_at_x = true;
     const double f0 = evaluate_functions(qo, s, x0, ws, worst_tet);
     ws.objective_before = ws.objective_after = f0;
     ws.worst_tet_before = ws.worst_tet_after = worst_tet;
@@ -324,6 +332,7 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
         if (fn > f0) {
             x = xn;
             f = fn;
+            worst_tet_at_x = false;
             ws.iterations = 1;
         }
     } else {
@@ -336,6 +345,7 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
         for (int iter = 0; iter < opt.max_iterations; ++iter) {
             const int n = static_cast<int>(ws.values.size());
             ws.slopes.resize(n);
+            ws.live.resize(n);
             // §3.2.1: candidate search directions, one per active-set
             // tolerance (3%, 0.3%, ...): the min-norm point of the hull of
             // the (projected, §3.2.4) active gradients. Each is rated by the
@@ -363,7 +373,8 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
                     Candidate& c = candidates[num_candidates++];
                     c.d = d;
                     for (int i = 0; i < n; ++i) ws.slopes[i] = ws.gradients[i].dot(d);
-                    c.alpha = envelope_step(ws.values.data(), ws.slopes.data(), n, trust / d.norm(), c.gain);
+                    c.alpha = envelope_step(ws.values.data(), ws.slopes.data(), n, trust / d.norm(), c.gain,
+                                            ws.live.data());
                     c.gain -= f;
                 }
                 if (na == 1) break;  // smaller tolerances give the same set
@@ -431,6 +442,7 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
                 if (!star_valid(xk, ws)) continue;
                 x = xk;
                 f = fk;
+                worst_tet_at_x = false;
                 found = true;
             }
             if (!found) {
@@ -448,7 +460,8 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
     }
     mesh.commit(cp);
     ws.objective_after = f;
-    ws.worst_tet_after = worst_tet_quality(qo, x, ws);
+    // evaluate_functions found the same minimum at x as tet_quality would.
+    ws.worst_tet_after = worst_tet_at_x ? worst_tet : worst_tet_quality(qo, x, ws);
     return finish(true);
 }
 

@@ -40,6 +40,7 @@
 // In fixed and constrained modes the objective is the worst incident tet
 // quality, which therefore strictly improves.
 #include "ops/operation.hpp"
+#include "quality/opposite_face.hpp"
 
 #include <remesh/boundary.hpp>
 #include <remesh/tet_mesh.hpp>
@@ -117,12 +118,15 @@ struct SmoothingWorkspace {
     std::vector<TetId> star;
 
     // ---- scratch ---------------------------------------------------------
-    std::vector<std::array<Vec3, 3>> opposite;  ///< per star tet: (a,b,c) with (a,b,c,v) an even permutation
+    /// Per star tet: the face (a,b,c) with (a,b,c,v) an even permutation,
+    /// with its geometry precomputed (v is the only vertex that moves).
+    std::vector<OppositeFace> opposite;
     std::vector<double> values;
     std::vector<Vec3> gradients;
     std::vector<Vec3> active;
     std::vector<double> slopes;
     std::vector<int> near;
+    std::vector<int> live;  ///< envelope_step scratch
     std::vector<VertexId> neighbors;
 };
 

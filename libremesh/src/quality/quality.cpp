@@ -9,6 +9,8 @@
 // Table 2.2 with the sign of V (and of ∇V) flipped.
 #include <remesh/quality.hpp>
 
+#include "quality/opposite_face.hpp"
+
 #include <remesh/error.hpp>
 
 #include <algorithm>
@@ -37,11 +39,21 @@ struct Geometry {
     double volume;                      // signed volume V
 };
 
-inline void compute_geometry(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, Geometry& g) {
+/// The part of the geometry that does not depend on d (face abc).
+inline void compute_face_geometry(const Vec3& a, const Vec3& b, const Vec3& c, Geometry& g) {
     g.e01 = b - a;
     g.e02 = c - a;
-    g.e03 = d - a;
     g.e12 = c - b;
+    g.n[3] = g.e02.cross(g.e01);
+    g.area[3] = 0.5 * g.n[3].norm();
+    g.len[0] = g.e01.norm();
+    g.len[1] = g.e02.norm();
+    g.len[3] = g.e12.norm();
+}
+
+/// The rest, given the face part in g.
+inline void complete_geometry(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, Geometry& g) {
+    g.e03 = d - a;
     g.e13 = d - b;
     g.e23 = d - c;
     // Outward normals following kFaceVertex: face 0 = (1,2,3), 1 = (0,3,2),
@@ -49,16 +61,30 @@ inline void compute_geometry(const Vec3& a, const Vec3& b, const Vec3& c, const 
     g.n[0] = g.e12.cross(g.e13);
     g.n[1] = g.e03.cross(g.e02);
     g.n[2] = g.e01.cross(g.e03);
-    g.n[3] = g.e02.cross(g.e01);
-    for (int k = 0; k < 4; ++k) g.area[k] = 0.5 * g.n[k].norm();
-    g.len[0] = g.e01.norm();
-    g.len[1] = g.e02.norm();
+    for (int k = 0; k < 3; ++k) g.area[k] = 0.5 * g.n[k].norm();
     g.len[2] = g.e03.norm();
-    g.len[3] = g.e12.norm();
     g.len[4] = g.e13.norm();
     g.len[5] = g.e23.norm();
     // V = (b-a)x(c-a).(d-a)/6 = -n3.(d-a)/6.
     g.volume = -g.n[3].dot(g.e03) / 6.0;
+}
+
+inline void compute_geometry(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, Geometry& g) {
+    compute_face_geometry(a, b, c, g);
+    complete_geometry(a, b, c, d, g);
+}
+
+/// Geometry of (f.a, f.b, f.c, d) from a prepared face: the same values as compute_geometry.
+inline void compute_geometry(const OppositeFace& f, const Vec3& d, Geometry& g) {
+    g.e01 = f.e01;
+    g.e02 = f.e02;
+    g.e12 = f.e12;
+    g.n[3] = f.n3;
+    g.area[3] = f.area3;
+    g.len[0] = f.len01;
+    g.len[1] = f.len02;
+    g.len[3] = f.len12;
+    complete_geometry(f.a, f.b, f.c, d, g);
 }
 
 /// Signed sine of the dihedral angle at edge e (Table 2.1): 3V/2 · ℓ_e/(A_k A_l).
@@ -259,10 +285,8 @@ std::array<double, 6> dihedral_angles(const QualityOptions& opt, const Vec3& a, 
 
 namespace {
 
-/// The isotropic measure (no tensor).
-double iso_quality(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-    Geometry g;
-    compute_geometry(a, b, c, d, g);
+/// The isotropic measure (no tensor) of the tet with geometry g.
+double iso_quality(const QualityOptions& opt, const Geometry& g) {
     switch (opt.measure) {
         case Measure::min_sine: return min_sine_value(g, false, 1.0);
         case Measure::biased_min_sine: return min_sine_value(g, true, opt.obtuse_bias);
@@ -295,11 +319,9 @@ int iso_values(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Ve
     return 0;
 }
 
-/// The isotropic quality functions and their gradients (no tensor).
-int iso_functions(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
-                  double values[6], Vec3 gradients[6]) {
-    Geometry g;
-    compute_geometry(a, b, c, d, g);
+/// The isotropic quality functions and their gradients (no tensor) of the
+/// tet with geometry g.
+int iso_functions(const QualityOptions& opt, const Geometry& g, double values[6], Vec3 gradients[6]) {
     const Vec3 gv = grad_volume(g);
     switch (opt.measure) {
         case Measure::min_sine:
@@ -334,6 +356,19 @@ int iso_functions(const QualityOptions& opt, const Vec3& a, const Vec3& b, const
         }
     }
     return 0;
+}
+
+double iso_quality(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    Geometry g;
+    compute_geometry(a, b, c, d, g);
+    return iso_quality(opt, g);
+}
+
+int iso_functions(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+                  double values[6], Vec3 gradients[6]) {
+    Geometry g;
+    compute_geometry(a, b, c, d, g);
+    return iso_functions(opt, g, values, gradients);
 }
 
 inline Mat3 tensor_at_barycenter(const TensorField& f, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
@@ -395,6 +430,37 @@ Vec3 tet_quality_gradient(const QualityOptions& opt, const Vec3& a, const Vec3& 
     for (int i = 1; i < n; ++i)
         if (values[i] < values[best]) best = i;
     return gradients[best];
+}
+
+void prepare_opposite_face(const Vec3& a, const Vec3& b, const Vec3& c, OppositeFace& f) {
+    Geometry g;
+    compute_face_geometry(a, b, c, g);
+    f.a = a;
+    f.b = b;
+    f.c = c;
+    f.e01 = g.e01;
+    f.e02 = g.e02;
+    f.e12 = g.e12;
+    f.n3 = g.n[3];
+    f.area3 = g.area[3];
+    f.len01 = g.len[0];
+    f.len02 = g.len[1];
+    f.len12 = g.len[3];
+}
+
+double tet_quality(const QualityOptions& opt, const OppositeFace& f, const Vec3& d) {
+    if (opt.tensor) return tet_quality(opt, f.a, f.b, f.c, d);  // E depends on d through the barycenter
+    Geometry g;
+    compute_geometry(f, d, g);
+    return iso_quality(opt, g);
+}
+
+int quality_functions(const QualityOptions& opt, const OppositeFace& f, const Vec3& d, double values[6],
+                      Vec3 gradients[6]) {
+    if (opt.tensor) return quality_functions(opt, f.a, f.b, f.c, d, values, gradients);
+    Geometry g;
+    compute_geometry(f, d, g);
+    return iso_functions(opt, g, values, gradients);
 }
 
 double TetMeasures::get(Measure m) const {
