@@ -65,17 +65,17 @@ inline double quadric_value(const Setup& s, const Vec3& x) {
 inline Vec3 quadric_gradient(const Setup& s, const Vec3& x) { return 2.0 * (s.q_g + *s.q_a * (x - s.q_home)); }
 inline double quadric_quality(const Setup& s, const Vec3& x) { return s.q_offset - s.q_scale * quadric_value(s, x); }
 
-/// Every quality function and its gradient at x (§3.2.1). Returns the
-/// minimum; `worst_tet` receives the worst tet quality.
-double evaluate_functions(const QualityOptions& qo, const Setup& s, const Vec3& x, SmoothingWorkspace& ws,
-                          double& worst_tet) {
+/// The rest of evaluate_functions once the tet functions at x are in
+/// ws.values/ws.gradients: the worst tet quality, the quadric term of
+/// §3.2.5, and the minimum.
+double finish_functions(const Setup& s, const Vec3& x, SmoothingWorkspace& ws, double& worst_tet) {
     const int nt = static_cast<int>(ws.opposite.size());
+    const int k = ws.functions_per_tet;
     double* values = ws.values.data();
     Vec3* grads = ws.gradients.data();
     int n = 0;
     worst_tet = INFINITY;
     for (int t = 0; t < nt; ++t) {
-        const int k = quality_functions(qo, ws.opposite[t], x, values + n, grads + n);
         double tq = values[n];
         for (int i = 1; i < k; ++i) tq = std::min(tq, values[n + i]);
         worst_tet = std::min(worst_tet, tq);
@@ -91,6 +91,18 @@ double evaluate_functions(const QualityOptions& qo, const Setup& s, const Vec3& 
     ws.values.resize(n);  // never grows beyond the reserved size
     ws.gradients.resize(n);
     return f;
+}
+
+/// Every quality function and its gradient at x (§3.2.1). Returns the
+/// minimum; `worst_tet` receives the worst tet quality.
+double evaluate_functions(const QualityOptions& qo, const Setup& s, const Vec3& x, SmoothingWorkspace& ws,
+                          double& worst_tet) {
+    int n = 0;
+    for (const OppositeFace& o : ws.opposite) {
+        ws.functions_per_tet = quality_functions(qo, o, x, ws.values.data() + n, ws.gradients.data() + n);
+        n += ws.functions_per_tet;
+    }
+    return finish_functions(s, x, ws, worst_tet);
 }
 
 /// The objective min_i f_i(x), returning early (with some value <= floor) as
@@ -118,6 +130,53 @@ double evaluate_objective(const QualityOptions& qo, const Setup& s, const Vec3& 
         f = std::min(f, q);
     }
     return f;
+}
+
+/// evaluate_objective for a line-search trial point: the same value, and if
+/// it is above floor (the point will be accepted) every tet's functions and
+/// gradients at x in ws.trial_values/ws.trial_gradients, so that accepting
+/// the point (adopt_trial) needs no second evaluation of the star.
+double evaluate_trial(const QualityOptions& qo, const Setup& s, const Vec3& x, SmoothingWorkspace& ws,
+                      double floor, int& hint) {
+    const int nt = static_cast<int>(ws.opposite.size());
+    const int k = ws.functions_per_tet;
+    double* values = ws.trial_values.data();
+    Vec3* grads = ws.trial_gradients.data();
+    auto quality = [&](int t) {
+        double q;
+        quality_functions_if_above(qo, ws.opposite[t], x, floor, q, values + t * k, grads + t * k);
+        return q;
+    };
+    double f = INFINITY;
+    if (s.quadric) {
+        f = quadric_quality(s, x);
+        if (f <= floor) return f;
+    }
+    if (hint >= 0 && hint < nt) {
+        f = std::min(f, quality(hint));
+        if (f <= floor) return f;
+    }
+    for (int t = 0; t < nt; ++t) {
+        if (t == hint) continue;
+        const double q = quality(t);
+        if (q <= floor) {
+            hint = t;
+            return q;
+        }
+        f = std::min(f, q);
+    }
+    return f;
+}
+
+/// Makes the functions evaluate_trial stored at x (which must have returned
+/// a value above its floor) the current ones: as evaluate_functions(x).
+double adopt_trial(const Setup& s, const Vec3& x, SmoothingWorkspace& ws, double& worst_tet) {
+    const std::size_t n = ws.values.size();
+    ws.trial_values.resize(n);  // within the reserved capacity: keeps the contents
+    ws.trial_gradients.resize(n);
+    std::swap(ws.values, ws.trial_values);
+    std::swap(ws.gradients, ws.trial_gradients);
+    return finish_functions(s, x, ws, worst_tet);
 }
 
 /// A move is accepted only if it raises the objective by more than this (in
@@ -299,10 +358,14 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
         ws.active.reserve(max_functions);
         ws.slopes.reserve(max_functions);
         ws.near.reserve(max_functions);
+        ws.trial_values.reserve(max_functions);
+        ws.trial_gradients.reserve(max_functions);
         ws.live.reserve(max_functions);
     }
     ws.values.resize(max_functions);
     ws.gradients.resize(max_functions);
+    ws.trial_values.resize(max_functions);
+    ws.trial_gradients.resize(max_functions);
 
     const Vec3 x0 = s.x0;
     double worst_tet = 0.0;  // worst tet quality at x while worst_tet_at_x
@@ -395,7 +458,7 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
                 double alpha = candidates[c].alpha;
                 for (int h = 0; h <= opt.max_halvings; ++h) {
                     xn = project_point(s, x + alpha * d);
-                    fn = evaluate_objective(qo, s, xn, ws, f, hint);
+                    fn = evaluate_trial(qo, s, xn, ws, f, hint);
                     if (fn > f) {
                         improved = true;
                         const double step = alpha * dn;
@@ -410,7 +473,7 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
             ++ws.iterations;
             const double gain = fn - f;
             x = xn;
-            f = evaluate_functions(qo, s, x, ws, worst_tet);
+            f = adopt_trial(s, x, ws, worst_tet);  // evaluate_trial stored the functions at x
             // Stop after two consecutive iterations with a small relative
             // gain (one may just be a poorly predicted step).
             if (gain < opt.min_improvement * std::abs(fn)) {

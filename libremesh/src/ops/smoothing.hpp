@@ -123,6 +123,9 @@ struct SmoothingWorkspace {
     std::vector<OppositeFace> opposite;
     std::vector<double> values;
     std::vector<Vec3> gradients;
+    int functions_per_tet = 0;
+    std::vector<double> trial_values;  ///< functions at the line search's last trial point
+    std::vector<Vec3> trial_gradients;
     std::vector<Vec3> active;
     std::vector<double> slopes;
     std::vector<int> near;

@@ -30,4 +30,10 @@ double tet_quality(const QualityOptions& opt, const OppositeFace& f, const Vec3&
 int quality_functions(const QualityOptions& opt, const OppositeFace& f, const Vec3& d, double values[6],
                       Vec3 gradients[6]);
 
+/// The line-search form: `quality` receives tet_quality(opt, f, d) (bit for
+/// bit); the values, and the gradients only if quality > floor, as
+/// quality_functions(opt, f, d, ...). Returns the number of functions.
+int quality_functions_if_above(const QualityOptions& opt, const OppositeFace& f, const Vec3& d, double floor,
+                               double& quality, double values[6], Vec3 gradients[6]);
+
 }  // namespace remesh

@@ -187,12 +187,13 @@ inline Vec3 grad_length(const Geometry& g, int e) {
 
 /// Gradient of the signed sine at edge e (Table 2.1):
 /// 3/2 [A_k A_l (∇V ℓ + V ∇ℓ) - V ℓ (∇A_k A_l + A_k ∇A_l)] / (A_k A_l)².
-inline Vec3 grad_edge_sine(const Geometry& g, int e, const Vec3& gv, const Vec3 ga[4]) {
+/// ga_rel[k] = ∇A_k / A_k (each face is shared by three edges: divided once).
+inline Vec3 grad_edge_sine(const Geometry& g, int e, const Vec3& gv, const Vec3 ga_rel[4]) {
     const int k = kEdgeFaces[e][0], l = kEdgeFaces[e][1];
     const double ak = g.area[k], al = g.area[l];
     if (!(ak > 0.0 && al > 0.0)) return Vec3::Zero();
     const double ell = g.len[e], v = g.volume;
-    return (1.5 / (ak * al)) * (gv * ell + v * grad_length(g, e) - (v * ell) * (ga[k] / ak + ga[l] / al));
+    return (1.5 / (ak * al)) * (gv * ell + v * grad_length(g, e) - (v * ell) * (ga_rel[k] + ga_rel[l]));
 }
 
 inline Vec3 grad_volume_length(const Geometry& g, const Vec3& gv) {
@@ -319,6 +320,38 @@ int iso_values(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Ve
     return 0;
 }
 
+/// The six signed (biased, §2.1.2) sines; biased_edge[e] tells whether the
+/// bias was applied to edge e.
+inline void sine_values(const QualityOptions& opt, const Geometry& g, double values[6], bool biased_edge[6]) {
+    const bool biased = opt.measure == Measure::biased_min_sine;
+    for (int e = 0; e < 6; ++e) {
+        values[e] = edge_sine(g, e);
+        biased_edge[e] = biased && edge_obtuse(g, e);
+        if (biased_edge[e]) values[e] *= opt.obtuse_bias;
+    }
+}
+
+/// Their gradients with respect to d.
+inline void sine_gradients(const QualityOptions& opt, const Geometry& g, const bool biased_edge[6],
+                           Vec3 gradients[6]) {
+    const Vec3 gv = grad_volume(g);
+    Vec3 ga[4];
+    grad_areas(g, ga);
+    for (int k = 0; k < 4; ++k) ga[k] /= g.area[k];  // unused where the area is 0 (grad_edge_sine)
+    for (int e = 0; e < 6; ++e) {
+        gradients[e] = grad_edge_sine(g, e, gv, ga);
+        if (biased_edge[e]) gradients[e] *= opt.obtuse_bias;
+    }
+}
+
+/// The quality of a tet from its function values: their minimum, taken in
+/// the order of tet_quality (min_sine_value) so that it is the same number.
+inline double min_value(const double* values, int n) {
+    double q = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) q = std::min(q, values[i]);
+    return q;
+}
+
 /// The isotropic quality functions and their gradients (no tensor) of the
 /// tet with geometry g.
 int iso_functions(const QualityOptions& opt, const Geometry& g, double values[6], Vec3 gradients[6]) {
@@ -326,17 +359,9 @@ int iso_functions(const QualityOptions& opt, const Geometry& g, double values[6]
     switch (opt.measure) {
         case Measure::min_sine:
         case Measure::biased_min_sine: {
-            Vec3 ga[4];
-            grad_areas(g, ga);
-            const bool biased = opt.measure == Measure::biased_min_sine;
-            for (int e = 0; e < 6; ++e) {
-                values[e] = edge_sine(g, e);
-                gradients[e] = grad_edge_sine(g, e, gv, ga);
-                if (biased && edge_obtuse(g, e)) {  // §2.1.2
-                    values[e] *= opt.obtuse_bias;
-                    gradients[e] *= opt.obtuse_bias;
-                }
-            }
+            bool biased_edge[6];
+            sine_values(opt, g, values, biased_edge);
+            sine_gradients(opt, g, biased_edge, gradients);
             return 6;
         }
         case Measure::volume_length:
@@ -461,6 +486,23 @@ int quality_functions(const QualityOptions& opt, const OppositeFace& f, const Ve
     Geometry g;
     compute_geometry(f, d, g);
     return iso_functions(opt, g, values, gradients);
+}
+
+int quality_functions_if_above(const QualityOptions& opt, const OppositeFace& f, const Vec3& d, double floor,
+                               double& quality, double values[6], Vec3 gradients[6]) {
+    const bool sines = opt.measure == Measure::min_sine || opt.measure == Measure::biased_min_sine;
+    if (opt.tensor || !sines) {  // the gradients cost little more than the values here
+        const int n = quality_functions(opt, f, d, values, gradients);
+        quality = n == 1 ? values[0] : min_value(values, n);  // the smooth measures: the value itself
+        return n;
+    }
+    Geometry g;
+    compute_geometry(f, d, g);
+    bool biased_edge[6];
+    sine_values(opt, g, values, biased_edge);
+    quality = min_value(values, 6);
+    if (quality > floor) sine_gradients(opt, g, biased_edge, gradients);
+    return 6;
 }
 
 double TetMeasures::get(Measure m) const {
