@@ -7,7 +7,9 @@
 #include <remesh/tet_mesh.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -342,10 +344,47 @@ std::array<VertexId, 3> TetMesh::face_vertices(TetId t, int f) const {
     return {tv[kFaceVertex[f][0]], tv[kFaceVertex[f][1]], tv[kFaceVertex[f][2]]};
 }
 
+namespace {
+
+/// The tets found so far by a star walk: an open-addressing table on the
+/// stack (a linear search of the list made the walk quadratic in the star
+/// size, and smoothing walks a star per vertex visit). Stars larger than half
+/// the table, which valid meshes hardly have, fall back to the linear search.
+class StarMembers {
+public:
+    explicit StarMembers(const std::vector<TetId>& list) : m_list(list) { m_slot.fill(kNone); }
+    /// Inserts t; false if it was already there.
+    bool insert(TetId t) {
+        if (m_size >= kSlots / 2) {
+            if (std::find(m_list.begin(), m_list.end(), t) != m_list.end()) return false;
+            return true;
+        }
+        std::uint32_t h = (static_cast<std::uint32_t>(t) * 2654435761u) >> (32 - kBits);
+        for (;; h = (h + 1) & (kSlots - 1)) {
+            if (m_slot[h] == t) return false;
+            if (m_slot[h] == kNone) break;
+        }
+        m_slot[h] = t;
+        ++m_size;
+        return true;
+    }
+
+private:
+    static constexpr int kBits = 8;
+    static constexpr int kSlots = 1 << kBits;
+    std::array<TetId, kSlots> m_slot;
+    int m_size = 0;
+    const std::vector<TetId>& m_list;
+};
+
+}  // namespace
+
 void TetMesh::vertex_star(VertexId v, std::vector<TetId>& out) const {
     out.clear();
     const TetId start = m_vertices[v].tet;
     if (start == kNone) return;
+    StarMembers members(out);
+    members.insert(start);
     out.push_back(start);
     // Breadth-first over the faces that contain v (face f contains v unless f is v's own index).
     for (size_t i = 0; i < out.size(); ++i) {
@@ -356,7 +395,7 @@ void TetMesh::vertex_star(VertexId v, std::vector<TetId>& out) const {
             const std::int32_t code = m_tets[t].adj[f];
             if (code < 0) continue;
             const TetId n = code >> 2;
-            if (std::find(out.begin(), out.end(), n) == out.end()) out.push_back(n);
+            if (members.insert(n)) out.push_back(n);
         }
     }
 }
