@@ -189,46 +189,86 @@ constexpr double kMinAcceptedGain = 1e-12;
 /// and finally the exact minimum only.
 constexpr int kToleranceLevels = 10;
 
-/// The linearized objective along d, m(α) = min_i (v_i + α s_i), is concave
-/// and piecewise linear. Walk its lower envelope from α = 0 to the first
-/// breakpoint where its slope becomes <= 0 (at most `cap`). Returns that α;
-/// `value` receives m(α). `live` is scratch for n indices: the lines that can
-/// still meet the envelope ahead (slope below the current line's); as the
-/// current slope only decreases, a line dropped from it is never needed again.
-double envelope_step(const double* v, const double* s, int n, double cap, double& value, int* live) {
+/// The indices of the smallest value, in ascending order (the first is the
+/// one a scan for the strictly smallest value finds; NaN values never match).
+/// The same for every search direction of an iteration: computed once.
+void lowest_values(const double* v, int n, std::vector<int>& lowest) {
     int c = 0;
     for (int i = 1; i < n; ++i)
-        if (v[i] < v[c] || (v[i] == v[c] && s[i] < s[c])) c = i;
-    int num_live = n;
-    for (int i = 0; i < n; ++i) live[i] = i;
+        if (v[i] < v[c]) c = i;
+    lowest.assign(1, c);
+    for (int i = c + 1; i < n; ++i)
+        if (v[i] == v[c]) lowest.push_back(i);
+}
+
+/// The linearized functions along d: lines v_i + α s_i with slopes
+/// s_i = g_i·d (written to `s` as they are needed). `live` is scratch for n
+/// indices: the lines that can still meet the envelope ahead (slope below
+/// the current line's); as the current slope only decreases, a line dropped
+/// from it is never needed again.
+struct EnvelopeLines {
+    const double* v;
+    const Vec3* g;
+    int n;
+    const std::vector<int>& lowest;  // lowest_values(v)
+    double* s;
+    int* live;
+};
+
+/// One step of the walk on line c from α = a: the next breakpoint (at most
+/// `next` on entry) and the line nc taking over there (-1 if none). Lines
+/// that cannot meet the envelope ahead are dropped from `live`.
+template <bool kFirst>
+void envelope_round(const EnvelopeLines& L, const Vec3& d, int c, double a, int& num_live, double& next, int& nc) {
+    const double vc = L.v[c], sc = L.s[c];
+    const int count = kFirst ? L.n : num_live;
+    int kept = 0;
+    for (int j = 0; j < count; ++j) {
+        const int i = kFirst ? j : L.live[j];
+        if (kFirst) L.s[i] = L.g[i].dot(d);
+        const double ds = sc - L.s[i];
+        if (!(ds > 0.0)) continue;
+        L.live[kept++] = i;
+        // Line i meets line c at t = (v_i − v_c)/ds; skip the division
+        // unless t can be the next breakpoint (t <= next).
+        const double dv = L.v[i] - vc;
+        if (dv > next * ds) continue;
+        const double t = std::max(a, dv / ds);
+        if (t < next || (t == next && nc >= 0 && L.s[i] < L.s[nc])) {
+            next = t;
+            nc = i;
+        }
+    }
+    num_live = kept;
+}
+
+/// The linearized objective along d, m(α) = min_i (v_i + α s_i), is concave
+/// and piecewise linear. Walk its lower envelope from α = 0 (on the lowest
+/// line of least slope) to the first breakpoint where its slope becomes <= 0
+/// (at most `cap`). Returns that α; `value` receives m(α).
+double envelope_step(const EnvelopeLines& L, const Vec3& d, double cap, double& value) {
+    int c = L.lowest[0];
+    L.s[c] = L.g[c].dot(d);
+    for (std::size_t j = 1; j < L.lowest.size(); ++j) {
+        const int i = L.lowest[j];
+        L.s[i] = L.g[i].dot(d);
+        if (L.s[i] < L.s[c]) c = i;
+    }
     double a = 0.0;
-    for (int guard = 0; guard < n && s[c] > 0.0; ++guard) {
+    int num_live = 0;
+    for (int guard = 0; guard < L.n && L.s[c] > 0.0; ++guard) {
         double next = cap;
         int nc = -1;
-        const double vc = v[c], sc = s[c];
-        int kept = 0;
-        for (int j = 0; j < num_live; ++j) {
-            const int i = live[j];
-            const double ds = sc - s[i];
-            if (!(ds > 0.0)) continue;
-            live[kept++] = i;
-            // Line i meets line c at t = (v_i − v_c)/ds; skip the division
-            // unless t can be the next breakpoint (t <= next).
-            const double dv = v[i] - vc;
-            if (dv > next * ds) continue;
-            const double t = std::max(a, dv / ds);
-            if (t < next || (t == next && nc >= 0 && s[i] < s[nc])) {
-                next = t;
-                nc = i;
-            }
-        }
-        num_live = kept;
+        if (guard == 0)
+            envelope_round<true>(L, d, c, a, num_live, next, nc);  // also computes every slope
+        else
+            envelope_round<false>(L, d, c, a, num_live, next, nc);
         a = next;
         if (nc < 0) break;  // reached the cap
         c = nc;
     }
     a = std::min(a, cap);
-    value = v[c] + a * s[c];
+    value = L.v[c] + a * L.s[c];
     return a;
 }
 
@@ -409,6 +449,9 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
             const int n = static_cast<int>(ws.values.size());
             ws.slopes.resize(n);
             ws.live.resize(n);
+            lowest_values(ws.values.data(), n, ws.lowest);
+            const EnvelopeLines lines{ws.values.data(), ws.gradients.data(), n, ws.lowest, ws.slopes.data(),
+                                      ws.live.data()};
             // §3.2.1: candidate search directions, one per active-set
             // tolerance (3%, 0.3%, ...): the min-norm point of the hull of
             // the (projected, §3.2.4) active gradients. Each is rated by the
@@ -435,9 +478,7 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
                 if (d.squaredNorm() > 0.0) {
                     Candidate& c = candidates[num_candidates++];
                     c.d = d;
-                    for (int i = 0; i < n; ++i) ws.slopes[i] = ws.gradients[i].dot(d);
-                    c.alpha = envelope_step(ws.values.data(), ws.slopes.data(), n, trust / d.norm(), c.gain,
-                                            ws.live.data());
+                    c.alpha = envelope_step(lines, d, trust / d.norm(), c.gain);
                     c.gain -= f;
                 }
                 if (na == 1) break;  // smaller tolerances give the same set

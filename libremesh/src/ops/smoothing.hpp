@@ -129,7 +129,8 @@ struct SmoothingWorkspace {
     std::vector<Vec3> active;
     std::vector<double> slopes;
     std::vector<int> near;
-    std::vector<int> live;  ///< envelope_step scratch
+    std::vector<int> live;    ///< envelope_step scratch
+    std::vector<int> lowest;  ///< envelope_step: the functions of least value
     std::vector<VertexId> neighbors;
 };
 

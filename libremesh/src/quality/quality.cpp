@@ -337,7 +337,8 @@ inline void sine_gradients(const QualityOptions& opt, const Geometry& g, const b
     const Vec3 gv = grad_volume(g);
     Vec3 ga[4];
     grad_areas(g, ga);
-    for (int k = 0; k < 4; ++k) ga[k] /= g.area[k];  // unused where the area is 0 (grad_edge_sine)
+    // Unused where the area is 0 (grad_edge_sine); ∇A_3 = 0, and 0 / A_3 = 0.
+    for (int k = 0; k < 3; ++k) ga[k] /= g.area[k];
     for (int e = 0; e < 6; ++e) {
         gradients[e] = grad_edge_sine(g, e, gv, ga);
         if (biased_edge[e]) gradients[e] *= opt.obtuse_bias;
