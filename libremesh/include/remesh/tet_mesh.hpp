@@ -120,10 +120,19 @@ public:
     int tet_label(TetId t) const { return m_tets[t].label; }
     /// Some tet incident to v, or kNone for an isolated vertex.
     TetId vertex_tet(VertexId v) const { return m_vertices[v].tet; }
-    /// Local index (0-3) of v in t, or -1.
-    int local_index(TetId t, VertexId v) const;
+    /// Local index (0-3) of v in t, or -1. (Inline: star walks and the
+    /// operations call it millions of times.)
+    int local_index(TetId t, VertexId v) const {
+        const TetVertices& tv = m_tets[t].v;
+        for (int i = 0; i < 4; ++i)
+            if (tv[i] == v) return i;
+        return -1;
+    }
     /// The three vertices of local face f of t, outward orientation.
-    std::array<VertexId, 3> face_vertices(TetId t, int f) const;
+    std::array<VertexId, 3> face_vertices(TetId t, int f) const {
+        const TetVertices& tv = m_tets[t].v;
+        return {tv[kFaceVertex[f][0]], tv[kFaceVertex[f][1]], tv[kFaceVertex[f][2]]};
+    }
 
     /// All tets incident to v (appended to out after clearing it).
     void vertex_star(VertexId v, std::vector<TetId>& out) const;

@@ -332,18 +332,6 @@ MeshData TetMesh::to_data(std::vector<VertexId>* vertex_map) const {
 
 // ----------------------------------------------------------- navigation ----
 
-int TetMesh::local_index(TetId t, VertexId v) const {
-    const auto& tv = m_tets[t].v;
-    for (int i = 0; i < 4; ++i)
-        if (tv[i] == v) return i;
-    return -1;
-}
-
-std::array<VertexId, 3> TetMesh::face_vertices(TetId t, int f) const {
-    const auto& tv = m_tets[t].v;
-    return {tv[kFaceVertex[f][0]], tv[kFaceVertex[f][1]], tv[kFaceVertex[f][2]]};
-}
-
 namespace {
 
 /// The tets found so far by a star walk: an open-addressing table on the
