@@ -198,6 +198,18 @@ public:
     void set_protect_fixed_tets(bool on) { m_protect_fixed = on; }
     long protected_removals() const { return m_protected_removals; }
 
+    /// Makes this mesh a copy of src's state (everything bit_identical
+    /// compares, plus the frozen-region protection flag and count) without
+    /// src's journal. This mesh's journal must be closed. Reuses this mesh's
+    /// allocations, so a repeated copy costs no allocation. Used for the
+    /// per-thread copies of speculative rounds (src/ops/speculative_rounds.hpp).
+    void assign_state(const TetMesh& src);
+    /// Brings this mesh from src's state at src's open checkpoint cp (which
+    /// this mesh must equal, with a closed journal) to src's current state,
+    /// bit-identically, by copying every element src journalled since cp and
+    /// the free lists. Cost O(changes since cp + free-list lengths).
+    void assign_changes(const TetMesh& src, const Checkpoint& cp);
+
     /// Axis-aligned bounding box diagonal length of the alive vertices.
     double bbox_diagonal() const;
 

@@ -510,6 +510,53 @@ bool TetMesh::bit_identical(const TetMesh& o) const {
     return true;
 }
 
+void TetMesh::assign_state(const TetMesh& src) {
+    if (m_depth != 0) throw std::logic_error("TetMesh::assign_state: the journal is open");
+    m_tets = src.m_tets;
+    m_vertices = src.m_vertices;
+    m_points = src.m_points;
+    m_free_tets = src.m_free_tets;
+    m_free_vertices = src.m_free_vertices;
+    m_protect_fixed = src.m_protect_fixed;
+    m_protected_removals = src.m_protected_removals;
+}
+
+void TetMesh::assign_changes(const TetMesh& src, const Checkpoint& cp) {
+    if (m_depth != 0) throw std::logic_error("TetMesh::assign_changes: the journal is open");
+    if (cp.depth < 1 || cp.depth > src.m_depth || cp.position > src.m_log.size())
+        throw std::logic_error("TetMesh::assign_changes: the checkpoint is not open");
+    // Entries after cp belong to committed changes only (rolled-back inner
+    // transactions removed theirs), and every write is journalled while cp is
+    // open, so the elements they name are exactly the ones that differ.
+    m_tets.resize(src.m_tets.size());
+    m_vertices.resize(src.m_vertices.size());
+    m_points.resize(src.m_points.size());
+    const std::size_t nt = m_tets.size(), nv = m_vertices.size();
+    for (std::size_t i = cp.position; i < src.m_log.size(); ++i) {
+        const Entry& e = src.m_log[i];
+        const auto k = static_cast<std::size_t>(e.index);
+        switch (e.op) {
+            case Op::tet_saved:
+            case Op::tet_pushed:
+                if (k < nt) m_tets[k] = src.m_tets[k];
+                break;
+            case Op::vertex_saved:
+            case Op::vertex_pushed:
+            case Op::point_saved:
+                if (k < nv) {
+                    m_vertices[k] = src.m_vertices[k];
+                    m_points[k] = src.m_points[k];
+                }
+                break;
+            default: break;
+        }
+    }
+    m_free_tets = src.m_free_tets;
+    m_free_vertices = src.m_free_vertices;
+    m_protect_fixed = src.m_protect_fixed;
+    m_protected_removals = src.m_protected_removals;
+}
+
 // -------------------------------------------------------------- journal ----
 
 void TetMesh::save_tet(TetId t) {

@@ -2,6 +2,7 @@
 #include "ops/edge_contraction.hpp"
 
 #include "ops/link_condition.hpp"
+#include "ops/speculative_rounds.hpp"
 #include "size/size_limits.hpp"
 
 #include <remesh/predicates.hpp>
@@ -152,7 +153,7 @@ OpOutcome contract_edge_onto(TetMesh& mesh, VertexId keep, VertexId remove, cons
 }
 
 std::vector<TetId> edge_contraction_pass(TetMesh& mesh, const std::vector<TetId>& K, const ContractionOptions& opt,
-                                         const OpContext& ctx) {
+                                         const OpContext& ctx, SpeculativeRounds* spec) {
     std::vector<std::pair<VertexId, VertexId>> edges;
     for (TetId t : K) {
         if (!mesh.tet_alive(t)) continue;
@@ -162,11 +163,17 @@ std::vector<TetId> edge_contraction_pass(TetMesh& mesh, const std::vector<TetId>
     std::sort(edges.begin(), edges.end());
     edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
     std::vector<TetId> result(K.begin(), K.end());
-    for (const auto& [a, b] : edges) {
-        if (!mesh.vertex_alive(a) || !mesh.vertex_alive(b)) continue;
-        OpOutcome o = contract_edge(mesh, a, b, opt, ctx);
-        if (o.changed) result.insert(result.end(), o.created.begin(), o.created.end());
-    }
+    auto op = [&](TetMesh& m, long i, const OpContext& c) {
+        const auto [a, b] = edges[static_cast<std::size_t>(i)];
+        if (!m.vertex_alive(a) || !m.vertex_alive(b)) return OpOutcome{};
+        return contract_edge(m, a, b, opt, c);
+    };
+    auto region = [&](const TetMesh&, long i, std::vector<VertexId>& r) {
+        r.push_back(edges[static_cast<std::size_t>(i)].first);
+        r.push_back(edges[static_cast<std::size_t>(i)].second);
+    };
+    run_operations(mesh, static_cast<long>(edges.size()), ctx, spec, op, region,
+                   [&](const OpOutcome& o) { result.insert(result.end(), o.created.begin(), o.created.end()); });
     // K': surviving tets (handles may have been reused by created ones; dedupe).
     std::sort(result.begin(), result.end());
     result.erase(std::unique(result.begin(), result.end()), result.end());

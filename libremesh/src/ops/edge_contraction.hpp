@@ -7,6 +7,8 @@
 
 namespace remesh {
 
+class SpeculativeRounds;  // ops/speculative_rounds.hpp
+
 struct ContractionOptions {
     SmoothingOptions smoothing{};  ///< smoothing of the merged vertex; its boundary mode also sets the boundary rules
     bool smooth_merged_vertex = true;
@@ -37,7 +39,10 @@ OpOutcome contract_edge_onto(TetMesh& mesh, VertexId keep, VertexId remove, cons
 
 /// EdgeContractPass (Listing 4.3): attempts each distinct edge of K once;
 /// returns K' (surviving tets of K plus every created or changed tet).
+/// With `spec` and at least kSpeculativeMinCandidates edges, the edges are
+/// attempted in speculative rounds on ctx.quality.threads threads
+/// (speculative_rounds.hpp): same result for every thread count.
 std::vector<TetId> edge_contraction_pass(TetMesh& mesh, const std::vector<TetId>& K, const ContractionOptions& opt,
-                                         const OpContext& ctx);
+                                         const OpContext& ctx, SpeculativeRounds* spec = nullptr);
 
 }  // namespace remesh

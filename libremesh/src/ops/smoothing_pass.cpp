@@ -1,6 +1,8 @@
 // SmoothingPass, reference §4.2.1 / Listing 4.1.
 #include "ops/smoothing_pass.hpp"
 
+#include "ops/speculative_rounds.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -27,9 +29,119 @@ std::uint64_t star_signature(const TetMesh& mesh, VertexId v, std::vector<TetId>
     }
     return h;
 }
+
+std::uint64_t mix_handle(VertexId v) {  // splitmix64 finalizer
+    std::uint64_t z = static_cast<std::uint64_t>(v) + 0x9e3779b97f4a7c15ull;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+}
 }  // namespace
 
-SmoothingPassResult SmoothingPass::run(TetMesh& mesh, const std::vector<TetId>& K, const OpContext& ctx) {
+// Listing 4.1 lines 2-3 in speculative rounds (speculative_rounds.hpp). The
+// test of a vertex is smooth_vertex on a mesh in the round-start state; its
+// region is the vertices of its star (smooth_vertex reads their positions and
+// writes v only). A clean successful test is committed by moving v to the
+// tested position: nothing the optimization read has changed, so a re-run
+// would compute the same point. The converged memo is read during the tests
+// (no writes then) and written in the commit phase, with the signature of the
+// state the decisive attempt saw.
+void SmoothingPass::run_speculative(TetMesh& mesh, const OpContext& ctx, SpeculativeRounds& spec,
+                                    SmoothingPassResult& res) {
+    // Round size: a vertex costs 25-50 us, so 256 vertices amortize a round's
+    // barrier and sync; smaller rounds see fewer neighbours of each other.
+    constexpr long kRound = 256;
+    m_order.clear();
+    for (VertexId v : m_vertices)
+        if (vertex_movable(mesh, v, m_options.boundary)) m_order.push_back(v);
+    std::sort(m_order.begin(), m_order.end(), [](VertexId a, VertexId b) {
+        const std::uint64_t ha = mix_handle(a), hb = mix_handle(b);
+        return ha < hb || (ha == hb && a < b);
+    });
+    spec.begin(mesh, ctx);
+    m_thread_ws.resize(static_cast<std::size_t>(spec.threads()));
+    m_spec.resize(kRound);
+    const OpContext& cctx = spec.commit_context();
+    OpCounter& commit_counter = (*cctx.stats)[OpKind::smoothing];
+
+    auto test = [&](TetMesh& m, const OpContext& c, int thread, long item, long slot, std::vector<VertexId>& region) {
+        const VertexId v = m_order[static_cast<std::size_t>(item)];
+        Speculation& r = m_spec[static_cast<std::size_t>(slot)];
+        SmoothingWorkspace& ws = m_thread_ws[static_cast<std::size_t>(thread)];
+        auto star_region = [&] {
+            for (TetId t : ws.star)
+                for (VertexId w : m.tet(t)) region.push_back(w);
+        };
+        r.skipped = false;
+        if (m_remember) {
+            r.sig = star_signature(m, v, ws.star);
+            auto it = m_converged.find(v);
+            if (it != m_converged.end() && it->second == r.sig) {
+                r.skipped = true;
+                star_region();  // an earlier commit nearby makes it worth a retest
+                return false;
+            }
+        }
+        const bool ok = smooth_vertex(m, v, m_options, c, ws);
+        star_region();
+        if (ok) {
+            r.x = m.point(v);
+            r.gain = ws.objective_after - ws.objective_before;
+            r.star = ws.star;
+        }
+        return ok;
+    };
+    auto commit = [&](long item, long slot, bool ok, bool stale, std::vector<VertexId>& changed) {
+        const VertexId v = m_order[static_cast<std::size_t>(item)];
+        const Speculation& r = m_spec[static_cast<std::size_t>(slot)];
+        if (!ok) {
+            if (r.skipped) return false;
+            ++res.attempted;
+            if (m_remember) m_converged[v] = r.sig;
+            return false;
+        }
+        ++res.attempted;
+        if (stale) {  // deferred kMaxDeferrals times: attempt for real on the current state
+            std::uint64_t sig = 0;
+            if (m_remember) {
+                sig = star_signature(mesh, v, m_ws.star);
+                auto it = m_converged.find(v);
+                if (it != m_converged.end() && it->second == sig) return false;
+            }
+            if (!smooth_vertex(mesh, v, m_options, cctx, m_ws)) {
+                if (m_remember) m_converged[v] = sig;
+                return false;
+            }
+            ++res.moved;
+            res.objective_gain += m_ws.objective_after - m_ws.objective_before;
+            m_touched.insert(m_touched.end(), m_ws.star.begin(), m_ws.star.end());
+            if (m_remember) m_converged.erase(v);
+            changed.push_back(v);
+            return true;
+        }
+        // As smooth_vertex applies its result (smoothing.cpp).
+        const Checkpoint cp = mesh.checkpoint();
+        mesh.move_vertex(v, r.x);
+        if (ctx.accept && !ctx.accept(mesh, r.star)) {
+            mesh.rollback(cp);
+            if (m_remember) m_converged[v] = r.sig;
+            return false;
+        }
+        mesh.commit(cp);
+        ++commit_counter.successes;
+        ++res.moved;
+        res.objective_gain += r.gain;
+        m_touched.insert(m_touched.end(), r.star.begin(), r.star.end());
+        if (m_remember) m_converged.erase(v);
+        changed.push_back(v);
+        return true;
+    };
+    spec.run(mesh, static_cast<long>(m_order.size()), test, commit, kRound);
+    spec.end(ctx);
+}
+
+SmoothingPassResult SmoothingPass::run(TetMesh& mesh, const std::vector<TetId>& K, const OpContext& ctx,
+                                       SpeculativeRounds* spec) {
     const auto t_start = std::chrono::steady_clock::now();
     SmoothingPassResult res;
 
@@ -45,22 +157,28 @@ SmoothingPassResult SmoothingPass::run(TetMesh& mesh, const std::vector<TetId>& 
 
     // Lines 2-3: smooth each vertex once.
     m_touched.clear();
-    for (VertexId v : m_vertices) {
-        if (!vertex_movable(mesh, v, m_options.boundary)) continue;
-        std::uint64_t sig = 0;
-        if (m_remember) {
-            sig = star_signature(mesh, v, m_ws.star);
-            auto it = m_converged.find(v);
-            if (it != m_converged.end() && it->second == sig) continue;
-        }
-        ++res.attempted;
-        if (smooth_vertex(mesh, v, m_options, ctx, m_ws)) {
-            ++res.moved;
-            res.objective_gain += m_ws.objective_after - m_ws.objective_before;
-            m_touched.insert(m_touched.end(), m_ws.star.begin(), m_ws.star.end());
-            if (m_remember) m_converged.erase(v);
-        } else if (m_remember) {
-            m_converged[v] = sig;
+    // 512 vertices are ~15 ms of work: enough to amortize the per-pass copy.
+    constexpr long kMinSpeculative = 512;
+    if (spec && static_cast<long>(m_vertices.size()) >= kMinSpeculative) {
+        run_speculative(mesh, ctx, *spec, res);
+    } else {
+        for (VertexId v : m_vertices) {
+            if (!vertex_movable(mesh, v, m_options.boundary)) continue;
+            std::uint64_t sig = 0;
+            if (m_remember) {
+                sig = star_signature(mesh, v, m_ws.star);
+                auto it = m_converged.find(v);
+                if (it != m_converged.end() && it->second == sig) continue;
+            }
+            ++res.attempted;
+            if (smooth_vertex(mesh, v, m_options, ctx, m_ws)) {
+                ++res.moved;
+                res.objective_gain += m_ws.objective_after - m_ws.objective_before;
+                m_touched.insert(m_touched.end(), m_ws.star.begin(), m_ws.star.end());
+                if (m_remember) m_converged.erase(v);
+            } else if (m_remember) {
+                m_converged[v] = sig;
+            }
         }
     }
 
@@ -95,11 +213,11 @@ SmoothingPassResult SmoothingPass::run(TetMesh& mesh, const std::vector<TetId>& 
     return res;
 }
 
-SmoothingPassResult SmoothingPass::run_all(TetMesh& mesh, const OpContext& ctx) {
+SmoothingPassResult SmoothingPass::run_all(TetMesh& mesh, const OpContext& ctx, SpeculativeRounds* spec) {
     m_all.clear();
     for (TetId t = 0; t < mesh.tet_capacity(); ++t)
         if (mesh.tet_alive(t)) m_all.push_back(t);
-    return run(mesh, m_all, ctx);  // run() does not touch m_all
+    return run(mesh, m_all, ctx, spec);  // run() does not touch m_all
 }
 
 SmoothingPassResult smoothing_pass(TetMesh& mesh, const std::vector<TetId>& K, const SmoothingOptions& options,

@@ -13,6 +13,8 @@
 
 namespace remesh {
 
+class SpeculativeRounds;  // ops/speculative_rounds.hpp
+
 /// What one smoothing pass did.
 struct SmoothingPassResult {
     /// K': the alive tets of K in their given order (duplicates dropped),
@@ -46,16 +48,37 @@ public:
     /// smooth each vertex of V once, in ascending handle order (deterministic);
     /// return K'. Counters and time go to ctx.stats[OpKind::smoothing] per
     /// vertex (see smooth_vertex) and to the result.
-    SmoothingPassResult run(TetMesh& mesh, const std::vector<TetId>& K, const OpContext& ctx);
+    /// With `spec` and at least 512 vertices
+    /// the vertices are smoothed in speculative rounds on ctx.quality.threads
+    /// threads (speculative_rounds.hpp), in the order of a hash of their
+    /// handles (spreads a round over the mesh, so few of its vertices are
+    /// neighbours); the result is then the same for every thread count, but
+    /// differs from the sequential order's.
+    SmoothingPassResult run(TetMesh& mesh, const std::vector<TetId>& K, const OpContext& ctx,
+                            SpeculativeRounds* spec = nullptr);
 
     /// The same over every alive tet of the mesh (K = all tets).
-    SmoothingPassResult run_all(TetMesh& mesh, const OpContext& ctx);
+    SmoothingPassResult run_all(TetMesh& mesh, const OpContext& ctx, SpeculativeRounds* spec = nullptr);
 
     /// Workspace of the last smoothed vertex (diagnostics).
     const SmoothingWorkspace& workspace() const { return m_ws; }
 
 private:
+    void run_speculative(TetMesh& mesh, const OpContext& ctx, SpeculativeRounds& spec, SmoothingPassResult& res);
+
+    // What the test of one vertex found (speculative rounds).
+    struct Speculation {
+        bool skipped = false;  // converged memo hit
+        std::uint64_t sig = 0;
+        Vec3 x = Vec3::Zero();  // new position
+        double gain = 0.0;
+        std::vector<TetId> star;
+    };
+
     SmoothingOptions m_options;
+    std::vector<SmoothingWorkspace> m_thread_ws;
+    std::vector<Speculation> m_spec;
+    std::vector<VertexId> m_order;
     SmoothingWorkspace m_ws;
     std::vector<VertexId> m_vertices;
     std::vector<TetId> m_touched;

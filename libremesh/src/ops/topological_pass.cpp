@@ -3,6 +3,7 @@
 
 #include "ops/edge_removal.hpp"
 #include "ops/face_removal.hpp"
+#include "ops/speculative_rounds.hpp"
 
 #include <algorithm>
 #include <array>
@@ -116,7 +117,7 @@ bool locate_face(const TetMesh& mesh, const FaceItem& face, TetId& t, int& f) {
 }  // namespace
 
 std::vector<TetId> topological_pass(TetMesh& mesh, const std::vector<TetId>& K, const OpContext& ctx,
-                                    const TopologicalPassOptions& opt) {
+                                    const TopologicalPassOptions& opt, SpeculativeRounds* spec) {
     TetSet set;
     for (TetId t : K)
         if (t >= 0 && t < mesh.tet_capacity() && mesh.tet_alive(t)) set.insert(t);
@@ -129,12 +130,18 @@ std::vector<TetId> topological_pass(TetMesh& mesh, const std::vector<TetId>& K, 
         eopt.max_ring = opt.max_ring;
         eopt.interior = opt.edge_removal;
         eopt.boundary = opt.boundary_edge_removal;
-        for (const EdgeItem& e : edges) {
-            const TetId t = locate_edge(mesh, e);
-            if (t == kNone) continue;  // the edge is gone
-            const OpOutcome out = remove_edge(mesh, t, e.a, e.b, ctx, eopt);
-            if (out.changed) set.update(out);
-        }
+        auto op = [&](TetMesh& m, long i, const OpContext& c) {
+            const EdgeItem& e = edges[static_cast<std::size_t>(i)];
+            const TetId t = locate_edge(m, e);
+            if (t == kNone) return OpOutcome{};  // the edge is gone
+            return remove_edge(m, t, e.a, e.b, c, eopt);
+        };
+        auto region = [&](const TetMesh&, long i, std::vector<VertexId>& r) {
+            r.push_back(edges[static_cast<std::size_t>(i)].a);
+            r.push_back(edges[static_cast<std::size_t>(i)].b);
+        };
+        run_operations(mesh, static_cast<long>(edges.size()), ctx, spec, op, region,
+                       [&](const OpOutcome& o) { set.update(o); });
     }
     if (opt.face_removal || opt.flip_22) {
         FaceRemovalOptions fopt;
@@ -142,13 +149,17 @@ std::vector<TetId> topological_pass(TetMesh& mesh, const std::vector<TetId>& K, 
         fopt.multi_face = opt.face_removal && opt.multi_face_removal;
         fopt.flip_22 = opt.flip_22;
         fopt.max_faces = opt.max_sandwiched_faces;
-        for (const FaceItem& face : faces) {
+        auto op = [&](TetMesh& m, long i, const OpContext& c) {
             TetId t;
             int f;
-            if (!locate_face(mesh, face, t, f) || mesh.is_boundary_face(t, f)) continue;
-            const OpOutcome out = remove_face(mesh, t, f, ctx, fopt);
-            if (out.changed) set.update(out);
-        }
+            if (!locate_face(m, faces[static_cast<std::size_t>(i)], t, f) || m.is_boundary_face(t, f)) return OpOutcome{};
+            return remove_face(m, t, f, c, fopt);
+        };
+        auto region = [&](const TetMesh&, long i, std::vector<VertexId>& r) {
+            for (VertexId v : faces[static_cast<std::size_t>(i)].v) r.push_back(v);
+        };
+        run_operations(mesh, static_cast<long>(faces.size()), ctx, spec, op, region,
+                       [&](const OpOutcome& o) { set.update(o); });
     }
     return set.members(mesh);
 }

@@ -8,6 +8,8 @@
 
 namespace remesh {
 
+class SpeculativeRounds;  // ops/speculative_rounds.hpp
+
 /// Enable flags of the pass (§4.2.2, and the ablations of Table 5.12).
 struct TopologicalPassOptions {
     bool edge_removal = true;           ///< interior edge removal (3-2, 4-4, ...)
@@ -24,7 +26,10 @@ struct TopologicalPassOptions {
 /// alive, sorted by handle. Attempts, successes and seconds per OpKind go to
 /// ctx.stats (if set). Every operation follows the acceptance rules of
 /// operation.hpp, so the mesh stays valid and its domain unchanged.
+/// With `spec`, a phase over at least kSpeculativeMinCandidates edges (faces)
+/// runs in speculative rounds on ctx.quality.threads threads
+/// (speculative_rounds.hpp): same result for every thread count.
 std::vector<TetId> topological_pass(TetMesh& mesh, const std::vector<TetId>& K, const OpContext& ctx,
-                                    const TopologicalPassOptions& opt = {});
+                                    const TopologicalPassOptions& opt = {}, SpeculativeRounds* spec = nullptr);
 
 }  // namespace remesh

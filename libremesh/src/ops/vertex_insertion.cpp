@@ -3,6 +3,7 @@
 
 #include "ops/edge_removal.hpp"
 #include "ops/smoothing_pass.hpp"
+#include "ops/speculative_rounds.hpp"
 #include "size/size_limits.hpp"
 
 #include <remesh/predicates.hpp>
@@ -190,50 +191,68 @@ OpOutcome split_edge(TetMesh& m, VertexId a, VertexId b, const InsertionOptions&
     return insert_impl(m, p, home, ring.tets, split, opt, ctx, a, b);
 }
 
-std::vector<TetId> insertion_pass(TetMesh& m, const std::vector<TetId>& K, const InsertionOptions& opt,
-                                  const OpContext& ctx) {
-    std::vector<TetId> result(K.begin(), K.end());
+namespace {
+
+// Listing 4.4's attempts at one tet t: its boundary-face barycenters, then its
+// barycenter, then its boundary-edge midpoints, stopping at the first success.
+OpOutcome insert_at_tet(TetMesh& m, TetId t, const InsertionOptions& opt, const OpContext& ctx) {
+    if (t < 0 || t >= m.tet_capacity() || !m.tet_alive(t)) return {};
     auto home_of = [&](std::initializer_list<VertexId> vs) {
         Vec3 h = Vec3::Zero();
         for (VertexId x : vs) h += m.vertex_data(x).home;
         return Vec3(h / static_cast<double>(vs.size()));
     };
-    for (TetId t : K) {
-        if (!m.tet_alive(t)) continue;
-        const TetVertices tv = m.tet(t);
-        auto try_at = [&](const Vec3& p, const Vec3& home, const std::vector<TetId>& roots,
-                          const std::vector<FaceRef>& split) {
-            OpOutcome o = attempt_insert(m, p, home, roots, split, opt, ctx);
-            if (o.changed) result.insert(result.end(), o.created.begin(), o.created.end());
-            return o.changed;
-        };
-        bool done = false;
-        // 1. Barycenters of boundary faces (§4.2.4).
-        for (int f = 0; f < 4 && !done && opt.boundary_insertion; ++f) {
-            if (!m.is_boundary_face(t, f)) continue;
-            auto fv = m.face_vertices(t, f);
-            const Vec3 p = (m.point(fv[0]) + m.point(fv[1]) + m.point(fv[2])) / 3.0;
-            done = try_at(p, home_of({fv[0], fv[1], fv[2]}), {t}, {{t, f}});
-        }
-        // 2. The tet's barycenter.
-        if (!done) {
-            const Vec3 p = (m.point(tv[0]) + m.point(tv[1]) + m.point(tv[2]) + m.point(tv[3])) / 4.0;
-            done = try_at(p, p, {t}, {});
-        }
-        // 3. Midpoints of boundary edges.
-        for (int e = 0; e < 6 && !done && opt.boundary_insertion; ++e) {
-            const VertexId a = tv[kEdgeVertex[e][0]], b = tv[kEdgeVertex[e][1]];
-            if (!m.tet_alive(t) || !m.is_boundary_vertex(a) || !m.is_boundary_vertex(b)) continue;
-            EdgeRing ring;
-            if (!m.edge_ring(a, b, ring) || !ring.boundary) continue;
-            // The two boundary faces of the edge: in the first and last ring tets,
-            // opposite the ring's end vertices.
-            const TetId t_first = ring.tets.front(), t_last = ring.tets.back();
-            const std::vector<FaceRef> split = {{t_first, m.local_index(t_first, ring.ring[1])},
-                                                {t_last, m.local_index(t_last, ring.ring[ring.ring.size() - 2])}};
-            done = try_at((m.point(a) + m.point(b)) / 2.0, home_of({a, b}), ring.tets, split);
-        }
+    const TetVertices tv = m.tet(t);
+    // 1. Barycenters of boundary faces (§4.2.4).
+    for (int f = 0; f < 4 && opt.boundary_insertion; ++f) {
+        if (!m.is_boundary_face(t, f)) continue;
+        auto fv = m.face_vertices(t, f);
+        const Vec3 p = (m.point(fv[0]) + m.point(fv[1]) + m.point(fv[2])) / 3.0;
+        OpOutcome o = attempt_insert(m, p, home_of({fv[0], fv[1], fv[2]}), {t}, {{t, f}}, opt, ctx);
+        if (o.changed) return o;
     }
+    // 2. The tet's barycenter.
+    {
+        const Vec3 p = (m.point(tv[0]) + m.point(tv[1]) + m.point(tv[2]) + m.point(tv[3])) / 4.0;
+        OpOutcome o = attempt_insert(m, p, p, {t}, {}, opt, ctx);
+        if (o.changed) return o;
+    }
+    // 3. Midpoints of boundary edges.
+    for (int e = 0; e < 6 && opt.boundary_insertion; ++e) {
+        const VertexId a = tv[kEdgeVertex[e][0]], b = tv[kEdgeVertex[e][1]];
+        if (!m.tet_alive(t) || !m.is_boundary_vertex(a) || !m.is_boundary_vertex(b)) continue;
+        EdgeRing ring;
+        if (!m.edge_ring(a, b, ring) || !ring.boundary) continue;
+        // The two boundary faces of the edge: in the first and last ring tets,
+        // opposite the ring's end vertices.
+        const TetId t_first = ring.tets.front(), t_last = ring.tets.back();
+        const std::vector<FaceRef> split = {{t_first, m.local_index(t_first, ring.ring[1])},
+                                            {t_last, m.local_index(t_last, ring.ring[ring.ring.size() - 2])}};
+        OpOutcome o = attempt_insert(m, (m.point(a) + m.point(b)) / 2.0, home_of({a, b}), ring.tets, split, opt, ctx);
+        if (o.changed) return o;
+    }
+    return {};
+}
+
+}  // namespace
+
+std::vector<TetId> insertion_pass(TetMesh& m, const std::vector<TetId>& K, const InsertionOptions& opt,
+                                  const OpContext& ctx, SpeculativeRounds* spec) {
+    std::vector<TetId> result(K.begin(), K.end());
+    // An attempt's own region is the tet's vertices (the cavity grows beyond
+    // them: a heuristic, see run_operations). Rounds of 64: an attempt costs
+    // ~1 ms.
+    auto op = [&](TetMesh& mesh, long i, const OpContext& c) {
+        return insert_at_tet(mesh, K[static_cast<std::size_t>(i)], opt, c);
+    };
+    auto region = [&](const TetMesh& mesh, long i, std::vector<VertexId>& r) {
+        const TetId t = K[static_cast<std::size_t>(i)];
+        if (t >= 0 && t < mesh.tet_capacity() && mesh.tet_alive(t))
+            for (VertexId v : mesh.tet(t)) r.push_back(v);
+    };
+    run_operations(m, static_cast<long>(K.size()), ctx, spec, op, region,
+                   [&](const OpOutcome& o) { result.insert(result.end(), o.created.begin(), o.created.end()); },
+                   kInsertionSpeculativeMin, 64);
     keep_alive(m, result);
     return result;
 }

@@ -12,6 +12,8 @@
 
 namespace remesh {
 
+class SpeculativeRounds;  // ops/speculative_rounds.hpp
+
 struct InsertionOptions {
     CavityOptions cavity{};
     SmoothingOptions smoothing{};         ///< used by cavity improvement
@@ -54,7 +56,14 @@ OpOutcome split_edge(TetMesh& mesh, VertexId a, VertexId b, const InsertionOptio
 /// InsertionPass (Listing 4.4): for each tet of K still alive, try its
 /// boundary-face barycenters, then its barycenter, then its boundary-edge
 /// midpoints, stopping at the first success. Returns K'.
+/// With `spec` and at least kInsertionSpeculativeMin tets, the tets are
+/// attempted in speculative rounds on ctx.quality.threads threads
+/// (speculative_rounds.hpp): same result for every thread count.
 std::vector<TetId> insertion_pass(TetMesh& mesh, const std::vector<TetId>& K, const InsertionOptions& opt,
-                                  const OpContext& ctx);
+                                  const OpContext& ctx, SpeculativeRounds* spec = nullptr);
+
+/// Insertion attempts cost milliseconds (cavity improvement), so rounds pay
+/// off from fewer candidates than the other passes.
+constexpr long kInsertionSpeculativeMin = 128;
 
 }  // namespace remesh

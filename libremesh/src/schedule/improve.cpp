@@ -9,6 +9,7 @@
 #include "ops/edge_contraction.hpp"
 #include "ops/operation.hpp"
 #include "ops/smoothing_pass.hpp"
+#include "ops/speculative_rounds.hpp"
 #include "ops/topological_pass.hpp"
 #include "ops/vertex_insertion.hpp"
 #include "size/size_control.hpp"
@@ -431,7 +432,7 @@ private:
             todo.push_back(t);
             tried.emplace_back(t, sig);
         }
-        insertion_pass(m_mesh, todo, m_insert, m_ctx);
+        insertion_pass(m_mesh, todo, m_insert, m_ctx, &m_spec);
         for (const auto& [t, sig] : tried)
             if (m_mesh.tet_alive(t) && neighbourhood_signature(t) == sig) m_failed_insertions.insert(sig);
     }
@@ -442,9 +443,9 @@ private:
         const std::vector<TetId> K = targets ? std::move(*targets) : improvable_tets();
         if (K.empty()) return false;
         switch (pass) {
-            case Pass::smoothing: m_smoother.run(m_mesh, K, m_ctx); break;
-            case Pass::topological: topological_pass(m_mesh, K, m_ctx, m_topo); break;
-            case Pass::contraction: edge_contraction_pass(m_mesh, K, m_contract, m_ctx); break;
+            case Pass::smoothing: m_smoother.run(m_mesh, K, m_ctx, &m_spec); break;
+            case Pass::topological: topological_pass(m_mesh, K, m_ctx, m_topo, &m_spec); break;
+            case Pass::contraction: edge_contraction_pass(m_mesh, K, m_contract, m_ctx, &m_spec); break;
             case Pass::insertion:
                 m_insert.abandon_ratio = m_current.tets >= kFastScheduleMinTets ? m_abandon_ratio : 0.0;
                 run_insertion(K);
@@ -523,6 +524,7 @@ private:
     SmoothingOptions m_smooth;
     TopologicalPassOptions m_topo;
     SmoothingPass m_smoother;
+    SpeculativeRounds m_spec;  // per-thread mesh copies of the parallel passes (issue 9)
     ContractionOptions m_contract;
     InsertionOptions m_insert;
     QualitySummary m_current;

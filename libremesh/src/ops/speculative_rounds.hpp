@@ -1,0 +1,225 @@
+#pragma once
+// Deterministic parallel execution of a pass over a candidate list (issue 9,
+// docs/parallel.md "Speculative rounds"): speculate in parallel, commit in
+// order (internal header).
+//
+// The candidates are processed in rounds of kSpeculativeRound (a constant,
+// never derived from the thread count):
+// 1. Test phase (parallel). Every candidate of the round is attempted on a
+//    mesh in the round-start state — thread 0 on the mesh itself, thread k on
+//    a private copy — inside a journal checkpoint that is always rolled back
+//    (rollback is bit-identical, tet_mesh.hpp). The test records whether the
+//    operation would succeed and its region: the vertices it read or wrote.
+// 2. Commit phase (the calling thread, in queue order). A candidate whose
+//    region contains a vertex that an earlier commit of this round changed
+//    ("dirty") is deferred: appended to the queue and tested again in a later
+//    round on the new state (at most kMaxDeferrals times; after that it is
+//    committed or dropped on its stale test like any clean one). Otherwise
+//    the pass's commit callback runs: a failed test is dropped, a successful
+//    one is performed for real (the pass either re-runs the operation or,
+//    for smoothing, applies the recorded position — equal to a re-run since
+//    nothing it read changed).
+// 3. Sync. The copies are brought to the new state by copying the elements
+//    the mesh journalled during the commit phase (TetMesh::assign_changes).
+//
+// Everything a round does is a function of the round-start state and the
+// queue order only, so the result is bit-identical for any thread count
+// including 1 (which runs the same rounds, testing on the mesh itself).
+// It differs from the purely sequential pass: a candidate is decided on the
+// round-start state unless an earlier commit touched its region, and
+// deferred candidates move to the end of the queue.
+//
+// Statistics (OpStatistics): the test phase counts into per-thread counters
+// and the commit phase into its own; end() adds to ctx.stats, per kind,
+// attempts = test attempts (each test is one attempt, retests of deferred
+// candidates included), successes = commit successes (what the mesh really
+// got), seconds = test + commit seconds; ring_limit_hits from the tests.
+// Attempts and successes are therefore the same for every thread count.
+// Logging: the test phase runs with a null logger (only the calling thread
+// logs, from the commit phase). ctx.accept and ctx.size_limits are called
+// from several threads at once and must be thread-safe (the library's are:
+// the dynamic mesher's accept is pure, SizeLimits counts rejections
+// atomically; rejections counted during tests are real attempts too).
+#include "ops/operation.hpp"
+
+#include <remesh/parallel.hpp>
+
+#include <algorithm>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace remesh {
+
+/// Candidates per round: large enough that a round's test phase (milliseconds)
+/// amortizes the barrier and the sync, small enough that few candidates see a
+/// neighbour committed earlier in their round.
+constexpr long kSpeculativeRound = 512;
+/// Passes over fewer candidates run the sequential code (nested passes,
+/// dynamic repair on small sets): the same threshold for every thread count.
+constexpr long kSpeculativeMinCandidates = 2048;
+/// A candidate is deferred at most this many times.
+constexpr int kMaxDeferrals = 3;
+
+/// Reusable state of speculative rounds: the per-thread mesh copies (made
+/// once, re-synced after each round, fully re-copied at the start of each
+/// pass because the mesh may have changed in between) and counters. One per
+/// schedule; not thread-safe itself (used from the calling thread).
+class SpeculativeRounds {
+public:
+    SpeculativeRounds() = default;
+    SpeculativeRounds(const SpeculativeRounds&) = delete;
+    SpeculativeRounds& operator=(const SpeculativeRounds&) = delete;
+
+    /// Starts a pass on `mesh`: resolves ctx.quality.threads, brings the
+    /// copies to mesh's state, resets the counters.
+    void begin(TetMesh& mesh, const OpContext& ctx);
+    /// Ends the pass: adds the counters to ctx.stats (see the header comment).
+    void end(const OpContext& ctx);
+
+    int threads() const { return m_threads; }
+    /// Context of the commit phase: ctx with the commit counters.
+    const OpContext& commit_context() const { return m_commit_ctx; }
+
+    /// Runs the rounds over items 0..n-1 (in this order, deferred ones
+    /// appended). Each round's slots are 0..round-1.
+    ///   bool test(TetMesh& m, const OpContext& c, int thread, long item, long slot,
+    ///             std::vector<VertexId>& region)
+    ///     attempts the item on m (the mesh or a copy, already inside a
+    ///     checkpoint that run() rolls back after test returns; test may read
+    ///     m's changed state before returning); returns success and fills
+    ///     region (cleared before the call). Called concurrently.
+    ///   bool commit(long item, long slot, bool ok, bool stale,
+    ///               std::vector<VertexId>& touched)
+    ///     called in queue order on the calling thread for every item not
+    ///     deferred; stale = the region is dirty (only after kMaxDeferrals).
+    ///     Performs the item on the mesh with commit_context(); returns true
+    ///     if the mesh changed, and then appends the vertices of the tets it
+    ///     created or changed to touched (cleared before the call).
+    /// `round` = candidates per round (a constant of the pass).
+    template <class Test, class Commit>
+    void run(TetMesh& mesh, long n, Test&& test, Commit&& commit, long round = kSpeculativeRound);
+
+    /// The copies equal the mesh (tests: TetMesh::bit_identical).
+    bool copies_in_sync(const TetMesh& mesh) const;
+
+private:
+    struct alignas(64) ThreadState {
+        OpStatistics stats;
+        OpContext ctx;
+    };
+    TetMesh& test_mesh(TetMesh& mesh, int thread) { return thread == 0 ? mesh : *m_copies[thread - 1]; }
+    bool dirty(const std::vector<VertexId>& region) const;
+    void mark(const std::vector<VertexId>& vertices);
+    void clear_marks();
+    void sync(TetMesh& mesh, const Checkpoint& cp);
+
+    int m_threads = 1;
+    std::vector<std::unique_ptr<TetMesh>> m_copies;  // threads 1..n-1
+    std::vector<ThreadState> m_thread;
+    OpStatistics m_commit_stats;
+    OpContext m_commit_ctx;
+    // Per round.
+    std::vector<char> m_ok;
+    std::vector<std::vector<VertexId>> m_region;
+    std::vector<char> m_dirty;       // per vertex handle
+    std::vector<VertexId> m_marked;  // handles set in m_dirty
+    std::vector<VertexId> m_touched;
+    struct Item {
+        long index;
+        int deferrals;
+    };
+    std::vector<Item> m_queue;
+};
+
+/// Runs fn(thread) for thread = 0..threads-1 in an OpenMP region of exactly
+/// `threads` threads (serially if 1).
+void speculative_parallel_tests(int threads, long count, const std::function<void(int thread, long slot)>& fn);
+
+/// Appends the vertices of o's created tets that are alive: the region an
+/// operation changed (every vertex of a removed tet is a vertex of a created
+/// one, or was removed and is in the operation's own region).
+void append_created_vertices(const TetMesh& mesh, const OpOutcome& o, std::vector<VertexId>& out);
+
+/// A pass over items 0..n-1 whose operation is op(mesh, item, ctx) ->
+/// OpOutcome (it must leave the mesh unchanged when it fails), with
+/// on_commit(outcome) called for every change: sequentially in item order
+/// without `spec` or below min_candidates items, else in speculative rounds
+/// whose commit re-runs the operation on the mesh. region_of(m, item, region)
+/// names the item's own vertices (an edge's two, a face's three, a tet's
+/// four): whatever changes a tet or a position the attempt reads also
+/// changes a tet containing them, so an earlier commit marks them dirty
+/// (for operations that read further, e.g. insertion's growing cavity, this
+/// is a heuristic: a stale test result is then used, never an invalid one,
+/// since the commit re-runs the operation).
+template <class Op, class Region, class OnCommit>
+void run_operations(TetMesh& mesh, long n, const OpContext& ctx, SpeculativeRounds* spec, Op&& op,
+                    Region&& region_of, OnCommit&& on_commit, long min_candidates = kSpeculativeMinCandidates,
+                    long round = kSpeculativeRound) {
+    if (!spec || n < min_candidates) {
+        for (long i = 0; i < n; ++i) {
+            const OpOutcome out = op(mesh, i, ctx);
+            if (out.changed) on_commit(out);
+        }
+        return;
+    }
+    spec->begin(mesh, ctx);
+    auto test = [&](TetMesh& m, const OpContext& c, int, long i, long, std::vector<VertexId>& region) {
+        region_of(m, i, region);
+        return op(m, i, c).changed;
+    };
+    auto commit = [&](long i, long, bool ok, bool, std::vector<VertexId>& changed) {
+        if (!ok) return false;
+        const OpOutcome out = op(mesh, i, spec->commit_context());
+        if (!out.changed) return false;
+        append_created_vertices(mesh, out, changed);
+        on_commit(out);
+        return true;
+    };
+    spec->run(mesh, n, test, commit, round);
+    spec->end(ctx);
+}
+
+template <class Test, class Commit>
+void SpeculativeRounds::run(TetMesh& mesh, long n, Test&& test, Commit&& commit, long round) {
+    m_queue.clear();
+    m_queue.reserve(static_cast<std::size_t>(n));
+    for (long i = 0; i < n; ++i) m_queue.push_back({i, 0});
+    m_ok.resize(static_cast<std::size_t>(round));
+    m_region.resize(static_cast<std::size_t>(round));
+    for (std::size_t pos = 0; pos < m_queue.size(); pos += static_cast<std::size_t>(round)) {
+        const long count = std::min<long>(round, static_cast<long>(m_queue.size() - pos));
+        // Test phase: slot s of the round on some thread's mesh; which thread
+        // does not matter, every mesh is in the round-start state.
+        speculative_parallel_tests(m_threads, count, [&](int thread, long s) {
+            TetMesh& m = test_mesh(mesh, thread);
+            std::vector<VertexId>& region = m_region[static_cast<std::size_t>(s)];
+            region.clear();
+            const Checkpoint cp = m.checkpoint();
+            m_ok[static_cast<std::size_t>(s)] =
+                test(m, m_thread[static_cast<std::size_t>(thread)].ctx, thread, m_queue[pos + s].index, s, region);
+            m.rollback(cp);
+        });
+        // Commit phase, in queue order; journalled for the sync of the copies.
+        Checkpoint cp;
+        if (m_threads > 1) cp = mesh.checkpoint();
+        for (long s = 0; s < count; ++s) {
+            const Item item = m_queue[pos + s];
+            const std::vector<VertexId>& region = m_region[static_cast<std::size_t>(s)];
+            const bool stale = dirty(region);
+            if (stale && item.deferrals < kMaxDeferrals) {
+                m_queue.push_back({item.index, item.deferrals + 1});
+                continue;
+            }
+            m_touched.clear();
+            if (commit(item.index, s, m_ok[static_cast<std::size_t>(s)] != 0, stale, m_touched)) {
+                mark(region);
+                mark(m_touched);
+            }
+        }
+        clear_marks();
+        if (m_threads > 1) sync(mesh, cp);
+    }
+}
+
+}  // namespace remesh
