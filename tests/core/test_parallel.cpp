@@ -30,13 +30,8 @@ const int kThreadCounts[] = {1, 2, 3};
 /// A Kuhn cube with its interior vertices jittered (deterministically) and
 /// its tet list shuffled, so sorting and reorientation have real work to do.
 MeshData jittered_shuffled_cube(int n, unsigned seed) {
-    MeshData d = test::kuhn_cube(n);
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> u(-0.15 / n, 0.15 / n);
-    for (Vec3& p : d.points) {
-        const bool boundary = (p.array() == 0.0).any() || (p.array() == 1.0).any();
-        if (!boundary) p += Vec3(u(rng), u(rng), u(rng));
-    }
+    MeshData d = test::jittered_kuhn_cube(n, seed);
+    std::mt19937 rng(seed + 1);
     std::shuffle(d.tets.begin(), d.tets.end(), rng);
     // Reverse every third tet: from_data must reorient them.
     for (std::size_t t = 0; t < d.tets.size(); t += 3) std::swap(d.tets[t][2], d.tets[t][3]);

@@ -19,7 +19,6 @@
 
 #include <algorithm>
 #include <functional>
-#include <random>
 #include <string>
 
 using namespace remesh;
@@ -28,17 +27,10 @@ namespace {
 
 const int kThreadCounts[] = {1, 2, 3};
 
-// A Kuhn cube (n = 14: 3,375 vertices, 16,464 tets) with jittered interior
-// vertices, classified: enough candidates for every pass to use the rounds.
+// A jittered Kuhn cube (n = 14: 3,375 vertices, 16,464 tets), classified:
+// enough candidates for every pass to use the rounds.
 TetMesh jittered_cube(int n, unsigned seed) {
-    MeshData d = test::kuhn_cube(n);
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> u(-0.15 / n, 0.15 / n);
-    for (Vec3& p : d.points) {
-        const bool boundary = (p.array() == 0.0).any() || (p.array() == 1.0).any();
-        if (!boundary) p += Vec3(u(rng), u(rng), u(rng));
-    }
-    TetMesh m = TetMesh::from_data(d, nullptr, 1);
+    TetMesh m = TetMesh::from_data(test::jittered_kuhn_cube(n, seed), nullptr, 1);
     classify_boundary(m);
     return m;
 }

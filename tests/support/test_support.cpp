@@ -3,6 +3,7 @@
 #include <remesh/predicates.hpp>
 
 #include <filesystem>
+#include <random>
 
 namespace remesh::test {
 
@@ -48,6 +49,17 @@ MeshData kuhn_cube(int n) {
                     if (orient3d(P[t[0]], P[t[1]], P[t[2]], P[t[3]]) < 0) std::swap(t[0], t[1]);
                     d.tets.push_back(t);
                 }
+    return d;
+}
+
+MeshData jittered_kuhn_cube(int n, unsigned seed) {
+    MeshData d = kuhn_cube(n);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-0.15 / n, 0.15 / n);
+    for (Vec3& p : d.points) {
+        const bool boundary = (p.array() == 0.0).any() || (p.array() == 1.0).any();
+        if (!boundary) p += Vec3(u(rng), u(rng), u(rng));
+    }
     return d;
 }
 

@@ -24,5 +24,8 @@ std::vector<TetId> alive_tets(const TetMesh& mesh);
 /// A mesh of the unit cube split into 6 tets (Kuhn triangulation) per cell,
 /// n x n x n cells; all tets positive.
 MeshData kuhn_cube(int n);
+/// kuhn_cube(n) with every interior vertex moved by a (deterministic, from
+/// `seed`) random offset of up to 0.15/n per coordinate: no tet inverts.
+MeshData jittered_kuhn_cube(int n, unsigned seed);
 
 }  // namespace remesh::test

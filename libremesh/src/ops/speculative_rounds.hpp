@@ -46,6 +46,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <exception>
 #include <memory>
 #include <vector>
 
@@ -121,6 +122,7 @@ private:
     OpContext m_commit_ctx;
     // Per round.
     std::vector<char> m_ok;
+    std::vector<std::exception_ptr> m_error;
     std::vector<std::vector<VertexId>> m_region;
     std::vector<char> m_dirty;       // per vertex handle
     std::vector<VertexId> m_marked;  // handles set in m_dirty
@@ -191,15 +193,25 @@ void SpeculativeRounds::run(TetMesh& mesh, long n, Test&& test, Commit&& commit,
         const long count = std::min<long>(round, static_cast<long>(m_queue.size() - pos));
         // Test phase: slot s of the round on some thread's mesh; which thread
         // does not matter, every mesh is in the round-start state.
+        // An exception cannot leave the parallel region: the one of the
+        // smallest slot is rethrown after it (the mesh is rolled back).
+        m_error.assign(static_cast<std::size_t>(count), nullptr);
         speculative_parallel_tests(m_threads, count, [&](int thread, long s) {
             TetMesh& m = test_mesh(mesh, thread);
             std::vector<VertexId>& region = m_region[static_cast<std::size_t>(s)];
             region.clear();
             const Checkpoint cp = m.checkpoint();
-            m_ok[static_cast<std::size_t>(s)] =
-                test(m, m_thread[static_cast<std::size_t>(thread)].ctx, thread, m_queue[pos + s].index, s, region);
-            m.rollback(cp);
+            try {
+                m_ok[static_cast<std::size_t>(s)] =
+                    test(m, m_thread[static_cast<std::size_t>(thread)].ctx, thread, m_queue[pos + s].index, s, region);
+                m.rollback(cp);
+            } catch (...) {
+                m_error[static_cast<std::size_t>(s)] = std::current_exception();
+                m.rollback_nested(cp);
+            }
         });
+        for (const std::exception_ptr& e : m_error)
+            if (e) std::rethrow_exception(e);
         // Commit phase, in queue order; journalled for the sync of the copies.
         Checkpoint cp;
         if (m_threads > 1) cp = mesh.checkpoint();

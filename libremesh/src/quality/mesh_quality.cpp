@@ -115,10 +115,20 @@ QualitySummary summarize_quality(const TetMesh& mesh, const QualityOptions& opt)
             if (!mesh.tet_alive(t)) continue;
             const TetVertices& tv = mesh.tet(t);
             for (VertexId v : tv) {
+                // Read before writing: a vertex is in ~20 tets, and a write
+                // per tet made the cache lines of `used` bounce between the
+                // cores (this loop scaled 1.69x at 2 threads, tet_qualities 1.88x).
+                unsigned char& u = used[static_cast<std::size_t>(v)];
+                unsigned char seen;
+#ifdef _OPENMP
+#pragma omp atomic read
+#endif
+                seen = u;
+                if (seen) continue;
 #ifdef _OPENMP
 #pragma omp atomic write
 #endif
-                used[static_cast<std::size_t>(v)] = 1;
+                u = 1;
             }
             const Vec3& a = mesh.point(tv[0]);
             const Vec3& b = mesh.point(tv[1]);
