@@ -30,12 +30,6 @@ std::uint64_t star_signature(const TetMesh& mesh, VertexId v, std::vector<TetId>
     return h;
 }
 
-std::uint64_t mix_handle(VertexId v) {  // splitmix64 finalizer
-    std::uint64_t z = static_cast<std::uint64_t>(v) + 0x9e3779b97f4a7c15ull;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-}
 }  // namespace
 
 // Listing 4.1 lines 2-3 in speculative rounds (speculative_rounds.hpp). The
@@ -54,10 +48,6 @@ void SmoothingPass::run_speculative(TetMesh& mesh, const OpContext& ctx, Specula
     m_order.clear();
     for (VertexId v : m_vertices)
         if (vertex_movable(mesh, v, m_options.boundary)) m_order.push_back(v);
-    std::sort(m_order.begin(), m_order.end(), [](VertexId a, VertexId b) {
-        const std::uint64_t ha = mix_handle(a), hb = mix_handle(b);
-        return ha < hb || (ha == hb && a < b);
-    });
     spec.begin(mesh, ctx);
     m_thread_ws.resize(static_cast<std::size_t>(spec.threads()));
     m_spec.resize(kRound);

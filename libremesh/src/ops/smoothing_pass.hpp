@@ -50,10 +50,9 @@ public:
     /// vertex (see smooth_vertex) and to the result.
     /// With `spec` and at least 512 vertices
     /// the vertices are smoothed in speculative rounds on ctx.quality.threads
-    /// threads (speculative_rounds.hpp), in the order of a hash of their
-    /// handles (spreads a round over the mesh, so few of its vertices are
-    /// neighbours); the result is then the same for every thread count, but
-    /// differs from the sequential order's.
+    /// threads (speculative_rounds.hpp), in a hashed order that spreads a
+    /// round over the mesh; the result is then the same for every thread
+    /// count, but differs from the sequential order's.
     SmoothingPassResult run(TetMesh& mesh, const std::vector<TetId>& K, const OpContext& ctx,
                             SpeculativeRounds* spec = nullptr);
 

@@ -1,25 +1,16 @@
 // Speculative rounds (speculative_rounds.hpp; docs/parallel.md).
 #include "ops/speculative_rounds.hpp"
 
+#include <atomic>
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
+
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
 namespace remesh {
-
-void speculative_parallel_tests(int threads, long count, const std::function<void(int, long)>& fn) {
-#ifdef _OPENMP
-    if (threads > 1) {
-        // schedule(dynamic, 1): test costs vary by orders of magnitude (most
-        // attempts fail early); which thread tests a slot never matters.
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-        for (long s = 0; s < count; ++s) fn(omp_get_thread_num(), s);
-        return;
-    }
-#endif
-    (void)threads;
-    for (long s = 0; s < count; ++s) fn(0, s);
-}
 
 void SpeculativeRounds::begin(TetMesh& mesh, const OpContext& ctx) {
     m_threads = std::max(1, resolve_threads(ctx.quality.threads));
@@ -31,6 +22,7 @@ void SpeculativeRounds::begin(TetMesh& mesh, const OpContext& ctx) {
         t.ctx.stats = &t.stats;
         t.ctx.logger = nullptr;  // only the calling thread logs
     }
+    m_timing = Timing{};
     m_commit_stats = OpStatistics{};
     m_commit_ctx = ctx;
     m_commit_ctx.stats = &m_commit_stats;
@@ -44,6 +36,15 @@ void SpeculativeRounds::begin(TetMesh& mesh, const OpContext& ctx) {
 }
 
 void SpeculativeRounds::end(const OpContext& ctx) {
+    if (ctx.logger) {
+        char line[200];
+        std::snprintf(line, sizeof line,
+                      "speculative rounds: %ld candidates, %ld rounds, %ld deferrals, %d threads, "
+                      "test %.3f s, commit+sync %.3f s, %ld tests by helper threads",
+                      m_timing.candidates, m_timing.rounds, m_timing.deferrals, m_threads, m_timing.test_seconds,
+                      m_timing.serial_seconds, m_timing.helper_tests);
+        ctx.logger->debug(line);
+    }
     if (!ctx.stats) return;
     OpStatistics& out = *ctx.stats;
     for (int k = 0; k < static_cast<int>(OpKind::count); ++k) {
@@ -57,6 +58,24 @@ void SpeculativeRounds::end(const OpContext& ctx) {
         }
     }
     for (const ThreadState& t : m_thread) out.ring_limit_hits += t.stats.ring_limit_hits;
+}
+
+namespace {
+std::uint64_t mix(std::uint64_t z) {  // splitmix64 finalizer
+    z += 0x9e3779b97f4a7c15ull;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+}
+}  // namespace
+
+void SpeculativeRounds::initial_queue(long n) {
+    std::vector<std::pair<std::uint64_t, long>> keyed(static_cast<std::size_t>(n));
+    for (long i = 0; i < n; ++i) keyed[static_cast<std::size_t>(i)] = {mix(static_cast<std::uint64_t>(i)), i};
+    std::sort(keyed.begin(), keyed.end());  // (hash, index): a strict order
+    m_queue.clear();
+    m_queue.reserve(static_cast<std::size_t>(n));
+    for (const auto& k : keyed) m_queue.push_back({k.second, 0});
 }
 
 bool SpeculativeRounds::dirty(const std::vector<VertexId>& region) const {
@@ -82,13 +101,168 @@ void SpeculativeRounds::clear_marks() {
     m_marked.clear();
 }
 
-void SpeculativeRounds::sync(TetMesh& mesh, const Checkpoint& cp) {
-    const int copies = m_threads - 1;
+void SpeculativeRounds::test_slot(TetMesh& m, const TestFn& test, int thread, std::size_t pos, long s) {
+    std::vector<VertexId>& region = m_region[static_cast<std::size_t>(s)];
+    region.clear();
+    const Checkpoint cp = m.checkpoint();
+    try {
+        m_ok[static_cast<std::size_t>(s)] =
+            test(m, m_thread[static_cast<std::size_t>(thread)].ctx, thread, m_queue[pos + static_cast<std::size_t>(s)].index,
+                 s, region);
+        m.rollback(cp);
+    } catch (...) {
+        // Rethrown by the calling thread after the test phase (the smallest slot's).
+        m_error[static_cast<std::size_t>(s)] = std::current_exception();
+        m.rollback_nested(cp);
+    }
+}
+
+// The commit phase of a round (calling thread, queue order). Returns false
+// if a test threw (nothing committed; the caller rethrows).
+bool SpeculativeRounds::commit_round(TetMesh& mesh, const CommitFn& commit, std::size_t pos, long count) {
+    for (long s = 0; s < count; ++s)
+        if (m_error[static_cast<std::size_t>(s)]) return false;
+    for (long s = 0; s < count; ++s) {
+        const Item item = m_queue[pos + static_cast<std::size_t>(s)];
+        const std::vector<VertexId>& region = m_region[static_cast<std::size_t>(s)];
+        const bool stale = dirty(region);
+        if (stale && item.deferrals < kMaxDeferrals) {
+            m_queue.push_back({item.index, item.deferrals + 1});
+            ++m_timing.deferrals;
+            continue;
+        }
+        m_touched.clear();
+        if (commit(item.index, s, m_ok[static_cast<std::size_t>(s)] != 0, stale, m_touched)) {
+            mark(region);
+            mark(m_touched);
+        }
+    }
+    clear_marks();
+    return true;
+}
+
+// The rounds. With several threads, one OpenMP region spans the whole pass:
+// thread 0 (the calling thread) runs the loop and the commit phases, the
+// others test and sync their copies when told to. They wait on a condition
+// variable, not in OpenMP barriers: libgomp's barriers spin (~300k
+// iterations) before sleeping, and a thread spinning through every commit
+// phase took the CPU share of the working thread on this shared machine
+// (sched_autogroup): lshape_delaunay ran 4x slower at 2 threads than at 1.
+void SpeculativeRounds::run_impl(TetMesh& mesh, long n, long round, const TestFn& test, const CommitFn& commit) {
+    using Clock = std::chrono::steady_clock;
+    m_timing.candidates += n;
+    initial_queue(n);
+    // Rounds of at most 1/64 of the candidates: on small meshes a round of
+    // `round` candidates would cover so much of the mesh that most of them
+    // saw an earlier commit nearby and were deferred.
+    round = std::max<long>(std::min<long>(round, n / 64), std::min<long>(round, kMinRound));
+    m_ok.resize(static_cast<std::size_t>(round));
+    m_region.resize(static_cast<std::size_t>(round));
+
+    enum class Phase { test, sync, finish };
+    std::mutex mu;
+    std::condition_variable work_cv, done_cv;
+    Phase phase = Phase::test;
+    long generation = 0;
+    int pending = 0;
+    std::atomic<long> next_slot{0}, helper_tests{0};
+    long count = 0;
+    std::size_t pos = 0;
+    Checkpoint cp;
+    std::exception_ptr error;
+
+    auto run_tests = [&](int thread) {
+        TetMesh& m = test_mesh(mesh, thread);
+        long tested = 0;
+        for (long s; (s = next_slot.fetch_add(1, std::memory_order_relaxed)) < count; ++tested)
+            test_slot(m, test, thread, pos, s);
+        if (thread > 0) helper_tests.fetch_add(tested, std::memory_order_relaxed);
+    };
+    // Starts a phase on the other threads of the team, takes part, waits.
+    auto team_phase = [&](int team, Phase p) {
+        if (team > 1) {
+            {
+                std::lock_guard<std::mutex> lk(mu);
+                phase = p;
+                pending = team - 1;
+                ++generation;
+            }
+            work_cv.notify_all();
+        }
+        if (p == Phase::test) run_tests(0);
+        if (team > 1 && p != Phase::finish) {
+            std::unique_lock<std::mutex> lk(mu);
+            done_cv.wait(lk, [&] { return pending == 0; });
+        }
+    };
+    auto worker = [&](int thread) {
+        long seen = 0;
+        for (;;) {
+            Phase p;
+            {
+                std::unique_lock<std::mutex> lk(mu);
+                work_cv.wait(lk, [&] { return generation != seen; });
+                seen = generation;
+                p = phase;
+            }
+            if (p == Phase::finish) return;
+            if (p == Phase::sync)
+                m_copies[static_cast<std::size_t>(thread - 1)]->assign_changes(mesh, cp);
+            else
+                run_tests(thread);
+            std::lock_guard<std::mutex> lk(mu);
+            if (--pending == 0) done_cv.notify_one();
+        }
+    };
+    auto rounds = [&](int team) {
+        try {
+            for (pos = 0; pos < m_queue.size(); pos += static_cast<std::size_t>(round)) {
+                const auto t0 = Clock::now();
+                ++m_timing.rounds;
+                count = std::min<long>(round, static_cast<long>(m_queue.size() - pos));
+                m_error.assign(static_cast<std::size_t>(count), nullptr);
+                next_slot.store(0, std::memory_order_relaxed);
+                team_phase(team, Phase::test);
+                const auto t1 = Clock::now();
+                m_timing.test_seconds += std::chrono::duration<double>(t1 - t0).count();
+                // Commit phase, journalled for the sync of the copies.
+                if (team > 1) cp = mesh.checkpoint();
+                if (!commit_round(mesh, commit, pos, count)) {
+                    for (const std::exception_ptr& e : m_error)
+                        if (e) std::rethrow_exception(e);
+                }
+                if (team > 1) {
+                    team_phase(team, Phase::sync);  // the copies read the journal since cp
+                    mesh.commit(cp);
+                    cp = Checkpoint{};
+                }
+                m_timing.serial_seconds += std::chrono::duration<double>(Clock::now() - t1).count();
+            }
+        } catch (...) {
+            error = std::current_exception();
+            if (cp.depth > 0) mesh.rollback_nested(cp);  // the pass stops at the round start
+        }
+        team_phase(team, Phase::finish);
+    };
+
+    if (m_threads <= 1) {
+        rounds(1);
+    } else {
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static, 1) num_threads(copies) if (copies > 1)
+#pragma omp parallel num_threads(m_threads)
+        {
+            // The runtime may give fewer threads (e.g. a nested region): the
+            // team tests on the meshes it has; the result is the same.
+            const int team = omp_get_num_threads();
+            if (omp_get_thread_num() == 0) rounds(team);
+            else worker(omp_get_thread_num());
+        }
+#else
+        rounds(1);
 #endif
-    for (int k = 0; k < copies; ++k) m_copies[static_cast<std::size_t>(k)]->assign_changes(mesh, cp);
-    mesh.commit(cp);
+    }
+    m_timing.helper_tests += helper_tests.load();
+    if (error) std::rethrow_exception(error);
 }
 
 void append_created_vertices(const TetMesh& mesh, const OpOutcome& o, std::vector<VertexId>& out) {

@@ -45,8 +45,10 @@
 #include <remesh/parallel.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <exception>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -59,6 +61,8 @@ constexpr long kSpeculativeRound = 512;
 /// Passes over fewer candidates run the sequential code (nested passes,
 /// dynamic repair on small sets): the same threshold for every thread count.
 constexpr long kSpeculativeMinCandidates = 2048;
+/// Smallest round (on small candidate lists): enough work for the threads.
+constexpr long kMinRound = 32;
 /// A candidate is deferred at most this many times.
 constexpr int kMaxDeferrals = 3;
 
@@ -75,15 +79,19 @@ public:
     /// Starts a pass on `mesh`: resolves ctx.quality.threads, brings the
     /// copies to mesh's state, resets the counters.
     void begin(TetMesh& mesh, const OpContext& ctx);
-    /// Ends the pass: adds the counters to ctx.stats (see the header comment).
+    /// Ends the pass: adds the counters to ctx.stats (see the header comment)
+    /// and logs the pass's timing at debug level (calling thread).
     void end(const OpContext& ctx);
 
     int threads() const { return m_threads; }
     /// Context of the commit phase: ctx with the commit counters.
     const OpContext& commit_context() const { return m_commit_ctx; }
 
-    /// Runs the rounds over items 0..n-1 (in this order, deferred ones
-    /// appended). Each round's slots are 0..round-1.
+    /// Runs the rounds over items 0..n-1, in the order of a hash of the
+    /// item index (deferred ones appended). Candidate lists come sorted by
+    /// handle, and consecutive handles are mostly neighbours: a round of them
+    /// would defer most of its candidates; hashed, a round is spread over the
+    /// mesh. Each round's slots are 0..round-1.
     ///   bool test(TetMesh& m, const OpContext& c, int thread, long item, long slot,
     ///             std::vector<VertexId>& region)
     ///     attempts the item on m (the mesh or a copy, already inside a
@@ -97,24 +105,42 @@ public:
     ///     Performs the item on the mesh with commit_context(); returns true
     ///     if the mesh changed, and then appends the vertices of the tets it
     ///     created or changed to touched (cleared before the call).
-    /// `round` = candidates per round (a constant of the pass).
+    /// `round` = candidates per round (a constant of the pass; a smaller one,
+    /// min(round, max(n / 64, kMinRound)), on short lists).
     template <class Test, class Commit>
     void run(TetMesh& mesh, long n, Test&& test, Commit&& commit, long round = kSpeculativeRound);
+
+    /// Work of the pass so far, for the end() debug line and the benchmarks:
+    /// wall seconds of the test phases (parallel) and of the commit phases
+    /// and syncs (serial), rounds run, candidates deferred.
+    struct Timing {
+        double test_seconds = 0.0, serial_seconds = 0.0;
+        long rounds = 0, candidates = 0, deferrals = 0;
+        long helper_tests = 0;  ///< tests run by threads other than the calling one (varies with timing)
+    };
+    const Timing& timing() const { return m_timing; }
 
     /// The copies equal the mesh (tests: TetMesh::bit_identical).
     bool copies_in_sync(const TetMesh& mesh) const;
 
 private:
+    using TestFn = std::function<bool(TetMesh&, const OpContext&, int, long, long, std::vector<VertexId>&)>;
+    using CommitFn = std::function<bool(long, long, bool, bool, std::vector<VertexId>&)>;
+    void run_impl(TetMesh& mesh, long n, long round, const TestFn& test, const CommitFn& commit);
+    void test_slot(TetMesh& mesh, const TestFn& test, int thread, std::size_t pos, long slot);
+    bool commit_round(TetMesh& mesh, const CommitFn& commit, std::size_t pos, long count);
+
     struct alignas(64) ThreadState {
         OpStatistics stats;
         OpContext ctx;
     };
     TetMesh& test_mesh(TetMesh& mesh, int thread) { return thread == 0 ? mesh : *m_copies[thread - 1]; }
+    void initial_queue(long n);
     bool dirty(const std::vector<VertexId>& region) const;
     void mark(const std::vector<VertexId>& vertices);
     void clear_marks();
-    void sync(TetMesh& mesh, const Checkpoint& cp);
 
+    Timing m_timing;
     int m_threads = 1;
     std::vector<std::unique_ptr<TetMesh>> m_copies;  // threads 1..n-1
     std::vector<ThreadState> m_thread;
@@ -133,10 +159,6 @@ private:
     };
     std::vector<Item> m_queue;
 };
-
-/// Runs fn(thread) for thread = 0..threads-1 in an OpenMP region of exactly
-/// `threads` threads (serially if 1).
-void speculative_parallel_tests(int threads, long count, const std::function<void(int thread, long slot)>& fn);
 
 /// Appends the vertices of o's created tets that are alive: the region an
 /// operation changed (every vertex of a removed tet is a vertex of a created
@@ -184,54 +206,7 @@ void run_operations(TetMesh& mesh, long n, const OpContext& ctx, SpeculativeRoun
 
 template <class Test, class Commit>
 void SpeculativeRounds::run(TetMesh& mesh, long n, Test&& test, Commit&& commit, long round) {
-    m_queue.clear();
-    m_queue.reserve(static_cast<std::size_t>(n));
-    for (long i = 0; i < n; ++i) m_queue.push_back({i, 0});
-    m_ok.resize(static_cast<std::size_t>(round));
-    m_region.resize(static_cast<std::size_t>(round));
-    for (std::size_t pos = 0; pos < m_queue.size(); pos += static_cast<std::size_t>(round)) {
-        const long count = std::min<long>(round, static_cast<long>(m_queue.size() - pos));
-        // Test phase: slot s of the round on some thread's mesh; which thread
-        // does not matter, every mesh is in the round-start state.
-        // An exception cannot leave the parallel region: the one of the
-        // smallest slot is rethrown after it (the mesh is rolled back).
-        m_error.assign(static_cast<std::size_t>(count), nullptr);
-        speculative_parallel_tests(m_threads, count, [&](int thread, long s) {
-            TetMesh& m = test_mesh(mesh, thread);
-            std::vector<VertexId>& region = m_region[static_cast<std::size_t>(s)];
-            region.clear();
-            const Checkpoint cp = m.checkpoint();
-            try {
-                m_ok[static_cast<std::size_t>(s)] =
-                    test(m, m_thread[static_cast<std::size_t>(thread)].ctx, thread, m_queue[pos + s].index, s, region);
-                m.rollback(cp);
-            } catch (...) {
-                m_error[static_cast<std::size_t>(s)] = std::current_exception();
-                m.rollback_nested(cp);
-            }
-        });
-        for (const std::exception_ptr& e : m_error)
-            if (e) std::rethrow_exception(e);
-        // Commit phase, in queue order; journalled for the sync of the copies.
-        Checkpoint cp;
-        if (m_threads > 1) cp = mesh.checkpoint();
-        for (long s = 0; s < count; ++s) {
-            const Item item = m_queue[pos + s];
-            const std::vector<VertexId>& region = m_region[static_cast<std::size_t>(s)];
-            const bool stale = dirty(region);
-            if (stale && item.deferrals < kMaxDeferrals) {
-                m_queue.push_back({item.index, item.deferrals + 1});
-                continue;
-            }
-            m_touched.clear();
-            if (commit(item.index, s, m_ok[static_cast<std::size_t>(s)] != 0, stale, m_touched)) {
-                mark(region);
-                mark(m_touched);
-            }
-        }
-        clear_marks();
-        if (m_threads > 1) sync(mesh, cp);
-    }
+    run_impl(mesh, n, round, TestFn(std::forward<Test>(test)), CommitFn(std::forward<Commit>(commit)));
 }
 
 }  // namespace remesh
