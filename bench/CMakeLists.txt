@@ -15,5 +15,7 @@ target_include_directories(remesh_bench_parallel PRIVATE ${CMAKE_CURRENT_SOURCE_
 target_compile_definitions(remesh_bench_parallel PRIVATE REMESH_SHARED_MESH_DIR="${REMESH_SHARED_MESHES}")
 
 # Issue 9: the static schedule at a given thread count, fixed work (--rounds).
-add_executable(remesh_bench_improve improve_scaling.cpp)
+add_executable(remesh_bench_improve improve_scaling.cpp bench_support.cpp)
 target_link_libraries(remesh_bench_improve PRIVATE remesh::remesh)
+target_include_directories(remesh_bench_improve PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(remesh_bench_improve PRIVATE REMESH_SHARED_MESH_DIR="${REMESH_SHARED_MESHES}")

@@ -2,7 +2,10 @@
 
 #include <remesh/predicates.hpp>
 
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 namespace remesh::bench {
@@ -43,6 +46,21 @@ MeshData jittered_cube(int n, double jitter) {
 std::string shared_mesh(const std::string& name) {
     const std::string p = std::string(REMESH_SHARED_MESH_DIR) + "/" + name;
     return std::filesystem::exists(p + ".node") ? p : std::string();
+}
+
+std::string load_average() {
+    std::ifstream f("/proc/loadavg");
+    std::string a, b, c;
+    f >> a >> b >> c;
+    return a + " " + b + " " + c;
+}
+
+const char* option_value(int argc, char** argv, int& i) {
+    if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s needs a value\n", argv[i]);
+        std::exit(2);
+    }
+    return argv[++i];
 }
 
 }  // namespace remesh::bench

@@ -13,4 +13,11 @@ MeshData jittered_cube(int n, double jitter = 0.2);
 /// ../shared/meshes/<name> if it exists, else "".
 std::string shared_mesh(const std::string& name);
 
+/// The three load averages of /proc/loadavg ("1.00 0.80 0.50").
+std::string load_average();
+
+/// The value after option argv[i] (advancing i); exits with status 2 and a
+/// message if there is none.
+const char* option_value(int argc, char** argv, int& i);
+
 }  // namespace remesh::bench

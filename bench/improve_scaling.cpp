@@ -11,6 +11,8 @@
 // commit phases + syncs = serial work; with the rest of the wall time, also
 // serial, they bound the speed-up independently of the machine's load). With
 // --output the improved mesh is written (cmp the files of two runs).
+#include "bench_support.hpp"
+
 #include <remesh/improve.hpp>
 #include <remesh/mesh_io.hpp>
 
@@ -23,12 +25,7 @@
 
 namespace {
 
-std::string load_average() {
-    std::ifstream f("/proc/loadavg");
-    std::string a, b, c;
-    f >> a >> b >> c;
-    return a + " " + b + " " + c;
-}
+using remesh::bench::load_average;
 
 double cpu_seconds() {
     timespec ts{};
@@ -43,13 +40,7 @@ int main(int argc, char** argv) {
     int threads = 1, rounds = 1000;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
-        auto next = [&]() -> const char* {
-            if (i + 1 >= argc) {
-                std::fprintf(stderr, "%s needs a value\n", a.c_str());
-                std::exit(2);
-            }
-            return argv[++i];
-        };
+        auto next = [&] { return remesh::bench::option_value(argc, argv, i); };
         if (a == "--threads") threads = std::atoi(next());
         else if (a == "--rounds") rounds = std::atoi(next());
         else if (a == "--output") output = next();

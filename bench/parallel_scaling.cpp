@@ -33,12 +33,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::string load_average() {
-    std::ifstream f("/proc/loadavg");
-    std::string a, b, c;
-    f >> a >> b >> c;
-    return a + " " + b + " " + c;
-}
+using remesh::bench::load_average;
 
 struct Timing {
     double median = 0, min = 0;
@@ -88,13 +83,7 @@ int main(int argc, char** argv) {
     int cells = 55, threads = 2, repeat = 7;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
-        auto next = [&]() -> const char* {
-            if (i + 1 >= argc) {
-                std::fprintf(stderr, "%s needs a value\n", a.c_str());
-                std::exit(2);
-            }
-            return argv[++i];
-        };
+        auto next = [&] { return remesh::bench::option_value(argc, argv, i); };
         if (a == "--mesh") mesh_path = next();
         else if (a == "--cells") cells = std::atoi(next());
         else if (a == "--threads") threads = std::atoi(next());
