@@ -151,7 +151,7 @@ TEST_CASE("parallel contraction pass: same mesh and counts for 1, 2, 3 threads",
 
 TEST_CASE("parallel insertion pass: same mesh and counts for 1, 2, 3 threads", "[ops][parallel]") {
     const TetMesh start = load_mesh(test::data_path("bar_delaunay.node"));
-    const std::vector<TetId> K = worst_tets(start, 0.025);  // 172 tets
+    const std::vector<TetId> K = worst_tets(start, 0.04);  // 276 tets
     REQUIRE(static_cast<long>(K.size()) >= kInsertionSpeculativeMin);
     check_deterministic(start, [&K](TetMesh& m, const OpContext& ctx, SpeculativeRounds& spec) {
         return insertion_pass(m, K, InsertionOptions{}, ctx, &spec);

@@ -147,8 +147,8 @@ SmoothingPassResult SmoothingPass::run(TetMesh& mesh, const std::vector<TetId>& 
 
     // Lines 2-3: smooth each vertex once.
     m_touched.clear();
-    // 512 vertices are ~15 ms of work: enough to amortize the per-pass copy.
-    constexpr long kMinSpeculative = 512;
+    // 1024 vertices are ~30 ms of work: enough to amortize the per-pass copy.
+    constexpr long kMinSpeculative = 1024;
     if (spec && static_cast<long>(m_vertices.size()) >= kMinSpeculative) {
         run_speculative(mesh, ctx, *spec, res);
     } else {

@@ -48,7 +48,7 @@ public:
     /// smooth each vertex of V once, in ascending handle order (deterministic);
     /// return K'. Counters and time go to ctx.stats[OpKind::smoothing] per
     /// vertex (see smooth_vertex) and to the result.
-    /// With `spec` and at least 512 vertices
+    /// With `spec` and at least 1024 vertices
     /// the vertices are smoothed in speculative rounds on ctx.quality.threads
     /// threads (speculative_rounds.hpp), in a hashed order that spreads a
     /// round over the mesh; the result is then the same for every thread

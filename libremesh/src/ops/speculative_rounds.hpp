@@ -59,8 +59,10 @@ namespace remesh {
 /// neighbour committed earlier in their round.
 constexpr long kSpeculativeRound = 512;
 /// Passes over fewer candidates run the sequential code (nested passes,
-/// dynamic repair on small sets): the same threshold for every thread count.
-constexpr long kSpeculativeMinCandidates = 2048;
+/// dynamic repair on small sets, meshes of a few thousand tets, where a pass
+/// takes milliseconds and rounds would cover much of the mesh): the same
+/// threshold for every thread count.
+constexpr long kSpeculativeMinCandidates = 4096;
 /// Smallest round (on small candidate lists): enough work for the threads.
 constexpr long kMinRound = 32;
 /// A candidate is deferred at most this many times.

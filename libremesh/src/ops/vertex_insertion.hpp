@@ -64,6 +64,6 @@ std::vector<TetId> insertion_pass(TetMesh& mesh, const std::vector<TetId>& K, co
 
 /// Insertion attempts cost milliseconds (cavity improvement), so rounds pay
 /// off from fewer candidates than the other passes.
-constexpr long kInsertionSpeculativeMin = 128;
+constexpr long kInsertionSpeculativeMin = 256;
 
 }  // namespace remesh

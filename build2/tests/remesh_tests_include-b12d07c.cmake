@@ -1,5 +1,0 @@
-if(EXISTS "/work/wt-par/build2/tests/remesh_tests_tests-b12d07c.cmake")
-  include("/work/wt-par/build2/tests/remesh_tests_tests-b12d07c.cmake")
-else()
-  add_test(remesh_tests_NOT_BUILT-b12d07c remesh_tests_NOT_BUILT-b12d07c)
-endif()
