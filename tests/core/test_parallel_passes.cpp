@@ -167,6 +167,7 @@ TEST_CASE("improve_mesh: same mesh, passes and counts for 1, 2, 3 threads", "[sc
         TetMesh m = start;
         ImproveOptions o;
         o.quality.threads = threads;
+        o.parallel_passes = true;
         o.check_each_pass = true;
         o.max_rounds = 2;
         ImproveResult r = improve_mesh(m, o);

@@ -38,6 +38,7 @@ struct ImproveArgs {
     std::string size, size_field, size_array, size_ramp, size_point, size_range;
     double size_relax = 0;
     long long seed = 0;
+    bool parallel_passes = false;
     bool keep_sizes = false, no_size_phase = false;
     // anisotropy (ch. 7)
     std::string tensor;
@@ -223,6 +224,9 @@ Command register_improve(CLI::App& app) {
                     "(0 = none; same N, same output)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
+    sub->add_flag("--parallel-passes", a->parallel_passes,
+                  "Run the global passes as deterministic speculative rounds on all threads (another "
+                  "hill-climbing path than the default sequential passes; same output for any --threads)");
     sub->add_option("--stats", a->stats, "Write run statistics as JSON to this file");
     sub->add_flag("--check", a->check, "Run the consistency checker after every pass (slow; debugging)");
     sub->add_flag("-q,--quiet", a->quiet, "Print only errors");
@@ -259,6 +263,7 @@ Command register_improve(CLI::App& app) {
                 o.keep_sizes = a->keep_sizes;
                 o.size_relaxation = a->size_relax;
                 o.seed = static_cast<std::uint64_t>(a->seed);
+                o.parallel_passes = a->parallel_passes;
                 o.size_control_phase = !a->no_size_phase;
                 mesh_format(a->output);  // reject a bad output extension before the work
                 TetMesh mesh = load_mesh(a->input, nullptr, a->threads);

@@ -53,6 +53,14 @@ struct ImproveOptions {
     /// the TetMesh is replaced by the renumbered one: earlier handles are
     /// not valid afterwards.
     std::uint64_t seed = 0;
+    /// Run the global passes as speculative rounds (issue 9, docs/parallel.md):
+    /// candidates tested in parallel on per-thread mesh copies from the
+    /// round-start state, committed in a fixed order — the output is the same
+    /// for any thread count, but it differs from the sequential passes (another
+    /// hill-climbing path). Off by default: measured on this 2-core machine the
+    /// rounds' path made the schedule run 2-3× the passes on cube10k and
+    /// bar_delaunay (more CPU time), and no wall-clock gain could be shown.
+    bool parallel_passes = false;
 
     // ---- size control (reference ch. 6) -----------------------------------
     /// Ideal edge length ℓ(x) (size_field.hpp). If set, the size-control phase

@@ -432,7 +432,7 @@ private:
             todo.push_back(t);
             tried.emplace_back(t, sig);
         }
-        insertion_pass(m_mesh, todo, m_insert, m_ctx, &m_spec);
+        insertion_pass(m_mesh, todo, m_insert, m_ctx, spec());
         for (const auto& [t, sig] : tried)
             if (m_mesh.tet_alive(t) && neighbourhood_signature(t) == sig) m_failed_insertions.insert(sig);
     }
@@ -443,9 +443,9 @@ private:
         const std::vector<TetId> K = targets ? std::move(*targets) : improvable_tets();
         if (K.empty()) return false;
         switch (pass) {
-            case Pass::smoothing: m_smoother.run(m_mesh, K, m_ctx, &m_spec); break;
-            case Pass::topological: topological_pass(m_mesh, K, m_ctx, m_topo, &m_spec); break;
-            case Pass::contraction: edge_contraction_pass(m_mesh, K, m_contract, m_ctx, &m_spec); break;
+            case Pass::smoothing: m_smoother.run(m_mesh, K, m_ctx, spec()); break;
+            case Pass::topological: topological_pass(m_mesh, K, m_ctx, m_topo, spec()); break;
+            case Pass::contraction: edge_contraction_pass(m_mesh, K, m_contract, m_ctx, spec()); break;
             case Pass::insertion:
                 m_insert.abandon_ratio = m_current.tets >= kFastScheduleMinTets ? m_abandon_ratio : 0.0;
                 run_insertion(K);
@@ -525,6 +525,8 @@ private:
     TopologicalPassOptions m_topo;
     SmoothingPass m_smoother;
     SpeculativeRounds m_spec;  // per-thread mesh copies of the parallel passes (issue 9)
+    // The rounds for the global passes, or null (sequential) unless asked for.
+    SpeculativeRounds* spec() { return m_opt.parallel_passes ? &m_spec : nullptr; }
     ContractionOptions m_contract;
     InsertionOptions m_insert;
     QualitySummary m_current;
