@@ -3,7 +3,10 @@
 // (ImproveOptions::max_rounds) instead of a time limit, so runs at different
 // thread counts do the same passes and their times compare.
 //
-//   remesh_bench_improve MESH --threads N [--rounds R] [--output FILE]
+//   remesh_bench_improve MESH --threads N [--rounds R] [--output FILE] [--sequential]
+//
+// The speculative rounds are opt-in in the library (ImproveOptions::
+// parallel_passes); this benchmark switches them on unless --sequential.
 //
 // Prints wall seconds, process CPU seconds (all threads), the load average
 // before and after, the passes run and the quality before/after, and the
@@ -38,26 +41,29 @@ double cpu_seconds() {
 int main(int argc, char** argv) {
     std::string mesh_path, output;
     int threads = 1, rounds = 1000;
+    bool sequential = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto next = [&] { return remesh::bench::option_value(argc, argv, i); };
         if (a == "--threads") threads = std::atoi(next());
         else if (a == "--rounds") rounds = std::atoi(next());
         else if (a == "--output") output = next();
+        else if (a == "--sequential") sequential = true;
         else if (mesh_path.empty() && a[0] != '-') mesh_path = a;
         else {
-            std::fprintf(stderr, "usage: %s MESH --threads N [--rounds R] [--output FILE]\n", argv[0]);
+            std::fprintf(stderr, "usage: %s MESH --threads N [--rounds R] [--output FILE] [--sequential]\n", argv[0]);
             return 2;
         }
     }
     if (mesh_path.empty()) {
-        std::fprintf(stderr, "usage: %s MESH --threads N [--rounds R] [--output FILE]\n", argv[0]);
+        std::fprintf(stderr, "usage: %s MESH --threads N [--rounds R] [--output FILE] [--sequential]\n", argv[0]);
         return 2;
     }
     remesh::TetMesh mesh = remesh::load_mesh(mesh_path, nullptr, threads);
     remesh::ImproveOptions o;
     o.quality.threads = threads;
     o.max_rounds = rounds;
+    o.parallel_passes = !sequential;
     const std::string load_before = load_average();
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = cpu_seconds();
