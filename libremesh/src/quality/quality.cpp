@@ -69,9 +69,28 @@ inline void complete_geometry(const Vec3& a, const Vec3& b, const Vec3& c, const
     g.volume = -g.n[3].dot(g.e03) / 6.0;
 }
 
+// Written out rather than compute_face_geometry + complete_geometry: GCC 12
+// schedules the fused form better (whole-mesh tet_qualities ran ~30 % slower
+// through the two-part form; docs/performance.md "Parallelism"). Same values.
 inline void compute_geometry(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, Geometry& g) {
-    compute_face_geometry(a, b, c, g);
-    complete_geometry(a, b, c, d, g);
+    g.e01 = b - a;
+    g.e02 = c - a;
+    g.e03 = d - a;
+    g.e12 = c - b;
+    g.e13 = d - b;
+    g.e23 = d - c;
+    g.n[0] = g.e12.cross(g.e13);
+    g.n[1] = g.e03.cross(g.e02);
+    g.n[2] = g.e01.cross(g.e03);
+    g.n[3] = g.e02.cross(g.e01);
+    for (int k = 0; k < 4; ++k) g.area[k] = 0.5 * g.n[k].norm();
+    g.len[0] = g.e01.norm();
+    g.len[1] = g.e02.norm();
+    g.len[2] = g.e03.norm();
+    g.len[3] = g.e12.norm();
+    g.len[4] = g.e13.norm();
+    g.len[5] = g.e23.norm();
+    g.volume = -g.n[3].dot(g.e03) / 6.0;
 }
 
 /// Geometry of (f.a, f.b, f.c, d) from a prepared face: the same values as compute_geometry.
