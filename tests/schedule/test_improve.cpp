@@ -186,3 +186,35 @@ TEST_CASE("on a curved domain the schedule improves without inflating the mesh",
     CHECK(check_mesh(m).ok());
     CHECK(test::mesh_volume(m) == Approx(vol).epsilon(1e-10));
 }
+
+TEST_CASE("min_relative_gain: a round that only creeps up the means does not reset the failure count (§5.2)",
+          "[schedule][improve]") {
+    // octopus: a curved domain, whose later rounds raise only the means (on
+    // cube1k every successful round raises the worst tet: no difference).
+    TetMesh base = load_mesh(test::data_path("octopus.node"));
+    auto run = [&](double rho) {
+        TetMesh m = base;
+        ImproveOptions o;
+        o.min_relative_gain = rho;
+        ImproveResult r = improve_mesh(m, o);
+        CHECK(r.quality_regressions == 0);
+        CHECK(check_mesh(m).ok());
+        return r;
+    };
+    const ImproveResult literal = run(0.0), strict = run(0.5);
+    INFO("passes " << literal.passes.size() << " vs " << strict.passes.size() << "; min " << literal.after.min_dihedral_deg
+                   << " vs " << strict.after.min_dihedral_deg);
+    // The strict floor makes almost every means-only round a failure, so it stops sooner.
+    CHECK(strict.passes.size() < literal.passes.size());
+    CHECK(strict.stop_reason.find("no progress") != std::string::npos);
+    CHECK(strict.after.min_dihedral_deg > strict.before.min_dihedral_deg);
+    // The pass records carry the means and a non-decreasing count of attempts.
+    for (size_t i = 1; i < literal.passes.size(); ++i) CHECK(literal.passes[i].attempts >= literal.passes[i - 1].attempts);
+    CHECK(literal.passes.back().thresholded_means == literal.after.thresholded_means);
+    TetMesh m = base;
+    ImproveOptions o;
+    o.min_relative_gain = 1.0;
+    CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
+    o.min_relative_gain = -0.1;
+    CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
+}

@@ -29,7 +29,7 @@ struct ImproveArgs {
     std::string measure = "biasedminsine";
     std::string boundary = "constrained";
     double bias = 0.7;
-    double min_angle = 0, max_angle = 180, time_limit = 0;
+    double min_angle = 0, max_angle = 180, time_limit = 0, min_relative_gain = 0.01;
     double quadric_offset = 0.8, quadric_scale = 500;
     bool no_smoothing = false, no_edge_removal = false, no_face_removal = false, no_multiface = false;
     bool no_flip22 = false, no_boundary_edge_removal = false, quiet = false, check = false;
@@ -180,6 +180,10 @@ Command register_improve(CLI::App& app) {
     sub->add_option("--min-angle", a->min_angle, "Stop once every dihedral angle is at least this (degrees)");
     sub->add_option("--max-angle", a->max_angle, "... and at most this (degrees)");
     sub->add_option("--time-limit", a->time_limit, "Stop after this many seconds (checked between passes)");
+    sub->add_option("--min-relative-gain", a->min_relative_gain,
+                    "A round that leaves the worst tet as it was must raise the thresholded means by this fraction "
+                    "of their rise so far to count as progress (0 = any rise of 1e-4)")
+        ->capture_default_str();
     sub->add_option("--boundary", a->boundary, "Boundary vertices: fixed|constrained|quadric")->capture_default_str();
     sub->add_option("--quadric-offset", a->quadric_offset, "Quadric smoothing alpha")->capture_default_str();
     sub->add_option("--quadric-scale", a->quadric_scale, "Quadric smoothing beta")->capture_default_str();
@@ -240,6 +244,10 @@ Command register_improve(CLI::App& app) {
                 o.min_angle_goal = a->min_angle;
                 o.max_angle_goal = a->max_angle;
                 o.time_limit = a->time_limit;
+                if (!(a->min_relative_gain >= 0 && a->min_relative_gain < 1))
+                    throw OptionError("--min-relative-gain: need a fraction in [0, 1), got " +
+                                      std::to_string(a->min_relative_gain));
+                o.min_relative_gain = a->min_relative_gain;
                 o.quadric_offset = a->quadric_offset;
                 o.quadric_scale = a->quadric_scale;
                 o.smoothing = !a->no_smoothing;

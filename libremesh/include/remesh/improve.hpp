@@ -11,6 +11,7 @@
 #include <remesh/size_field.hpp>
 #include <remesh/tet_mesh.hpp>
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -42,6 +43,14 @@ struct ImproveOptions {
     double time_limit = 0.0;            ///< seconds; 0 = none (checked between passes)
     int max_rounds = 1000;              ///< cap on main-loop rounds
     int max_failed_rounds = 3;          ///< stop after this many rounds without success (§4.3)
+    /// §5.2 (most of the gain comes in the first 10-20 % of the time): a
+    /// round that does not raise the worst quality counts as a success only
+    /// if its thresholded means rose by at least this fraction of their total
+    /// rise since the input (summed over Table 4.1's seven means), besides
+    /// Table 4.1's absolute 1e-4. Large curved meshes otherwise go on for
+    /// minutes creeping up the highest mean by ~1e-4 per round. 0 = Listing
+    /// 4.5's test alone. In [0, 1).
+    double min_relative_gain = 0.01;
     bool check_each_pass = false;       ///< run the consistency checker after every pass (debug)
     /// 0 (default): the handles' order decides the order in which passes try
     /// their candidates. N != 0: the mesh is first renumbered by a
@@ -135,6 +144,8 @@ struct PassRecord {
     double worst_quality = 0.0;
     long tets = 0;
     bool success = false;      ///< §4.3: a thresholded mean rose by >= 1e-4 or the worst quality rose
+    std::array<double, 7> thresholded_means{};  ///< §4.3, Table 4.1's thresholds, after the pass
+    long attempts = 0;         ///< operation attempts of the run so far (a deterministic measure of work)
 };
 
 /// Attempts, successes and time of one kind of operation.

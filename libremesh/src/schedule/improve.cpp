@@ -43,6 +43,8 @@ void validate(const ImproveOptions& o) {
     if (!(o.time_limit >= 0) || !std::isfinite(o.time_limit)) throw OptionError("time limit must be >= 0 seconds");
     if (o.quadric_scale < 0 || !std::isfinite(o.quadric_offset)) throw OptionError("invalid quadric parameters");
     if (o.max_rounds < 0 || o.max_failed_rounds < 1) throw OptionError("invalid round limits");
+    if (!(o.min_relative_gain >= 0 && o.min_relative_gain < 1))
+        throw OptionError("min_relative_gain must be in [0, 1), got " + std::to_string(o.min_relative_gain));
     if (!(o.worst_fraction > 0 && o.worst_fraction <= 1)) throw OptionError("worst fraction must be in (0, 1]");
     if (o.keep_sizes && o.size_field)
         throw OptionError("keep-sizes (ideal length = the input's median edge) and a size field exclude each other");
@@ -199,6 +201,7 @@ public:
         r.before = summarize_quality(m_mesh, m_opt.quality);
         m_current = r.before;
         m_best = progress_of(r.before);
+        m_origin = m_best;
         if (m_limits) {
             r.size.active = true;
             r.size.field = m_limits->field.description();
@@ -222,19 +225,24 @@ public:
             // worst), and such an oscillation must not count as progress forever.
             const Progress start = m_best;
             auto improved = [&] { return pass_succeeded(start, progress()); };
+            // Whether the iteration counts against the failure limit: a
+            // success that moves the means by less than min_relative_gain of
+            // their rise so far still continues the loop, but does not reset
+            // the count (§5.2).
+            auto productive = [&] { return productive_since(start); };
             // A chain of successful smoothing passes is cut after
             // kSmoothingChain: its tail gains ~0.01° per pass (Gauss-Seidel
             // converging), while the topological and insertion passes that
             // follow make the real jumps and the loop returns to smoothing.
             const bool chain_cut = smoothing_chain >= kSmoothingChain && m_current.tets >= kFastScheduleMinTets;
             if (!chain_cut && run_pass(r, Pass::smoothing, std::nullopt) && improved()) {
-                failed = 0;
+                if (productive()) failed = 0;
                 ++smoothing_chain;
                 continue;
             }
             smoothing_chain = 0;
             if (run_pass(r, Pass::topological, std::nullopt) && improved()) {
-                failed = 0;
+                if (productive()) failed = 0;
                 continue;
             }
             // Contraction and insertion on the worst tets; once (failed == 1) on
@@ -245,7 +253,7 @@ public:
                 run_pass(r, Pass::contraction, target_tets(desperate));
                 run_pass(r, Pass::insertion, target_tets(desperate));
             }
-            failed = improved() ? 0 : failed + 1;
+            failed = productive() ? 0 : failed + 1;
         }
         if (auto why = stop_reason(); !why.empty()) return finish(r, why);
         return finish(r, failed >= m_opt.max_failed_rounds
@@ -298,6 +306,7 @@ private:
         // The schedule judges progress from here on.
         m_current = summarize_quality(m_mesh, m_opt.quality);
         m_best = progress();
+        m_origin = m_best;
         m_phase_end = m_current;
     }
 
@@ -382,6 +391,22 @@ private:
     }
 
     Progress progress() const { return progress_of(m_current); }
+
+    // Listing 4.5's success test, with §5.2's relative floor on the means
+    // (ImproveOptions::min_relative_gain): the worst quality rising always
+    // counts; otherwise the means must rise by the absolute 1e-4 of Table
+    // 4.1 and, summed, by min_relative_gain of their total rise since the input.
+    bool productive_since(const Progress& start) const {
+        const Progress now = progress();
+        if (now.worst >= start.worst + kWorstGain) return true;
+        if (!pass_succeeded(start, now)) return false;
+        double gain = 0.0, total = 0.0;
+        for (size_t i = 0; i < now.means.size(); ++i) {
+            gain += std::max(0.0, now.means[i] - start.means[i]);
+            total += std::max(0.0, start.means[i] - m_origin.means[i]);
+        }
+        return gain >= m_opt.min_relative_gain * total;
+    }
 
     // m_best: elementwise best thresholded means and worst quality so far.
     void record_best() {
@@ -481,12 +506,20 @@ private:
         p.worst_quality = worst_of(m_current, m_opt.quality.measure);
         p.tets = m_current.tets;
         p.success = success;
+        p.thresholded_means = m_current.thresholded_means;
+        p.attempts = total_attempts();
         r.passes.push_back(p);
         std::ostringstream status;
         status << std::fixed << std::setprecision(2) << name << " pass: " << detail << "dihedral " << p.min_dihedral
                << "-" << p.max_dihedral << " deg, " << p.tets << " tets, " << p.elapsed << " s";
         m_log.info(status.str());
         if (m_progress && !m_progress("improve", -1.0, status.str())) m_cancelled = true;
+    }
+
+    long total_attempts() const {
+        long n = 0;
+        for (const auto& c : m_stats.ops) n += c.attempts;
+        return n;
     }
 
     ImproveResult& finish(ImproveResult& r, const std::string& why) {
@@ -531,6 +564,7 @@ private:
     InsertionOptions m_insert;
     QualitySummary m_current;
     Progress m_best;  // best progress indicators reached so far
+    Progress m_origin;  // progress indicators at the start (after the size phase): min_relative_gain's baseline
     std::optional<QualitySummary> m_phase_end;  // quality right after the size-control phase
     std::optional<SizeLimits> m_limits;          // size control, if requested
     double m_relaxation = 1.0;                   // ImproveOptions::size_relaxation, resolved
@@ -742,7 +776,10 @@ std::string improve_result_to_json(const ImproveResult& r) {
         o << (i ? ", " : "") << "{\"name\": \"" << p.name << "\", \"elapsed\": " << p.elapsed
           << ", \"min_dihedral\": " << p.min_dihedral << ", \"max_dihedral\": " << p.max_dihedral
           << ", \"worst_quality\": " << p.worst_quality << ", \"tets\": " << p.tets
-          << ", \"success\": " << (p.success ? "true" : "false") << "}";
+          << ", \"success\": " << (p.success ? "true" : "false") << ", \"attempts\": " << p.attempts
+          << ", \"thresholded_means\": [";
+        for (size_t k = 0; k < p.thresholded_means.size(); ++k) o << (k ? ", " : "") << p.thresholded_means[k];
+        o << "]}";
     }
     o << "]}";
     return o.str();
