@@ -218,3 +218,49 @@ TEST_CASE("min_relative_gain: a round that only creeps up the means does not res
     o.min_relative_gain = -0.1;
     CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
 }
+
+TEST_CASE("the resize escape keeps a restart only if its worst tet is better, else restores the plateau exactly",
+          "[schedule][improve]") {
+    auto run = [](const char* name, ImproveOptions o, bool escape, ImproveResult& r) {
+        TetMesh m = load_mesh(test::data_path(std::string(name) + ".node"));
+        const double vol = test::mesh_volume(m);
+        o.resize_escape = escape;
+        r = improve_mesh(m, o);
+        CHECK(r.quality_regressions == 0);
+        CHECK(check_mesh(m).ok());
+        CHECK(test::mesh_volume(m) == Approx(vol).epsilon(1e-10));
+        return m;
+    };
+    SECTION("discarded: the plateau mesh comes back bit for bit") {
+        ImproveOptions o;
+        o.insertion = false;  // cube1k stalls at ~36° without insertion; resizing does not help
+        ImproveResult with, without;
+        const TetMesh a = run("cube1k", o, true, with);
+        const TetMesh b = run("cube1k", o, false, without);
+        REQUIRE(with.resize_escape == "discarded");
+        CHECK(without.resize_escape.empty());
+        CHECK(a.bit_identical(b));
+        CHECK(with.after.min_dihedral_deg == without.after.min_dihedral_deg);
+        CHECK(with.passes.size() > without.passes.size());  // the escape's passes are recorded
+    }
+    SECTION("kept: the worst tet is better than at the plateau") {
+        ImproveOptions o;
+        o.quality.measure = Measure::volume_length;  // rand1 stalls at ~30° under vlrms3
+        ImproveResult with, without;
+        run("rand1", o, true, with);
+        run("rand1", o, false, without);
+        INFO(without.after.min_dihedral_deg << " -> " << with.after.min_dihedral_deg);
+        REQUIRE(with.resize_escape == "kept");
+        CHECK(with.after.worst_volume_length > without.after.worst_volume_length);
+        CHECK(with.after.tets >= without.after.tets / 4);  // resizing does not throw the mesh away
+    }
+    SECTION("never with the user's size limits") {
+        ImproveOptions o;
+        o.insertion = false;
+        o.keep_sizes = true;
+        ImproveResult r;
+        run("cube1k", o, true, r);
+        REQUIRE(r.after.min_dihedral_deg < 40);  // a plateau the escape would otherwise try
+        CHECK(r.resize_escape.empty());
+    }
+}

@@ -33,7 +33,7 @@ struct ImproveArgs {
     double quadric_offset = 0.8, quadric_scale = 500;
     bool no_smoothing = false, no_edge_removal = false, no_face_removal = false, no_multiface = false;
     bool no_flip22 = false, no_boundary_edge_removal = false, quiet = false, check = false;
-    bool no_contraction = false, no_insertion = false, no_boundary_insertion = false;
+    bool no_contraction = false, no_insertion = false, no_boundary_insertion = false, no_resize_escape = false;
     // size control
     std::string size, size_field, size_array, size_ramp, size_point, size_range;
     double size_relax = 0;
@@ -196,6 +196,8 @@ Command register_improve(CLI::App& app) {
     sub->add_flag("--no-contraction", a->no_contraction, "Disable edge contraction");
     sub->add_flag("--no-insertion", a->no_insertion, "Disable vertex insertion");
     sub->add_flag("--no-boundary-insertion", a->no_boundary_insertion, "Insert vertices only inside the domain");
+    sub->add_flag("--no-resize-escape", a->no_resize_escape,
+                  "At a plateau below 40 / above 140 degrees, do not retry from a size-regularized mesh");
     sub->add_option("--size", a->size,
                     "Size control: ideal edge length L everywhere, or Fx = F times the median input edge length");
     sub->add_option("--size-field", a->size_field,
@@ -260,6 +262,7 @@ Command register_improve(CLI::App& app) {
                 o.contraction = !a->no_contraction;
                 o.insertion = !a->no_insertion;
                 o.boundary_insertion = !a->no_boundary_insertion;
+                o.resize_escape = !a->no_resize_escape;
                 check_size_options(*a);
                 if (!a->size_range.empty()) {
                     const auto p = split(a->size_range, ',');

@@ -51,6 +51,18 @@ struct ImproveOptions {
     /// minutes creeping up the highest mean by ~1e-4 per round. 0 = Listing
     /// 4.5's test alone. In [0, 1).
     double min_relative_gain = 0.01;
+    /// When the rounds stall with a tet outside Listing 4.5's 40°-140° bounds
+    /// and the boundary does not pin the worst tet (its quality is at least
+    /// Table 4.1's fifth threshold, 25° for the sine measures): restart once
+    /// from the plateau mesh regularized by size control (ideal length = its
+    /// median edge, lengths kept in [0.5, 2] of it through the new rounds) and
+    /// keep the result only if its worst tet is better — else the plateau mesh
+    /// is restored exactly. Never with size limits of the user's (keep_sizes,
+    /// size_field). rand2: 36.44° → 41°. Off: Listing 4.5 alone.
+    bool resize_escape = true;
+    /// The escape costs about a second run; meshes with more tets at the
+    /// plateau keep it.
+    long resize_escape_max_tets = 10000;
     bool check_each_pass = false;       ///< run the consistency checker after every pass (debug)
     /// 0 (default): the handles' order decides the order in which passes try
     /// their candidates. N != 0: the mesh is first renumbered by a
@@ -169,6 +181,7 @@ struct ImproveResult {
     std::vector<OperationCount> operations;
     double seconds = 0.0;
     std::string stop_reason;  ///< why the schedule stopped
+    std::string resize_escape;  ///< ImproveOptions::resize_escape: "" (not tried), "kept" or "discarded"
     long quality_regressions = 0;  ///< passes after which the worst quality fell (always 0 unless a bug;
                                    ///< the size-control phase may lower quality and is not counted)
     SizeControlReport size;        ///< size control, if requested

@@ -43,6 +43,7 @@ void validate(const ImproveOptions& o) {
     if (!(o.time_limit >= 0) || !std::isfinite(o.time_limit)) throw OptionError("time limit must be >= 0 seconds");
     if (o.quadric_scale < 0 || !std::isfinite(o.quadric_offset)) throw OptionError("invalid quadric parameters");
     if (o.max_rounds < 0 || o.max_failed_rounds < 1) throw OptionError("invalid round limits");
+    if (o.resize_escape_max_tets < 0) throw OptionError("resize_escape_max_tets must be >= 0");
     if (!(o.min_relative_gain >= 0 && o.min_relative_gain < 1))
         throw OptionError("min_relative_gain must be in [0, 1), got " + std::to_string(o.min_relative_gain));
     if (!(o.worst_fraction > 0 && o.worst_fraction <= 1)) throw OptionError("worst fraction must be in (0, 1]");
@@ -212,13 +213,24 @@ public:
             if ((m_opt.size_field || m_tensor_sizes) && m_opt.size_control_phase) run_size_phase(r);
         }
         if (goal_met(m_opt, m_current)) return finish(r, r.size.phase_ran ? "goal met" : "goal met by the input");
-        // Listing 4.5 lines 1-3: the easy repairs, once each over the whole mesh.
+        std::string why = main_loop(r);
+        if (why.empty() && escape_wanted()) why = resize_escape(r);
+        if (why.empty()) why = stop_reason();
+        return finish(r, why.empty() ? m_plateau_reason : why);
+    }
+
+private:
+    // Listing 4.5: the initial passes, then the rounds. Returns the stop
+    // reason for a goal, the time limit or a cancellation; "" if the rounds
+    // ended by themselves (failures or the round limit, m_plateau_reason).
+    std::string main_loop(ImproveResult& r) {
+        // Lines 1-3: the easy repairs, once each over the whole mesh.
         run_pass(r, Pass::smoothing, std::nullopt);
         run_pass(r, Pass::topological, std::nullopt);
         run_pass(r, Pass::contraction, std::nullopt);
         int failed = 0, smoothing_chain = 0;
         for (int round = 0; round < m_opt.max_rounds && failed < m_opt.max_failed_rounds; ++round) {
-            if (auto why = stop_reason(); !why.empty()) return finish(r, why);
+            if (auto why = stop_reason(); !why.empty()) return why;
             // Progress is measured against the best value each indicator has
             // reached so far, not against the start of the round: thresholded
             // means can fall and rise again (smoothing trades good tets for the
@@ -255,13 +267,59 @@ public:
             }
             failed = productive() ? 0 : failed + 1;
         }
-        if (auto why = stop_reason(); !why.empty()) return finish(r, why);
-        return finish(r, failed >= m_opt.max_failed_rounds
-                             ? "no progress in " + std::to_string(failed) + " rounds"
-                             : std::string("round limit reached"));
+        if (auto why = stop_reason(); !why.empty()) return why;
+        m_plateau_reason = failed >= m_opt.max_failed_rounds ? "no progress in " + std::to_string(failed) + " rounds"
+                                                             : std::string("round limit reached");
+        return {};
     }
 
-private:
+    // The resize escape (ImproveOptions::resize_escape) applies: the rounds
+    // stalled with a tet outside Listing 4.5's 40°-140° on a small mesh whose
+    // worst tet the boundary does not pin, and no size limits of the user's.
+    bool escape_wanted() const {
+        if (!m_opt.resize_escape || m_limits || m_current.tets > m_opt.resize_escape_max_tets) return false;
+        if (m_current.min_dihedral_deg >= 40.0 && m_current.max_dihedral_deg <= 140.0) return false;
+        return worst_of(m_current, m_opt.quality.measure) >= thresholded_mean_thresholds(m_opt.quality.measure)[4];
+    }
+
+    // A plateau of the hill climbing is a local optimum, and the worst tets
+    // of such plateaus sit where edge lengths jump (rand2: edges from 0.04 to
+    // 1.4 of the box). Restart from the plateau mesh regularized by size
+    // control (§6.3: ideal length = its median edge, range [0.5, 2], the
+    // limits kept through the new rounds), and keep the result only if its
+    // worst tet is better; otherwise the plateau mesh is restored bit for bit.
+    std::string resize_escape(ImproveResult& r) {
+        const TetMesh plateau = m_mesh;
+        const QualitySummary plateau_quality = m_current;
+        const std::optional<QualitySummary> phase_end = m_phase_end;
+        const bool resized = m_resized;
+        const double median = median_edge_length(m_mesh, m_opt.quality.tensor);
+        if (!(median > 0)) return {};
+        SizeField field = SizeField::constant(median);
+        field.set_description("resize escape: median edge length " + std::to_string(median));
+        m_log.info("plateau at " + std::to_string(m_current.min_dihedral_deg) + "-" +
+                   std::to_string(m_current.max_dihedral_deg) + " deg: resize escape (" + field.description() + ")");
+        m_limits.emplace(field, 0.5, 2.0, m_opt.quality.tensor);
+        m_ctx.size_limits = &*m_limits;
+        m_failed_insertions.clear();  // the limits change what insertion can do
+        ImproveResult scratch;         // the size summary of the escape is not the user's
+        run_size_phase(scratch);
+        for (PassRecord& p : scratch.passes) r.passes.push_back(std::move(p));
+        std::string why = main_loop(r);
+        m_ctx.size_limits = nullptr;
+        m_limits.reset();
+        m_phase_end = phase_end;
+        m_resized = resized;
+        const bool better = worst_of(m_current, m_opt.quality.measure) > worst_of(plateau_quality, m_opt.quality.measure);
+        if (!better) {
+            m_mesh = plateau;
+            m_current = plateau_quality;
+        }
+        r.resize_escape = better ? "kept" : "discarded";
+        report_pass(r, better ? "resize escape kept" : "resize escape discarded", better, "");
+        return why;
+    }
+
     double elapsed() const { return std::chrono::duration<double>(Clock::now() - m_start).count(); }
 
     std::string stop_reason() const {
@@ -571,6 +629,7 @@ private:
     bool m_resized = false;                      // the size-control phase changed the mesh
     bool m_tensor_sizes = false;                 // size control implied by the tensor field
     bool m_cancelled = false;
+    std::string m_plateau_reason;  // why the rounds ended by themselves (main_loop)
     double m_abandon_ratio = 0.0;  // InsertionOptions' default, used on large meshes
     std::unordered_set<std::uint64_t> m_failed_insertions;
 };
@@ -726,7 +785,8 @@ std::string improve_result_to_json(const ImproveResult& r) {
     };
     o << "{\"status\": \""
       << (r.status == ImproveStatus::goal_met ? "goal_met" : r.status == ImproveStatus::improved ? "improved" : "unchanged")
-      << "\", \"stop_reason\": \"" << r.stop_reason << "\", \"seconds\": " << r.seconds
+      << "\", \"stop_reason\": \"" << r.stop_reason << "\", \"resize_escape\": \"" << r.resize_escape
+      << "\", \"seconds\": " << r.seconds
       << ", \"quality_regressions\": " << r.quality_regressions;
     if (!r.tensor.empty()) {
         o << ", \"tensor\": \"";
