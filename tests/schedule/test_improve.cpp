@@ -189,9 +189,10 @@ TEST_CASE("on a curved domain the schedule improves without inflating the mesh",
 
 TEST_CASE("min_relative_gain: a round that only creeps up the means does not reset the failure count (§5.2)",
           "[schedule][improve]") {
-    // octopus: a curved domain, whose later rounds raise only the means (on
-    // cube1k every successful round raises the worst tet: no difference).
-    TetMesh base = load_mesh(test::data_path("octopus.node"));
+    // knight: a curved domain of > 2000 tets (the floor's range), whose later
+    // rounds raise only the means (on cube1k every successful round raises
+    // the worst tet: no difference).
+    TetMesh base = load_mesh(test::data_path("knight_delaunay.node"));
     auto run = [&](double rho) {
         TetMesh m = base;
         ImproveOptions o;

@@ -48,7 +48,9 @@ struct ImproveOptions {
     /// if its thresholded means rose by at least this fraction of their total
     /// rise since the input (summed over Table 4.1's seven means), besides
     /// Table 4.1's absolute 1e-4. Large curved meshes otherwise go on for
-    /// minutes creeping up the highest mean by ~1e-4 per round. 0 = Listing
+    /// minutes creeping up the highest mean by ~1e-4 per round. Applies
+    /// while the mesh has at least 2000 tets (like the schedule's other
+    /// speed measures; smaller meshes get Listing 4.5's test). 0 = Listing
     /// 4.5's test alone. In [0, 1).
     double min_relative_gain = 0.01;
     /// When the rounds stall with a tet outside Listing 4.5's 40°-140° bounds

@@ -463,7 +463,11 @@ private:
             gain += std::max(0.0, now.means[i] - start.means[i]);
             total += std::max(0.0, start.means[i] - m_origin.means[i]);
         }
-        return gain >= m_opt.min_relative_gain * total;
+        // Like the other speed deviations, only on meshes of kFastScheduleMinTets
+        // or more: small ones are fast anyway, and their late rounds still
+        // find degrees (octopus: 9.88° at the relative floor, 11.36° without).
+        const double rho = m_current.tets >= kFastScheduleMinTets ? m_opt.min_relative_gain : 0.0;
+        return gain >= rho * total;
     }
 
     // m_best: elementwise best thresholded means and worst quality so far.
