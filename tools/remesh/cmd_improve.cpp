@@ -181,8 +181,8 @@ Command register_improve(CLI::App& app) {
     sub->add_option("--max-angle", a->max_angle, "... and at most this (degrees)");
     sub->add_option("--time-limit", a->time_limit, "Stop after this many seconds (checked between passes)");
     sub->add_option("--min-relative-gain", a->min_relative_gain,
-                    "A round that leaves the worst tet as it was must raise the thresholded means by this fraction "
-                    "of their rise so far to count as progress (0 = any rise of 1e-4)")
+                    "On meshes of >= 2000 tets a round must raise the worst quality or the thresholded means by this "
+                    "fraction of their rise so far to count as progress (0 = Listing 4.5's absolute test)")
         ->capture_default_str();
     sub->add_option("--boundary", a->boundary, "Boundary vertices: fixed|constrained|quadric")->capture_default_str();
     sub->add_option("--quadric-offset", a->quadric_offset, "Quadric smoothing alpha")->capture_default_str();

@@ -44,11 +44,11 @@ struct ImproveOptions {
     int max_rounds = 1000;              ///< cap on main-loop rounds
     int max_failed_rounds = 3;          ///< stop after this many rounds without success (§4.3)
     /// §5.2 (most of the gain comes in the first 10-20 % of the time): a
-    /// round that does not raise the worst quality counts as a success only
-    /// if its thresholded means rose by at least this fraction of their total
-    /// rise since the input (summed over Table 4.1's seven means), besides
-    /// Table 4.1's absolute 1e-4. Large curved meshes otherwise go on for
-    /// minutes creeping up the highest mean by ~1e-4 per round. Applies
+    /// round counts as progress only if it raises the worst quality by at
+    /// least this fraction of the worst's total rise since the input, or the
+    /// thresholded means (summed over Table 4.1's seven) by this fraction of
+    /// theirs — besides Table 4.1's absolute 1e-5 / 1e-4. Large curved meshes
+    /// otherwise go on for minutes creeping up by ~1e-4 per round. Applies
     /// while the mesh has at least 2000 tets (like the schedule's other
     /// speed measures; smaller meshes get Listing 4.5's test). 0 = Listing
     /// 4.5's test alone. In [0, 1).

@@ -259,7 +259,12 @@ private:
             }
             // Contraction and insertion on the worst tets; once (failed == 1) on
             // every tet with an angle below 40 or above 140 degrees: the desperation pass.
-            const bool desperate = failed == 1;
+            // On meshes of kFastScheduleMinTets or more, once per run: there it
+            // costs ~15 ordinary rounds (bunny_q: 50 s for 7 M attempts), and
+            // after the first its repeats gain ~0.1-0.5° each (§5.2).
+            const bool desperate =
+                failed == 1 && (m_current.tets < kFastScheduleMinTets || m_desperation_passes == 0);
+            if (desperate) ++m_desperation_passes;
             {
                 const RelaxedLimits relaxed(desperate && m_limits ? &*m_limits : nullptr, m_relaxation);
                 run_pass(r, Pass::contraction, target_tets(desperate));
@@ -302,6 +307,7 @@ private:
         m_limits.emplace(field, 0.5, 2.0, m_opt.quality.tensor);
         m_ctx.size_limits = &*m_limits;
         m_failed_insertions.clear();  // the limits change what insertion can do
+        m_desperation_passes = 0;     // a restart
         ImproveResult scratch;         // the size summary of the escape is not the user's
         run_size_phase(scratch);
         for (PassRecord& p : scratch.passes) r.passes.push_back(std::move(p));
@@ -456,17 +462,17 @@ private:
     // 4.1 and, summed, by min_relative_gain of their total rise since the input.
     bool productive_since(const Progress& start) const {
         const Progress now = progress();
-        if (now.worst >= start.worst + kWorstGain) return true;
         if (!pass_succeeded(start, now)) return false;
+        // Like the other speed deviations, only on meshes of kFastScheduleMinTets
+        // or more: small ones are fast anyway, and their late rounds still
+        // find degrees (octopus: 9.88° at the relative floor, 11.36° without).
+        const double rho = m_current.tets >= kFastScheduleMinTets ? m_opt.min_relative_gain : 0.0;
+        if (now.worst >= start.worst + std::max(kWorstGain, rho * (start.worst - m_origin.worst))) return true;
         double gain = 0.0, total = 0.0;
         for (size_t i = 0; i < now.means.size(); ++i) {
             gain += std::max(0.0, now.means[i] - start.means[i]);
             total += std::max(0.0, start.means[i] - m_origin.means[i]);
         }
-        // Like the other speed deviations, only on meshes of kFastScheduleMinTets
-        // or more: small ones are fast anyway, and their late rounds still
-        // find degrees (octopus: 9.88° at the relative floor, 11.36° without).
-        const double rho = m_current.tets >= kFastScheduleMinTets ? m_opt.min_relative_gain : 0.0;
         return gain >= rho * total;
     }
 
@@ -634,6 +640,7 @@ private:
     bool m_tensor_sizes = false;                 // size control implied by the tensor field
     bool m_cancelled = false;
     std::string m_plateau_reason;  // why the rounds ended by themselves (main_loop)
+    int m_desperation_passes = 0;  // desperation passes so far (once per run on large meshes)
     double m_abandon_ratio = 0.0;  // InsertionOptions' default, used on large meshes
     std::unordered_set<std::uint64_t> m_failed_insertions;
 };
