@@ -242,7 +242,10 @@ TEST_CASE("the resize escape keeps a restart only if its worst tet is better, el
         CHECK(without.resize_escape.empty());
         CHECK(a.bit_identical(b));
         CHECK(with.after.min_dihedral_deg == without.after.min_dihedral_deg);
-        CHECK(with.passes.size() > without.passes.size());  // the escape's passes are recorded
+        REQUIRE(with.passes.size() > without.passes.size());  // the escape's passes are recorded, as such
+        for (size_t i = without.passes.size(); i + 1 < with.passes.size(); ++i)
+            CHECK(with.passes[i].name.rfind("escape ", 0) == 0);
+        CHECK(with.passes.back().name == "resize escape discarded");
     }
     SECTION("kept: the worst tet is better than at the plateau") {
         ImproveOptions o;

@@ -305,7 +305,7 @@ Command register_improve(CLI::App& app) {
                     std::cout << "before: " << angles(r.before) << ", " << r.before.tets << " tets\n"
                               << "after:  " << angles(r.after) << ", " << r.after.tets << " tets\n"
                               << std::fixed << std::setprecision(2) << "time:   " << r.seconds << " s (" << r.stop_reason
-                              << ")\n";
+                              << (r.resize_escape.empty() ? "" : "; resize escape " + r.resize_escape) << ")\n";
                     if (r.size.active) {
                         const auto& b = r.size.before;
                         const auto& e = r.size.after;

@@ -309,9 +309,13 @@ private:
         m_failed_insertions.clear();  // the limits change what insertion can do
         m_desperation_passes = 0;     // a restart
         ImproveResult scratch;         // the size summary of the escape is not the user's
+        const size_t first = r.passes.size();
         run_size_phase(scratch);
         for (PassRecord& p : scratch.passes) r.passes.push_back(std::move(p));
         std::string why = main_loop(r);
+        // The trial's records are named as such: its size phase may lower the
+        // quality (kept only if the end is better than the plateau).
+        for (size_t i = first; i < r.passes.size(); ++i) r.passes[i].name = "escape " + r.passes[i].name;
         m_ctx.size_limits = nullptr;
         m_limits.reset();
         m_phase_end = phase_end;
