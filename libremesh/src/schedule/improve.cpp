@@ -95,6 +95,15 @@ constexpr double kMeanGain = 1e-4, kWorstGain = 1e-5;
 // 37.2° instead of 41.2°, rand2 at 31.7° instead of 36.4°.
 constexpr int kSmoothingChain = 3;
 constexpr long kFastScheduleMinTets = 2000;
+// Cavity improvement's attempts (Listing 3.2: 8) on meshes of at least
+// kLargeMeshTets, where an insertion pass costs seconds. Measured on the six
+// large curved meshes (session 5): 4 attempts took 320 s CPU instead of
+// 459 s, worst angle −5°…+2.6° per mesh (bunny_q 28.1 → 24.8°, bunny_tetwild
+// 13.8 → 16.5°), all far above Stellar's figures. Not below: with 4 attempts
+// from 2000 tets on, cube10k ended at 39.5° instead of 40.6°, ball17k 34.8°
+// instead of 36.3°.
+constexpr long kLargeMeshTets = 20000;
+constexpr int kLargeMeshCavityAttempts = 4;
 
 // The indicators a pass is judged by (§4.3): the thresholded means and the
 // worst quality.
@@ -165,6 +174,7 @@ public:
         m_insert.topological = m_topo;
         m_insert.boundary_insertion = o.boundary_insertion;
         m_abandon_ratio = m_insert.abandon_ratio;
+        m_attempts = m_insert.improve_attempts;
         // Switching smoothing off switches it off inside contraction and insertion too.
         m_contract.smooth_merged_vertex = o.smoothing;
         m_insert.smooth_cavity = o.smoothing;
@@ -545,6 +555,7 @@ private:
             case Pass::contraction: edge_contraction_pass(m_mesh, K, m_contract, m_ctx, spec()); break;
             case Pass::insertion:
                 m_insert.abandon_ratio = m_current.tets >= kFastScheduleMinTets ? m_abandon_ratio : 0.0;
+                m_insert.improve_attempts = m_current.tets >= kLargeMeshTets ? kLargeMeshCavityAttempts : m_attempts;
                 run_insertion(K);
                 break;
         }
@@ -646,6 +657,7 @@ private:
     std::string m_plateau_reason;  // why the rounds ended by themselves (main_loop)
     int m_desperation_passes = 0;  // desperation passes so far (once per run on large meshes)
     double m_abandon_ratio = 0.0;  // InsertionOptions' default, used on large meshes
+    int m_attempts = 8;            // InsertionOptions' default, used on small meshes
     std::unordered_set<std::uint64_t> m_failed_insertions;
 };
 
