@@ -68,16 +68,18 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = cpu_seconds();
     double test_s = 0, serial_s = 0;
-    long rounds_run = 0, deferrals = 0, helper = 0;
+    long rounds_run = 0, deferrals = 0, helper = 0, replayed = 0, reruns = 0;
     const remesh::Logger log(
         [&](remesh::LogLevel, const std::string& m) {
-            long c = 0, rr = 0, d = 0, h = 0;
+            long c = 0, rr = 0, d = 0, h = 0, rp = 0, rx = 0;
             int t = 0;
             double a = 0, b = 0;
             if (std::sscanf(m.c_str(),
                             "speculative rounds: %ld candidates, %ld rounds, %ld deferrals, %d threads, test %lf s, "
-                            "commit+sync %lf s, %ld tests by helper threads",
-                            &c, &rr, &d, &t, &a, &b, &h) == 7) {
+                            "commit+sync %lf s, %ld tests by helper threads, %ld replayed, %ld re-run",
+                            &c, &rr, &d, &t, &a, &b, &h, &rp, &rx) >= 7) {
+                replayed += rp;
+                reruns += rx;
                 helper += h;
                 test_s += a;
                 serial_s += b;
@@ -96,6 +98,7 @@ int main(int argc, char** argv) {
     std::printf("speculative rounds %ld (deferrals %ld, tests by helper threads %ld): test phases %.2f s, "
                 "commit+sync %.2f s, rest %.2f s\n",
                 rounds_run, deferrals, helper, test_s, serial_s, wall - test_s - serial_s);
+    std::printf("commits of successful tests: %ld replayed, %ld re-run\n", replayed, reruns);
     std::printf("tets %ld -> %ld  dihedral %.2f/%.2f -> %.2f/%.2f\n", static_cast<long>(r.before.tets),
                 static_cast<long>(r.after.tets), r.before.min_dihedral_deg, r.before.max_dihedral_deg,
                 r.after.min_dihedral_deg, r.after.max_dihedral_deg);

@@ -267,6 +267,7 @@ private:
     long m_protected_removals = 0;
 
     friend class TetMeshBuilder;
+    friend class MeshPatch;  // src/core/mesh_patch.hpp: records and replays journalled changes
 };
 
 }  // namespace remesh

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <mutex>
 
 #ifdef _OPENMP
@@ -37,12 +38,12 @@ void SpeculativeRounds::begin(TetMesh& mesh, const OpContext& ctx) {
 
 void SpeculativeRounds::end(const OpContext& ctx) {
     if (ctx.logger) {
-        char line[200];
+        char line[256];
         std::snprintf(line, sizeof line,
                       "speculative rounds: %ld candidates, %ld rounds, %ld deferrals, %d threads, "
-                      "test %.3f s, commit+sync %.3f s, %ld tests by helper threads",
+                      "test %.3f s, commit+sync %.3f s, %ld tests by helper threads, %ld replayed, %ld re-run",
                       m_timing.candidates, m_timing.rounds, m_timing.deferrals, m_threads, m_timing.test_seconds,
-                      m_timing.serial_seconds, m_timing.helper_tests);
+                      m_timing.serial_seconds, m_timing.helper_tests, m_timing.replayed, m_timing.reruns);
         ctx.logger->debug(line);
     }
     if (!ctx.stats) return;
@@ -69,7 +70,15 @@ std::uint64_t mix(std::uint64_t z) {  // splitmix64 finalizer
 }
 }  // namespace
 
-void SpeculativeRounds::initial_queue(long n) {
+void SpeculativeRounds::initial_queue(long n, long round) {
+    if (std::getenv("REMESH_SPEC_STRIDE")) {  // EXPERIMENT
+        const long sweeps = (n + round - 1) / round;
+        m_queue.clear();
+        m_queue.reserve(static_cast<std::size_t>(n));
+        for (long j = 0; j < sweeps; ++j)
+            for (long i = j; i < n; i += sweeps) m_queue.push_back({i, 0});
+        return;
+    }
     std::vector<std::pair<std::uint64_t, long>> keyed(static_cast<std::size_t>(n));
     for (long i = 0; i < n; ++i) keyed[static_cast<std::size_t>(i)] = {mix(static_cast<std::uint64_t>(i)), i};
     std::sort(keyed.begin(), keyed.end());  // (hash, index): a strict order
@@ -151,11 +160,11 @@ bool SpeculativeRounds::commit_round(TetMesh& mesh, const CommitFn& commit, std:
 void SpeculativeRounds::run_impl(TetMesh& mesh, long n, long round, const TestFn& test, const CommitFn& commit) {
     using Clock = std::chrono::steady_clock;
     m_timing.candidates += n;
-    initial_queue(n);
     // Rounds of at most 1/64 of the candidates: on small meshes a round of
     // `round` candidates would cover so much of the mesh that most of them
     // saw an earlier commit nearby and were deferred.
     round = std::max<long>(std::min<long>(round, n / 64), std::min<long>(round, kMinRound));
+    initial_queue(n, round);
     m_ok.resize(static_cast<std::size_t>(round));
     m_region.resize(static_cast<std::size_t>(round));
 
@@ -263,6 +272,28 @@ void SpeculativeRounds::run_impl(TetMesh& mesh, long n, long round, const TestFn
     }
     m_timing.helper_tests += helper_tests.load();
     if (error) std::rethrow_exception(error);
+}
+
+bool apply_speculative_test(TetMesh& mesh, SpeculativeRounds& spec, SpeculativeTest& t, bool stale, OpOutcome& out) {
+    const bool replay =
+        !stale && t.patch.replayable() && !spec.dirty(t.patch.vertices()) && t.patch.matches(mesh);
+    spec.count_commit(replay);
+    if (!replay) return false;
+    t.patch.apply(mesh);
+    out.changed = true;
+    out.removed.clear();
+    out.created.clear();
+    // Removed: the tets of the round-start state (same handles on the mesh);
+    // a tet the attempt created and removed again never existed here.
+    for (TetId x : t.outcome.removed)
+        if (t.patch.tet_existed(x)) out.removed.push_back(x);
+    for (TetId x : t.outcome.created) {
+        const TetId h = t.patch.tet_handle(x);
+        if (h != kNone) out.created.push_back(h);
+    }
+    OpStatistics& stats = *spec.commit_context().stats;
+    for (int k = 0; k < static_cast<int>(OpKind::count); ++k) stats.ops[k].successes += t.successes[k];
+    return true;
 }
 
 void append_created_vertices(const TetMesh& mesh, const OpOutcome& o, std::vector<VertexId>& out) {

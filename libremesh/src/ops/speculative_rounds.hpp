@@ -40,11 +40,13 @@
 // from several threads at once and must be thread-safe (the library's are:
 // the dynamic mesher's accept is pure, SizeLimits counts rejections
 // atomically; rejections counted during tests are real attempts too).
+#include "core/mesh_patch.hpp"
 #include "ops/operation.hpp"
 
 #include <remesh/parallel.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <exception>
@@ -119,8 +121,17 @@ public:
         double test_seconds = 0.0, serial_seconds = 0.0;
         long rounds = 0, candidates = 0, deferrals = 0;
         long helper_tests = 0;  ///< tests run by threads other than the calling one (varies with timing)
+        /// Successful clean tests committed by replaying their change, and
+        /// successful tests whose commit re-ran the operation (run_operations).
+        long replayed = 0, reruns = 0;
     };
     const Timing& timing() const { return m_timing; }
+
+    /// True if a vertex of `vertices` is dirty: a commit of the current round
+    /// changed a tet containing it (for a commit callback).
+    bool dirty(const std::vector<VertexId>& vertices) const;
+    /// Counts a commit of a successful test (Timing::replayed / reruns).
+    void count_commit(bool replayed) { ++(replayed ? m_timing.replayed : m_timing.reruns); }
 
     /// The copies equal the mesh (tests: TetMesh::bit_identical).
     bool copies_in_sync(const TetMesh& mesh) const;
@@ -137,8 +148,7 @@ private:
         OpContext ctx;
     };
     TetMesh& test_mesh(TetMesh& mesh, int thread) { return thread == 0 ? mesh : *m_copies[thread - 1]; }
-    void initial_queue(long n);
-    bool dirty(const std::vector<VertexId>& region) const;
+    void initial_queue(long n, long round);
     void mark(const std::vector<VertexId>& vertices);
     void clear_marks();
 
@@ -167,17 +177,39 @@ private:
 /// one, or was removed and is in the operation's own region).
 void append_created_vertices(const TetMesh& mesh, const OpOutcome& o, std::vector<VertexId>& out);
 
+/// What a successful test of run_operations leaves for its commit.
+struct SpeculativeTest {
+    OpOutcome outcome;  ///< handles on the test mesh
+    MeshPatch patch;    ///< the change, replayable on the mesh (core/mesh_patch.hpp)
+    std::array<long, static_cast<int>(OpKind::count)> successes{};  ///< counted by the test, nested ones included
+};
+
+/// Commits a successful test by replaying its patch, if that is the change a
+/// re-run on the mesh would make: the test is not stale, and every vertex of
+/// the tets the change removes or creates, and every vertex it writes, is
+/// clean (no commit of this round touched a tet containing it), so their
+/// stars — all the attempt read and wrote — are as at the round start;
+/// MeshPatch::matches confirms the written elements. Fills `out` with the
+/// outcome on the mesh (created handles translated, handles the test created
+/// and removed again dropped), adds the test's success counts to the commit
+/// statistics, returns true. Otherwise returns false (nothing changed) and
+/// the caller re-runs the operation.
+bool apply_speculative_test(TetMesh& mesh, SpeculativeRounds& spec, SpeculativeTest& t, bool stale, OpOutcome& out);
+
 /// A pass over items 0..n-1 whose operation is op(mesh, item, ctx) ->
 /// OpOutcome (it must leave the mesh unchanged when it fails), with
 /// on_commit(outcome) called for every change: sequentially in item order
-/// without `spec` or below min_candidates items, else in speculative rounds
-/// whose commit re-runs the operation on the mesh. region_of(m, item, region)
-/// names the item's own vertices (an edge's two, a face's three, a tet's
-/// four): whatever changes a tet or a position the attempt reads also
-/// changes a tet containing them, so an earlier commit marks them dirty
-/// (for operations that read further, e.g. insertion's growing cavity, this
-/// is a heuristic: a stale test result is then used, never an invalid one,
-/// since the commit re-runs the operation).
+/// without `spec` or below min_candidates items, else in speculative rounds.
+/// region_of(m, item, region) names the item's own vertices (an edge's two,
+/// a face's three, a tet's four): whatever changes a tet or a position the
+/// attempt reads also changes a tet containing them, so an earlier commit
+/// marks them dirty and the candidate is deferred (for operations that read
+/// further, e.g. insertion's growing cavity, this is a heuristic). A clean
+/// successful test is committed by replaying the change it recorded
+/// (apply_speculative_test) — the operation's search is not repeated —
+/// unless the change's own neighbourhood was touched this round; then, and
+/// for stale tests, the commit re-runs the operation on the mesh (a stale
+/// test result is then used for the decision to try, never an invalid change).
 template <class Op, class Region, class OnCommit>
 void run_operations(TetMesh& mesh, long n, const OpContext& ctx, SpeculativeRounds* spec, Op&& op,
                     Region&& region_of, OnCommit&& on_commit, long min_candidates = kSpeculativeMinCandidates,
@@ -190,14 +222,28 @@ void run_operations(TetMesh& mesh, long n, const OpContext& ctx, SpeculativeRoun
         return;
     }
     spec->begin(mesh, ctx);
-    auto test = [&](TetMesh& m, const OpContext& c, int, long i, long, std::vector<VertexId>& region) {
+    std::vector<SpeculativeTest> tests(static_cast<std::size_t>(round));  // per slot
+    auto test = [&](TetMesh& m, const OpContext& c, int, long i, long slot, std::vector<VertexId>& region) {
         region_of(m, i, region);
-        return op(m, i, c).changed;
+        SpeculativeTest& t = tests[static_cast<std::size_t>(slot)];
+        std::array<long, static_cast<int>(OpKind::count)> before{};
+        for (int k = 0; k < static_cast<int>(OpKind::count); ++k) before[k] = c.stats->ops[k].successes;
+        const Checkpoint cp = m.checkpoint();  // inside run()'s, which rolls the test back
+        t.outcome = op(m, i, c);
+        if (t.outcome.changed) {
+            t.patch.record(m, cp);
+            for (int k = 0; k < static_cast<int>(OpKind::count); ++k) t.successes[k] = c.stats->ops[k].successes - before[k];
+        }
+        m.commit(cp);
+        return t.outcome.changed;
     };
-    auto commit = [&](long i, long, bool ok, bool, std::vector<VertexId>& changed) {
+    auto commit = [&](long i, long slot, bool ok, bool stale, std::vector<VertexId>& changed) {
         if (!ok) return false;
-        const OpOutcome out = op(mesh, i, spec->commit_context());
-        if (!out.changed) return false;
+        OpOutcome out;
+        if (!apply_speculative_test(mesh, *spec, tests[static_cast<std::size_t>(slot)], stale, out)) {
+            out = op(mesh, i, spec->commit_context());
+            if (!out.changed) return false;
+        }
         append_created_vertices(mesh, out, changed);
         on_commit(out);
         return true;
