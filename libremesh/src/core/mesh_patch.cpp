@@ -23,6 +23,8 @@ bool same_data(const VertexData& a, const VertexData& b) {
 
 void MeshPatch::clear() {
     m_tets.clear();
+    m_new_tets.clear();
+    m_new_vertices.clear();
     m_changed.clear();
     m_points.clear();
     m_vertices.clear();
@@ -47,10 +49,10 @@ void MeshPatch::record(const TetMesh& m, const Checkpoint& cp) {
         const TetMesh::Entry& e = m.m_log[m_scratch[k].second];
         TetChange c;
         c.id = e.index;
-        c.mapped = e.index;
         c.before = e.op == Op::tet_saved ? m.m_saved_tets[static_cast<std::size_t>(e.slot)] : TetMesh::TetRecord{};
         c.after = m.m_tets[static_cast<std::size_t>(e.index)];
         m_tets.push_back(c);
+        if (!c.before.alive && c.after.alive) m_new_tets.push_back({c.id, kNone});
     }
     // Vertices: the record and the position are journalled separately.
     m_scratch.clear();
@@ -66,7 +68,6 @@ void MeshPatch::record(const TetMesh& m, const Checkpoint& cp) {
         bool have_record = false, have_point = false;
         VertexChange c;
         c.id = v;
-        c.mapped = v;
         for (; k < m_scratch.size() && m_scratch[k].first == v; ++k) {
             const TetMesh::Entry& e = m.m_log[m_scratch[k].second];
             if (e.op == Op::vertex_pushed) {  // created after cp: first entry of its slot
@@ -86,6 +87,7 @@ void MeshPatch::record(const TetMesh& m, const Checkpoint& cp) {
         c.after = m.m_vertices[vi];
         c.point_after = m.m_points[vi];
         m_changed.push_back(c);
+        if (!c.before.alive && c.after.alive) m_new_vertices.push_back({v, kNone});
     }
     // The neighbourhood the change rewrites (vertices()) and the positions it
     // relies on (matches()).
@@ -118,22 +120,23 @@ const MeshPatch::VertexChange* MeshPatch::find_vertex(VertexId v) const {
     return it != m_changed.end() && it->id == v ? &*it : nullptr;
 }
 
-TetId MeshPatch::map_tet(TetId t) const {
-    if (t < 0) return t;
-    const TetChange* c = find_tet(t);
-    return c && !c->before.alive ? c->mapped : t;
+namespace {
+template <class Id>
+Id mapped(const std::vector<std::pair<Id, Id>>& map, Id x) {
+    if (x < 0 || map.empty() || x < map.front().first || x > map.back().first) return x;
+    auto it = std::lower_bound(map.begin(), map.end(), x, [](const std::pair<Id, Id>& p, Id y) { return p.first < y; });
+    return it != map.end() && it->first == x ? it->second : x;
 }
+}  // namespace
 
-VertexId MeshPatch::map_vertex(VertexId v) const {
-    if (v < 0) return v;
-    const VertexChange* c = find_vertex(v);
-    return c && !c->before.alive ? c->mapped : v;
-}
+TetId MeshPatch::map_tet(TetId t) const { return mapped(m_new_tets, t); }
+
+VertexId MeshPatch::map_vertex(VertexId v) const { return mapped(m_new_vertices, v); }
 
 TetId MeshPatch::tet_handle(TetId recorded) const {
     const TetChange* c = find_tet(recorded);
     if (!c) return recorded;
-    return c->after.alive ? c->mapped : kNone;
+    return c->after.alive ? map_tet(recorded) : kNone;
 }
 
 bool MeshPatch::tet_existed(TetId recorded) const {
@@ -167,18 +170,16 @@ bool MeshPatch::matches(const TetMesh& t) const {
 
 void MeshPatch::apply(TetMesh& t) {
     // 1. Vertices the change created, in ascending recorded handle.
-    for (VertexChange& c : m_changed)
-        if (!c.before.alive) c.mapped = c.after.alive ? t.add_vertex(c.point_after, c.after.data) : kNone;
+    for (auto& [id, target] : m_new_vertices) {
+        const VertexChange& c = *find_vertex(id);
+        target = t.add_vertex(c.point_after, c.after.data);
+    }
     // 2. Tet slots: the removed ones are freed first, so that the created
     //    ones reuse them as replace_tets does; then allocations in ascending
     //    recorded handle. Slots alive before and after keep their handle.
-    for (TetChange& c : m_tets)
-        if (c.before.alive && !c.after.alive) {
-            t.free_tet(c.id);
-            c.mapped = kNone;
-        }
-    for (TetChange& c : m_tets)
-        if (!c.before.alive) c.mapped = c.after.alive ? t.allocate_tet() : kNone;
+    for (const TetChange& c : m_tets)
+        if (c.before.alive && !c.after.alive) t.free_tet(c.id);
+    for (auto& [id, target] : m_new_tets) target = t.allocate_tet();
     // 3. Tet records, with every handle translated (allocate_tet journalled
     //    the reused slots; slots alive before are saved here).
     for (const TetChange& c : m_tets) {
@@ -189,7 +190,7 @@ void MeshPatch::apply(TetMesh& t) {
             if (r.adj[k] >= 0) r.adj[k] = map_tet(r.adj[k] >> 2) * 4 + (r.adj[k] & 3);
         }
         if (c.before.alive) t.save_tet(c.id);
-        t.m_tets[static_cast<std::size_t>(c.mapped)] = r;
+        t.m_tets[static_cast<std::size_t>(map_tet(c.id))] = r;
     }
     // 4. Vertex records and positions.
     for (const VertexChange& c : m_changed) {
@@ -200,7 +201,7 @@ void MeshPatch::apply(TetMesh& t) {
         if (!c.after.alive) continue;  // created and removed again by the change
         TetMesh::VertexRecord r = c.after;
         r.tet = map_tet(r.tet);
-        const auto i = static_cast<std::size_t>(c.mapped);
+        const auto i = static_cast<std::size_t>(map_vertex(c.id));
         if (c.before.alive) {  // add_vertex journalled the created ones
             t.save_vertex(c.id);
             if (!same_bits(t.m_points[i], c.point_after)) t.save_point(c.id);

@@ -62,12 +62,10 @@ public:
 private:
     struct TetChange {
         TetId id;
-        TetId mapped;
         TetMesh::TetRecord before, after;
     };
     struct VertexChange {
         VertexId id;
-        VertexId mapped;
         TetMesh::VertexRecord before, after;
         Vec3 point_before, point_after;
     };
@@ -81,6 +79,11 @@ private:
     VertexId map_vertex(VertexId v) const;
 
     std::vector<TetChange> m_tets;          // ascending id
+    // (recorded, target) handles of the elements the change created, ascending
+    // recorded handle (few: removed slots are reused first); the targets are
+    // set by apply(). Every other handle maps to itself.
+    std::vector<std::pair<TetId, TetId>> m_new_tets;
+    std::vector<std::pair<VertexId, VertexId>> m_new_vertices;
     std::vector<VertexChange> m_changed;    // ascending id
     std::vector<PointRead> m_points;        // positions read (vertices of removed/created tets not written)
     std::vector<VertexId> m_vertices;       // see vertices()

@@ -13,6 +13,11 @@
 
 namespace remesh {
 
+namespace {
+// How long a helper spins for the next phase before it blocks (run_impl).
+constexpr int kHelperSpinMicroseconds = 300;
+}  // namespace
+
 void SpeculativeRounds::begin(TetMesh& mesh, const OpContext& ctx) {
     m_threads = std::max(1, resolve_threads(ctx.quality.threads));
     while (static_cast<int>(m_copies.size()) < m_threads - 1) m_copies.push_back(std::make_unique<TetMesh>());
@@ -152,11 +157,15 @@ bool SpeculativeRounds::commit_round(TetMesh& mesh, const CommitFn& commit, std:
 
 // The rounds. With several threads, one OpenMP region spans the whole pass:
 // thread 0 (the calling thread) runs the loop and the commit phases, the
-// others test and sync their copies when told to. They wait on a condition
-// variable, not in OpenMP barriers: libgomp's barriers spin (~300k
-// iterations) before sleeping, and a thread spinning through every commit
-// phase took the CPU share of the working thread on this shared machine
-// (sched_autogroup): lshape_delaunay ran 4x slower at 2 threads than at 1.
+// others test, syncing their copies first when the previous round committed
+// something. They wait on a condition variable, not in OpenMP barriers:
+// libgomp's barriers spin (~300k iterations) before sleeping, and a thread
+// spinning through every commit phase took the CPU share of the working
+// thread on this shared machine (sched_autogroup): lshape_delaunay ran 4x
+// slower at 2 threads than at 1. The calling thread's own waits (for the
+// helpers' sync, then for their last tests) are short, so it spins for a few
+// microseconds before blocking: one sleep and wake-up per round and helper
+// (the helper's, across the commit phase) instead of four.
 void SpeculativeRounds::run_impl(TetMesh& mesh, long n, long round, const TestFn& test, const CommitFn& commit) {
     using Clock = std::chrono::steady_clock;
     m_timing.candidates += n;
@@ -168,12 +177,13 @@ void SpeculativeRounds::run_impl(TetMesh& mesh, long n, long round, const TestFn
     m_ok.resize(static_cast<std::size_t>(round));
     m_region.resize(static_cast<std::size_t>(round));
 
-    enum class Phase { test, sync, finish };
+    enum class Phase { test, finish };
     std::mutex mu;
     std::condition_variable work_cv, done_cv;
     Phase phase = Phase::test;
-    long generation = 0;
-    int pending = 0;
+    bool sync_first = false;  // the helpers bring their copies up to date before testing
+    std::atomic<long> generation{0};
+    std::atomic<int> to_sync{0}, to_test{0};  // helpers still syncing / testing
     std::atomic<long> next_slot{0}, helper_tests{0};
     long count = 0;
     std::size_t pos = 0;
@@ -187,41 +197,74 @@ void SpeculativeRounds::run_impl(TetMesh& mesh, long n, long round, const TestFn
             test_slot(m, test, thread, pos, s);
         if (thread > 0) helper_tests.fetch_add(tested, std::memory_order_relaxed);
     };
-    // Starts a phase on the other threads of the team, takes part, waits.
-    auto team_phase = [&](int team, Phase p) {
-        if (team > 1) {
-            {
-                std::lock_guard<std::mutex> lk(mu);
-                phase = p;
-                pending = team - 1;
-                ++generation;
-            }
-            work_cv.notify_all();
+    // Helper side: the last one of a counter wakes the calling thread.
+    auto arrive = [&](std::atomic<int>& counter) {
+        if (counter.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+            std::lock_guard<std::mutex> lk(mu);
+            done_cv.notify_one();
         }
-        if (p == Phase::test) run_tests(0);
-        if (team > 1 && p != Phase::finish) {
-            std::unique_lock<std::mutex> lk(mu);
-            done_cv.wait(lk, [&] { return pending == 0; });
+    };
+    // Calling-thread side: spin briefly, then block.
+    auto await = [&](std::atomic<int>& counter) {
+        const auto spin_end = Clock::now() + std::chrono::microseconds(20);
+        do {
+            if (counter.load(std::memory_order_acquire) == 0) return;
+#if defined(__x86_64__) || defined(__i386__)
+            __builtin_ia32_pause();
+#endif
+        } while (Clock::now() < spin_end);
+        std::unique_lock<std::mutex> lk(mu);
+        done_cv.wait(lk, [&] { return counter.load(std::memory_order_acquire) == 0; });
+    };
+    auto start_phase = [&](int team, Phase p, bool sync) {
+        if (team <= 1) return;
+        {
+            std::lock_guard<std::mutex> lk(mu);
+            phase = p;
+            sync_first = sync;
+            to_sync.store(sync ? team - 1 : 0, std::memory_order_relaxed);
+            to_test.store(p == Phase::test ? team - 1 : 0, std::memory_order_relaxed);
+            generation.fetch_add(1, std::memory_order_release);
         }
+        work_cv.notify_all();
     };
     auto worker = [&](int thread) {
         long seen = 0;
         for (;;) {
+            // The commit phase between two test phases is short now that
+            // commits replay recorded changes (~0.2 ms per round on
+            // armadillo_large): spin that long before blocking, so that the
+            // calling thread rarely waits for this thread's wake-up.
+            const auto spin_end = Clock::now() + std::chrono::microseconds(kHelperSpinMicroseconds);
+            while (generation.load(std::memory_order_acquire) == seen && Clock::now() < spin_end) {
+#if defined(__x86_64__) || defined(__i386__)
+                __builtin_ia32_pause();
+#endif
+            }
             Phase p;
+            bool sync;
             {
                 std::unique_lock<std::mutex> lk(mu);
-                work_cv.wait(lk, [&] { return generation != seen; });
-                seen = generation;
+                work_cv.wait(lk, [&] { return generation.load(std::memory_order_relaxed) != seen; });
+                seen = generation.load(std::memory_order_relaxed);
                 p = phase;
+                sync = sync_first;
+            }
+            if (sync) {
+                m_copies[static_cast<std::size_t>(thread - 1)]->assign_changes(mesh, cp);
+                arrive(to_sync);
             }
             if (p == Phase::finish) return;
-            if (p == Phase::sync)
-                m_copies[static_cast<std::size_t>(thread - 1)]->assign_changes(mesh, cp);
-            else
-                run_tests(thread);
-            std::lock_guard<std::mutex> lk(mu);
-            if (--pending == 0) done_cv.notify_one();
+            run_tests(thread);
+            arrive(to_test);
         }
+    };
+    // Ends the commit phase's checkpoint once the helpers have read it.
+    auto close_commits = [&](int team) {
+        if (cp.depth == 0) return;
+        await(to_sync);  // the copies read the journal since cp
+        mesh.commit(cp);
+        cp = Checkpoint{};
     };
     auto rounds = [&](int team) {
         try {
@@ -231,27 +274,38 @@ void SpeculativeRounds::run_impl(TetMesh& mesh, long n, long round, const TestFn
                 count = std::min<long>(round, static_cast<long>(m_queue.size() - pos));
                 m_error.assign(static_cast<std::size_t>(count), nullptr);
                 next_slot.store(0, std::memory_order_relaxed);
-                team_phase(team, Phase::test);
+                start_phase(team, Phase::test, cp.depth > 0);
+                close_commits(team);
                 const auto t1 = Clock::now();
-                m_timing.test_seconds += std::chrono::duration<double>(t1 - t0).count();
+                run_tests(0);
+                if (team > 1) await(to_test);
+                const auto t2 = Clock::now();
+                m_timing.test_seconds += std::chrono::duration<double>(t2 - t1).count();
                 // Commit phase, journalled for the sync of the copies.
                 if (team > 1) cp = mesh.checkpoint();
                 if (!commit_round(mesh, commit, pos, count)) {
                     for (const std::exception_ptr& e : m_error)
                         if (e) std::rethrow_exception(e);
                 }
-                if (team > 1) {
-                    team_phase(team, Phase::sync);  // the copies read the journal since cp
-                    mesh.commit(cp);
-                    cp = Checkpoint{};
-                }
-                m_timing.serial_seconds += std::chrono::duration<double>(Clock::now() - t1).count();
+                m_timing.serial_seconds += std::chrono::duration<double>(Clock::now() - t2).count() +
+                                           std::chrono::duration<double>(t1 - t0).count();
             }
+            const auto t3 = Clock::now();
+            start_phase(team, Phase::finish, cp.depth > 0);  // the last sync
+            close_commits(team);
+            m_timing.serial_seconds += std::chrono::duration<double>(Clock::now() - t3).count();
         } catch (...) {
             error = std::current_exception();
-            if (cp.depth > 0) mesh.rollback_nested(cp);  // the pass stops at the round start
+            // The pass stops at the round start. Helpers still testing or
+            // syncing must finish first (they read the mesh).
+            if (team > 1) {
+                await(to_test);
+                await(to_sync);
+            }
+            if (cp.depth > 0) mesh.rollback_nested(cp);
+            cp = Checkpoint{};
+            start_phase(team, Phase::finish, false);
         }
-        team_phase(team, Phase::finish);
     };
 
     if (m_threads <= 1) {

@@ -48,6 +48,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cstdlib>
 #include <cstdint>
 #include <exception>
 #include <functional>
@@ -221,6 +222,7 @@ void run_operations(TetMesh& mesh, long n, const OpContext& ctx, SpeculativeRoun
         }
         return;
     }
+    if (const char* e = std::getenv("REMESH_SPEC_ROUND_SCALE")) round *= std::atol(e);  // EXPERIMENT
     spec->begin(mesh, ctx);
     std::vector<SpeculativeTest> tests(static_cast<std::size_t>(round));  // per slot
     auto test = [&](TetMesh& m, const OpContext& c, int, long i, long slot, std::vector<VertexId>& region) {
