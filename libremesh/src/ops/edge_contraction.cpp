@@ -1,6 +1,7 @@
 // Edge contraction, §3.3; EdgeContractPass, Listing 4.3.
 #include "ops/edge_contraction.hpp"
 
+#include "core/parallel_util.hpp"
 #include "ops/link_condition.hpp"
 #include "ops/speculative_rounds.hpp"
 #include "size/size_limits.hpp"
@@ -160,7 +161,9 @@ std::vector<TetId> edge_contraction_pass(TetMesh& mesh, const std::vector<TetId>
         const auto& v = mesh.tet(t);
         for (const auto& e : kEdgeVertex) edges.emplace_back(std::min(v[e[0]], v[e[1]]), std::max(v[e[0]], v[e[1]]));
     }
-    std::sort(edges.begin(), edges.end());
+    // Pairs of ints: par::sort gives std::sort's result on all threads.
+    const int nt = resolve_threads(ctx.quality.threads);
+    par::sort(edges, std::less<>(), nt);
     edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
     std::vector<TetId> result(K.begin(), K.end());
     auto op = [&](TetMesh& m, long i, const OpContext& c) {
@@ -175,7 +178,7 @@ std::vector<TetId> edge_contraction_pass(TetMesh& mesh, const std::vector<TetId>
     run_operations(mesh, static_cast<long>(edges.size()), ctx, spec, op, region,
                    [&](const OpOutcome& o) { result.insert(result.end(), o.created.begin(), o.created.end()); });
     // K': surviving tets (handles may have been reused by created ones; dedupe).
-    std::sort(result.begin(), result.end());
+    par::sort(result, std::less<>(), nt);
     result.erase(std::unique(result.begin(), result.end()), result.end());
     result.erase(std::remove_if(result.begin(), result.end(), [&](TetId t) { return !mesh.tet_alive(t); }),
                  result.end());

@@ -1,6 +1,7 @@
 // SmoothingPass, reference §4.2.1 / Listing 4.1.
 #include "ops/smoothing_pass.hpp"
 
+#include "core/parallel_util.hpp"
 #include "ops/speculative_rounds.hpp"
 
 #include <algorithm>
@@ -143,7 +144,10 @@ SmoothingPassResult SmoothingPass::run(TetMesh& mesh, const std::vector<TetId>& 
         if (t < 0 || t >= mesh.tet_capacity() || !mesh.tet_alive(t)) continue;
         for (VertexId v : mesh.tet(t)) m_vertices.push_back(v);
     }
-    std::sort(m_vertices.begin(), m_vertices.end());
+    // Whole-mesh lists of ints: par::sort gives std::sort's result (equal
+    // elements are identical) on all threads (docs/parallel.md, rules).
+    const int nt = resolve_threads(ctx.quality.threads);
+    par::sort(m_vertices, std::less<>(), nt);
     m_vertices.erase(std::unique(m_vertices.begin(), m_vertices.end()), m_vertices.end());
     res.vertices = static_cast<long>(m_vertices.size());
 
@@ -179,7 +183,7 @@ SmoothingPassResult SmoothingPass::run(TetMesh& mesh, const std::vector<TetId>& 
     res.tets.reserve(K.size() + m_touched.size());
     for (TetId t : K)
         if (t >= 0 && t < mesh.tet_capacity() && mesh.tet_alive(t)) m_sorted_k.push_back(t);
-    std::sort(m_sorted_k.begin(), m_sorted_k.end());
+    par::sort(m_sorted_k, std::less<>(), nt);
     m_sorted_k.erase(std::unique(m_sorted_k.begin(), m_sorted_k.end()), m_sorted_k.end());
     if (m_sorted_k.size() == K.size()) {
         res.tets = K;  // common case: K already a set of alive tets
@@ -196,7 +200,7 @@ SmoothingPassResult SmoothingPass::run(TetMesh& mesh, const std::vector<TetId>& 
             }
         }
     }
-    std::sort(m_touched.begin(), m_touched.end());
+    par::sort(m_touched, std::less<>(), nt);
     m_touched.erase(std::unique(m_touched.begin(), m_touched.end()), m_touched.end());
     for (TetId t : m_touched)
         if (!std::binary_search(m_sorted_k.begin(), m_sorted_k.end(), t)) res.tets.push_back(t);

@@ -1,6 +1,7 @@
 // TopologicalPass (§4.2.2, Listing 4.2).
 #include "ops/topological_pass.hpp"
 
+#include "core/parallel_util.hpp"
 #include "ops/edge_removal.hpp"
 #include "ops/face_removal.hpp"
 #include "ops/speculative_rounds.hpp"
@@ -47,36 +48,58 @@ private:
 
 bool contains(const TetMesh& mesh, TetId t, VertexId v) { return mesh.local_index(t, v) >= 0; }
 
-std::vector<EdgeItem> collect_edges(const TetMesh& mesh, const std::vector<TetId>& K) {
-    std::vector<EdgeItem> edges;
-    for (TetId t : K) {
-        if (!mesh.tet_alive(t)) continue;
-        const auto& v = mesh.tet(t);
-        for (const auto& e : kEdgeVertex)
-            edges.push_back({std::min(v[e[0]], v[e[1]]), std::max(v[e[0]], v[e[1]]), t});
+// The candidate lists, sorted by key and deduplicated keeping the first hint
+// of each key. A list the speculative rounds will process (threads > 0 and
+// at least kSpeculativeMinCandidates keys) is sorted by par::sort by key and
+// hint, a strict total order, so that the list — and which hint is kept — is
+// the same on all threads (docs/parallel.md, rules); any other list exactly
+// as the sequential passes sort it (std::sort by key), so that passes below
+// the threshold keep the sequential result.
+template <class Item, class KeyLess, class Gather>
+std::vector<Item> sorted_candidates(int threads, KeyLess key_less, Gather gather) {
+    std::vector<Item> items;
+    auto same_key = [&](const Item& x, const Item& y) { return !key_less(x, y) && !key_less(y, x); };
+    gather(items);
+    if (threads > 0 && static_cast<long>(items.size()) >= kSpeculativeMinCandidates) {
+        par::sort(items, [&](const Item& x, const Item& y) {
+            return key_less(x, y) || (!key_less(y, x) && x.hint < y.hint);
+        }, threads);
+        items.erase(std::unique(items.begin(), items.end(), same_key), items.end());
+        if (static_cast<long>(items.size()) >= kSpeculativeMinCandidates) return items;
+        items.clear();
+        gather(items);  // few keys after all: the sequential order
     }
-    auto key_less = [](const EdgeItem& x, const EdgeItem& y) { return x.a < y.a || (x.a == y.a && x.b < y.b); };
-    std::sort(edges.begin(), edges.end(), key_less);
-    edges.erase(std::unique(edges.begin(), edges.end(),
-                            [](const EdgeItem& x, const EdgeItem& y) { return x.a == y.a && x.b == y.b; }),
-                edges.end());
-    return edges;
+    std::sort(items.begin(), items.end(), key_less);
+    items.erase(std::unique(items.begin(), items.end(), same_key), items.end());
+    return items;
 }
 
-std::vector<FaceItem> collect_faces(const TetMesh& mesh, const std::vector<TetId>& K) {
-    std::vector<FaceItem> faces;
-    for (TetId t : K) {
-        if (!mesh.tet_alive(t)) continue;
-        for (int f = 0; f < 4; ++f) {
-            auto fv = mesh.face_vertices(t, f);
-            std::sort(fv.begin(), fv.end());
-            faces.push_back({fv, t});
-        }
-    }
-    std::sort(faces.begin(), faces.end(), [](const FaceItem& x, const FaceItem& y) { return x.v < y.v; });
-    faces.erase(std::unique(faces.begin(), faces.end(), [](const FaceItem& x, const FaceItem& y) { return x.v == y.v; }),
-                faces.end());
-    return faces;
+std::vector<EdgeItem> collect_edges(const TetMesh& mesh, const std::vector<TetId>& K, int threads) {
+    return sorted_candidates<EdgeItem>(
+        threads, [](const EdgeItem& x, const EdgeItem& y) { return x.a < y.a || (x.a == y.a && x.b < y.b); },
+        [&](std::vector<EdgeItem>& edges) {
+            for (TetId t : K) {
+                if (!mesh.tet_alive(t)) continue;
+                const auto& v = mesh.tet(t);
+                for (const auto& e : kEdgeVertex)
+                    edges.push_back({std::min(v[e[0]], v[e[1]]), std::max(v[e[0]], v[e[1]]), t});
+            }
+        });
+}
+
+std::vector<FaceItem> collect_faces(const TetMesh& mesh, const std::vector<TetId>& K, int threads) {
+    return sorted_candidates<FaceItem>(
+        threads, [](const FaceItem& x, const FaceItem& y) { return x.v < y.v; },
+        [&](std::vector<FaceItem>& faces) {
+            for (TetId t : K) {
+                if (!mesh.tet_alive(t)) continue;
+                for (int f = 0; f < 4; ++f) {
+                    auto fv = mesh.face_vertices(t, f);
+                    std::sort(fv.begin(), fv.end());
+                    faces.push_back({fv, t});
+                }
+            }
+        });
 }
 
 // A tet containing edge (a, b), or kNone if the edge no longer exists.
@@ -122,8 +145,9 @@ std::vector<TetId> topological_pass(TetMesh& mesh, const std::vector<TetId>& K, 
     for (TetId t : K)
         if (t >= 0 && t < mesh.tet_capacity() && mesh.tet_alive(t)) set.insert(t);
     const std::vector<TetId> alive = set.members(mesh);
-    const std::vector<EdgeItem> edges = collect_edges(mesh, alive);  // Listing 4.2, line 1
-    const std::vector<FaceItem> faces = collect_faces(mesh, alive);  // line 2
+    const int nt = spec ? resolve_threads(ctx.quality.threads) : 0;
+    const std::vector<EdgeItem> edges = collect_edges(mesh, alive, nt);  // Listing 4.2, line 1
+    const std::vector<FaceItem> faces = collect_faces(mesh, alive, nt);  // line 2
 
     if (opt.edge_removal || opt.boundary_edge_removal) {
         EdgeRemovalOptions eopt;
