@@ -102,6 +102,12 @@ int main(int argc, char** argv) {
     std::printf("tets %ld -> %ld  dihedral %.2f/%.2f -> %.2f/%.2f\n", static_cast<long>(r.before.tets),
                 static_cast<long>(r.after.tets), r.before.min_dihedral_deg, r.before.max_dihedral_deg,
                 r.after.min_dihedral_deg, r.after.max_dihedral_deg);
+    double last = 0;
+    for (const auto& p : r.passes) {
+        std::printf("  pass %-12s %7.2f s  (ends at %7.2f s, %ld tets)\n", p.name.c_str(), p.elapsed - last, p.elapsed,
+                    static_cast<long>(p.tets));
+        last = p.elapsed;
+    }
     for (const auto& op : r.operations)
         std::printf("  %-22s %10ld attempts %8ld successes %8.2f s\n", op.name.c_str(), op.attempts, op.successes,
                     op.seconds);

@@ -4,7 +4,6 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdio>
-#include <cstdlib>
 #include <mutex>
 
 #ifdef _OPENMP
@@ -75,15 +74,7 @@ std::uint64_t mix(std::uint64_t z) {  // splitmix64 finalizer
 }
 }  // namespace
 
-void SpeculativeRounds::initial_queue(long n, long round) {
-    if (std::getenv("REMESH_SPEC_STRIDE")) {  // EXPERIMENT
-        const long sweeps = (n + round - 1) / round;
-        m_queue.clear();
-        m_queue.reserve(static_cast<std::size_t>(n));
-        for (long j = 0; j < sweeps; ++j)
-            for (long i = j; i < n; i += sweeps) m_queue.push_back({i, 0});
-        return;
-    }
+void SpeculativeRounds::initial_queue(long n) {
     std::vector<std::pair<std::uint64_t, long>> keyed(static_cast<std::size_t>(n));
     for (long i = 0; i < n; ++i) keyed[static_cast<std::size_t>(i)] = {mix(static_cast<std::uint64_t>(i)), i};
     std::sort(keyed.begin(), keyed.end());  // (hash, index): a strict order
@@ -173,7 +164,7 @@ void SpeculativeRounds::run_impl(TetMesh& mesh, long n, long round, const TestFn
     // `round` candidates would cover so much of the mesh that most of them
     // saw an earlier commit nearby and were deferred.
     round = std::max<long>(std::min<long>(round, n / 64), std::min<long>(round, kMinRound));
-    initial_queue(n, round);
+    initial_queue(n);
     m_ok.resize(static_cast<std::size_t>(round));
     m_region.resize(static_cast<std::size_t>(round));
 

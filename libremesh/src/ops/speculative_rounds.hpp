@@ -149,7 +149,7 @@ private:
         OpContext ctx;
     };
     TetMesh& test_mesh(TetMesh& mesh, int thread) { return thread == 0 ? mesh : *m_copies[thread - 1]; }
-    void initial_queue(long n, long round);
+    void initial_queue(long n);
     void mark(const std::vector<VertexId>& vertices);
     void clear_marks();
 
