@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cstring>
 
 namespace remesh {
@@ -46,8 +45,7 @@ void SmoothingPass::run_speculative(TetMesh& mesh, const OpContext& ctx, Specula
                                     SmoothingPassResult& res) {
     // Round size: a vertex costs 25-50 us, so 256 vertices amortize a round's
     // barrier and sync; smaller rounds see fewer neighbours of each other.
-    long kRound = 256;
-    if (const char* e = std::getenv("REMESH_SPEC_ROUND_SCALE")) kRound *= std::atol(e);  // EXPERIMENT
+    constexpr long kRound = 256;
     m_order.clear();
     for (VertexId v : m_vertices)
         if (vertex_movable(mesh, v, m_options.boundary)) m_order.push_back(v);

@@ -16,11 +16,14 @@
 //    round on the new state (at most kMaxDeferrals times; after that it is
 //    committed or dropped on its stale test like any clean one). Otherwise
 //    the pass's commit callback runs: a failed test is dropped, a successful
-//    one is performed for real (the pass either re-runs the operation or,
-//    for smoothing, applies the recorded position — equal to a re-run since
-//    nothing it read changed).
-// 3. Sync. The copies are brought to the new state by copying the elements
-//    the mesh journalled during the commit phase (TetMesh::assign_changes).
+//    one is performed for real without repeating its search: smoothing
+//    applies the recorded position, the other passes replay the change the
+//    test recorded (MeshPatch, core/mesh_patch.hpp) when nothing around it
+//    changed, and re-run the operation on the mesh otherwise
+//    (apply_speculative_test, run_operations).
+// 3. Sync. At the start of the next test phase the helpers bring their copies
+//    to the new state by copying the elements the mesh journalled during the
+//    commit phase (TetMesh::assign_changes), then test.
 //
 // Everything a round does is a function of the round-start state and the
 // queue order only, so the result is bit-identical for any thread count
@@ -48,7 +51,6 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <cstdlib>
 #include <cstdint>
 #include <exception>
 #include <functional>
@@ -222,7 +224,6 @@ void run_operations(TetMesh& mesh, long n, const OpContext& ctx, SpeculativeRoun
         }
         return;
     }
-    if (const char* e = std::getenv("REMESH_SPEC_ROUND_SCALE")) round *= std::atol(e);  // EXPERIMENT
     spec->begin(mesh, ctx);
     std::vector<SpeculativeTest> tests(static_cast<std::size_t>(round));  // per slot
     auto test = [&](TetMesh& m, const OpContext& c, int, long i, long slot, std::vector<VertexId>& region) {
