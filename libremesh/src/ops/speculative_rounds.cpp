@@ -1,6 +1,8 @@
 // Speculative rounds (speculative_rounds.hpp; docs/parallel.md).
 #include "ops/speculative_rounds.hpp"
 
+#include "core/parallel_util.hpp"
+
 #include <atomic>
 #include <condition_variable>
 #include <cstdio>
@@ -77,7 +79,7 @@ std::uint64_t mix(std::uint64_t z) {  // splitmix64 finalizer
 void SpeculativeRounds::initial_queue(long n) {
     std::vector<std::pair<std::uint64_t, long>> keyed(static_cast<std::size_t>(n));
     for (long i = 0; i < n; ++i) keyed[static_cast<std::size_t>(i)] = {mix(static_cast<std::uint64_t>(i)), i};
-    std::sort(keyed.begin(), keyed.end());  // (hash, index): a strict order
+    par::sort(keyed, std::less<>(), m_threads);  // (hash, index): a strict total order, so std::sort's result
     m_queue.clear();
     m_queue.reserve(static_cast<std::size_t>(n));
     for (const auto& k : keyed) m_queue.push_back({k.second, 0});
