@@ -1,25 +1,14 @@
 // Replayable net change of a transaction (mesh_patch.hpp).
 #include "core/mesh_patch.hpp"
 
+#include "core/bitwise_equal.hpp"
+
 #include <algorithm>
-#include <cstring>
 
 namespace remesh {
 
-namespace {
-
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
-bool same_bits(const Vec3& a, const Vec3& b) {
-    return same_bits(a.x(), b.x()) && same_bits(a.y(), b.y()) && same_bits(a.z(), b.z());
-}
-bool same_data(const VertexData& a, const VertexData& b) {
-    bool eq = a.kind == b.kind && a.fixed == b.fixed && a.marker == b.marker && same_bits(a.dir, b.dir) &&
-              same_bits(a.home, b.home) && same_bits(a.quadric.b, b.quadric.b) && same_bits(a.quadric.c, b.quadric.c);
-    for (int i = 0; i < 9 && eq; ++i) eq = same_bits(a.quadric.A.data()[i], b.quadric.A.data()[i]);
-    return eq;
-}
-
-}  // namespace
+using bitwise::same_bits;
+using bitwise::same_data;
 
 void MeshPatch::clear() {
     m_tets.clear();

@@ -6,11 +6,12 @@
 #include <remesh/predicates.hpp>
 #include <remesh/tet_mesh.hpp>
 
+#include "core/bitwise_equal.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -480,18 +481,8 @@ double TetMesh::bbox_diagonal() const {
     return lo.x() <= hi.x() ? (hi - lo).norm() : 0.0;
 }
 
-namespace {
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
-bool same_bits(const Vec3& a, const Vec3& b) {
-    return same_bits(a.x(), b.x()) && same_bits(a.y(), b.y()) && same_bits(a.z(), b.z());
-}
-bool same_data(const VertexData& a, const VertexData& b) {
-    bool eq = a.kind == b.kind && a.fixed == b.fixed && a.marker == b.marker && same_bits(a.dir, b.dir) &&
-              same_bits(a.home, b.home) && same_bits(a.quadric.b, b.quadric.b) && same_bits(a.quadric.c, b.quadric.c);
-    for (int i = 0; i < 9 && eq; ++i) eq = same_bits(a.quadric.A.data()[i], b.quadric.A.data()[i]);
-    return eq;
-}
-}  // namespace
+using bitwise::same_bits;
+using bitwise::same_data;
 
 bool TetMesh::bit_identical(const TetMesh& o) const {
     if (m_tets.size() != o.m_tets.size() || m_vertices.size() != o.m_vertices.size() ||
