@@ -23,27 +23,36 @@ struct FaceItem {
     TetId hint;
 };
 
-// Membership flags for the working set K -> K' (Listing 4.2, line 9).
+// Membership flags for the working set K -> K' (Listing 4.2, line 9), plus
+// the ids ever inserted: members() visits only those, so that a pass over the
+// few tets of a cavity (§3.4.2) costs O(|K|), not O(tets of the mesh). The
+// flags grow to the largest id seen (a zero fill, not a scan).
 class TetSet {
 public:
     void insert(TetId t) {
-        if (t >= static_cast<TetId>(m_in.size())) m_in.resize(t + 1, 0);
+        if (t >= static_cast<TetId>(m_in.size())) m_in.resize(static_cast<std::size_t>(t) + 1, 0);
         m_in[t] = 1;
+        m_ids.push_back(t);
     }
     void update(const OpOutcome& o) {
         for (TetId t : o.removed)
             if (t < static_cast<TetId>(m_in.size())) m_in[t] = 0;
         for (TetId t : o.created) insert(t);  // after the removals: slots are reused
     }
-    std::vector<TetId> members(const TetMesh& mesh) const {
+    // The members in ascending order.
+    std::vector<TetId> members(const TetMesh& mesh) {
+        std::sort(m_ids.begin(), m_ids.end());
+        m_ids.erase(std::unique(m_ids.begin(), m_ids.end()), m_ids.end());
         std::vector<TetId> out;
-        for (TetId t = 0; t < static_cast<TetId>(m_in.size()); ++t)
+        out.reserve(m_ids.size());
+        for (TetId t : m_ids)
             if (m_in[t] && t < mesh.tet_capacity() && mesh.tet_alive(t)) out.push_back(t);
         return out;
     }
 
 private:
     std::vector<char> m_in;
+    std::vector<TetId> m_ids;
 };
 
 bool contains(const TetMesh& mesh, TetId t, VertexId v) { return mesh.local_index(t, v) >= 0; }
