@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <unordered_map>
 
 namespace remesh {
 
@@ -193,9 +195,32 @@ OpOutcome split_edge(TetMesh& m, VertexId a, VertexId b, const InsertionOptions&
 
 namespace {
 
+// Boundary-edge midpoints that failed in this pass, with the number of
+// successes the pass had made when they did. The tets of an edge's ring all
+// try its midpoint; a failed attempt rolls the mesh back bit-identically
+// (TetMesh::rollback), so as long as no attempt has succeeded since, the
+// mesh is the one the failure saw and the retry would fail the same way.
+// Sequential passes only: in speculative rounds attempts see other states.
+class FailedEdges {
+public:
+    static std::uint64_t key(VertexId a, VertexId b) {
+        return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b));
+    }
+    bool known(VertexId a, VertexId b) const {
+        auto it = m_failed.find(key(a, b));
+        return it != m_failed.end() && it->second == m_successes;
+    }
+    void failed(VertexId a, VertexId b) { m_failed[key(a, b)] = m_successes; }
+    void succeeded() { ++m_successes; }
+
+private:
+    std::unordered_map<std::uint64_t, long> m_failed;
+    long m_successes = 0;
+};
+
 // Listing 4.4's attempts at one tet t: its boundary-face barycenters, then its
 // barycenter, then its boundary-edge midpoints, stopping at the first success.
-OpOutcome insert_at_tet(TetMesh& m, TetId t, const InsertionOptions& opt, const OpContext& ctx) {
+OpOutcome insert_at_tet(TetMesh& m, TetId t, const InsertionOptions& opt, const OpContext& ctx, FailedEdges* memo) {
     if (t < 0 || t >= m.tet_capacity() || !m.tet_alive(t)) return {};
     auto home_of = [&](std::initializer_list<VertexId> vs) {
         Vec3 h = Vec3::Zero();
@@ -221,6 +246,7 @@ OpOutcome insert_at_tet(TetMesh& m, TetId t, const InsertionOptions& opt, const 
     for (int e = 0; e < 6 && opt.boundary_insertion; ++e) {
         const VertexId a = tv[kEdgeVertex[e][0]], b = tv[kEdgeVertex[e][1]];
         if (!m.tet_alive(t) || !m.is_boundary_vertex(a) || !m.is_boundary_vertex(b)) continue;
+        if (memo && memo->known(a, b)) continue;
         EdgeRing ring;
         if (!m.edge_ring(a, b, ring) || !ring.boundary) continue;
         // The two boundary faces of the edge: in the first and last ring tets,
@@ -230,6 +256,7 @@ OpOutcome insert_at_tet(TetMesh& m, TetId t, const InsertionOptions& opt, const 
                                             {t_last, m.local_index(t_last, ring.ring[ring.ring.size() - 2])}};
         OpOutcome o = attempt_insert(m, (m.point(a) + m.point(b)) / 2.0, home_of({a, b}), ring.tets, split, opt, ctx);
         if (o.changed) return o;
+        if (memo) memo->failed(a, b);
     }
     return {};
 }
@@ -239,11 +266,13 @@ OpOutcome insert_at_tet(TetMesh& m, TetId t, const InsertionOptions& opt, const 
 std::vector<TetId> insertion_pass(TetMesh& m, const std::vector<TetId>& K, const InsertionOptions& opt,
                                   const OpContext& ctx, SpeculativeRounds* spec) {
     std::vector<TetId> result(K.begin(), K.end());
+    const bool sequential = !spec || static_cast<long>(K.size()) < kInsertionSpeculativeMin;
+    FailedEdges memo;
     // An attempt's own region is the tet's vertices (the cavity grows beyond
     // them: a heuristic, see run_operations). Rounds of 64: an attempt costs
     // ~1 ms.
     auto op = [&](TetMesh& mesh, long i, const OpContext& c) {
-        return insert_at_tet(mesh, K[static_cast<std::size_t>(i)], opt, c);
+        return insert_at_tet(mesh, K[static_cast<std::size_t>(i)], opt, c, sequential ? &memo : nullptr);
     };
     auto region = [&](const TetMesh& mesh, long i, std::vector<VertexId>& r) {
         const TetId t = K[static_cast<std::size_t>(i)];
@@ -251,7 +280,10 @@ std::vector<TetId> insertion_pass(TetMesh& m, const std::vector<TetId>& K, const
             for (VertexId v : mesh.tet(t)) r.push_back(v);
     };
     run_operations(m, static_cast<long>(K.size()), ctx, spec, op, region,
-                   [&](const OpOutcome& o) { result.insert(result.end(), o.created.begin(), o.created.end()); },
+                   [&](const OpOutcome& o) {
+                       memo.succeeded();
+                       result.insert(result.end(), o.created.begin(), o.created.end());
+                   },
                    kInsertionSpeculativeMin, 64);
     keep_alive(m, result);
     return result;
