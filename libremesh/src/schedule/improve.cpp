@@ -442,14 +442,19 @@ private:
         return k;
     }
 
-    // Quality cap of the desperation pass: while the worst tet is below the
-    // fifth threshold of Table 4.1 (25° for the sine measures) — a curved
-    // domain whose worst tets the surface pins — only tets below the first
-    // threshold above the worst; otherwise none (+inf), as in Listing 4.5.
+    // Quality cap of the desperation pass: only tets below the first
+    // threshold of Table 4.1 above the worst, while the worst tet is below the
+    // fifth threshold (25° for the sine measures) — a curved domain whose
+    // worst tets the surface pins — and on meshes of kFastScheduleMinTets or
+    // more at any worst; otherwise none (+inf), as in Listing 4.5. On large
+    // curved meshes whose worst is above 25° most tets fail the 40°-140° test:
+    // fandisk's pass took 9784 of 24,220 tets and 24 of its 61 s, spot's
+    // 12,690 tets and 31 of 72 s; capped, 5353 and 7396 tets, and both ended
+    // better or equal (31.19° / 28.67° vs 31.46° / 26.60°; docs/performance.md).
     double desperation_cap() const {
         const double worst = worst_of(m_current, m_opt.quality.measure);
         const auto x = thresholded_mean_thresholds(m_opt.quality.measure);
-        if (worst >= x[4]) return INFINITY;
+        if (worst >= x[4] && m_current.tets < kFastScheduleMinTets) return INFINITY;
         for (double xi : x)
             if (xi > worst) return xi;
         return INFINITY;
@@ -512,7 +517,8 @@ private:
         for (VertexId v : m_mesh.tet(t)) add(v);
         for (int f = 0; f < 4; ++f)
             if (TetId w = m_mesh.neighbor(t, f); w != kNone) add(m_mesh.tet(w)[m_mesh.neighbor_face(t, f)]);
-        std::sort(ids, ids + n);
+        for (int i = 1; i < n; ++i)  // insertion sort: n <= 8 (std::sort here trips GCC 12's -Warray-bounds)
+            for (int j = i; j > 0 && ids[j] < ids[j - 1]; --j) std::swap(ids[j], ids[j - 1]);
         std::uint64_t h = 1469598103934665603ull;
         auto mix = [&h](std::uint64_t x) { h = (h ^ x) * 1099511628211ull; };
         for (int i = 0; i < n; ++i) {
