@@ -5,8 +5,9 @@
 //
 //   remesh_bench_improve MESH --threads N [--rounds R] [--output FILE] [--sequential]
 //
-// The speculative rounds are opt-in in the library (ImproveOptions::
-// parallel_passes); this benchmark switches them on unless --sequential.
+// The library runs the global passes as speculative rounds from 10^5 tets on
+// (ImproveOptions::pass_scheduling = automatic); this benchmark switches them
+// on for any mesh unless --sequential.
 //
 // Prints wall seconds, process CPU seconds (all threads), the load average
 // before and after, the passes run and the quality before/after, and the
@@ -63,7 +64,7 @@ int main(int argc, char** argv) {
     remesh::ImproveOptions o;
     o.quality.threads = threads;
     o.max_rounds = rounds;
-    o.parallel_passes = !sequential;
+    o.pass_scheduling = sequential ? remesh::PassScheduling::sequential : remesh::PassScheduling::speculative;
     const std::string load_before = load_average();
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = cpu_seconds();

@@ -25,7 +25,8 @@ done
 set -- "$tmp"/seed_5.*.vtu
 if cmp -s "$1" "$2"; then echo "ok   --seed 5 twice: identical files"; else echo "FAIL --seed 5 twice differ"; fail=1; fi
 if cmp -s "$1" "$tmp"/seed_9.*.vtu; then echo "FAIL --seed 9 wrote the same mesh as --seed 5"; fail=1; else echo "ok   --seed 9 differs"; fi
-for bad in "--boundary sideways" "--measure nope" "--min-angle 95" "--time-limit -1" "--seed -3"; do
+for bad in "--boundary sideways" "--measure nope" "--min-angle 95" "--time-limit -1" "--seed -3" \
+           "--passes sometimes" "--parallel-passes --passes sequential"; do
     err="$("$REMESH" improve "$DATA/rand1.node" -o "$tmp/bad.vtu" $bad 2>&1 >/dev/null)"; rc=$?
     if [ $rc -ne 2 ] || [ -e "$tmp/bad.vtu" ]; then echo "FAIL '$bad': exit $rc: $err"; fail=1; else echo "ok   '$bad': $err"; fi
 done

@@ -14,6 +14,7 @@
 #include "support/test_support.hpp"
 
 #include <remesh/boundary.hpp>
+#include <remesh/error.hpp>
 #include <remesh/improve.hpp>
 #include <remesh/mesh_check.hpp>
 #include <remesh/mesh_io.hpp>
@@ -339,7 +340,7 @@ TEST_CASE("improve_mesh: same mesh, passes and counts for 1, 2, 3 threads", "[sc
         TetMesh m = start;
         ImproveOptions o;
         o.quality.threads = threads;
-        o.parallel_passes = true;
+        o.pass_scheduling = PassScheduling::speculative;
         o.check_each_pass = true;
         o.max_rounds = 2;
         ImproveResult r = improve_mesh(m, o);
@@ -363,4 +364,34 @@ TEST_CASE("improve_mesh: same mesh, passes and counts for 1, 2, 3 threads", "[sc
             CHECK(results[i].operations[k].successes == results[0].operations[k].successes);
         }
     }
+}
+
+TEST_CASE("improve_mesh: automatic pass scheduling picks the rounds by mesh size only", "[schedule][parallel]") {
+    // jittered_cube(12, 11): 8640 tets. The choice must follow the starting
+    // tet count against speculative_min_tets, at any thread count.
+    const TetMesh start = jittered_cube(12, 11);
+    auto run = [&](PassScheduling mode, long min_tets, int threads) {
+        TetMesh m = start;
+        ImproveOptions o;
+        o.quality.threads = threads;
+        o.pass_scheduling = mode;
+        o.speculative_min_tets = min_tets;
+        o.max_rounds = 1;
+        const ImproveResult r = improve_mesh(m, o);
+        CHECK(r.quality_regressions == 0);
+        CHECK(check_mesh(m).ok());
+        return m;
+    };
+    const TetMesh sequential = run(PassScheduling::sequential, 0, 2);
+    const TetMesh speculative = run(PassScheduling::speculative, 0, 2);
+    REQUIRE_FALSE(sequential.bit_identical(speculative));  // the two paths differ here, so the test can tell
+    for (int threads : {1, 2}) {
+        INFO("threads " << threads);
+        CHECK(run(PassScheduling::automatic, start.num_tets(), threads).bit_identical(speculative));
+        CHECK(run(PassScheduling::automatic, start.num_tets() + 1, threads).bit_identical(sequential));
+    }
+    ImproveOptions bad;
+    bad.speculative_min_tets = -1;
+    TetMesh m = start;
+    CHECK_THROWS_AS(improve_mesh(m, bad), OptionError);
 }

@@ -39,6 +39,7 @@ struct ImproveArgs {
     double size_relax = 0;
     long long seed = 0;
     bool parallel_passes = false;
+    std::string passes = "auto";
     bool keep_sizes = false, no_size_phase = false;
     // anisotropy (ch. 7)
     std::string tensor;
@@ -230,9 +231,13 @@ Command register_improve(CLI::App& app) {
                     "(0 = none; same N, same output)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
-    sub->add_flag("--parallel-passes", a->parallel_passes,
-                  "Run the global passes as deterministic speculative rounds on all threads (another "
-                  "hill-climbing path than the default sequential passes; same output for any --threads)");
+    sub->add_option("--passes", a->passes,
+                    "How the global passes run: speculative = deterministic speculative rounds on all threads "
+                    "(another hill-climbing path than sequential; same output for any --threads), sequential, "
+                    "or auto = speculative from 100000 tets")
+        ->check(CLI::IsMember({"auto", "sequential", "speculative"}))
+        ->capture_default_str();
+    sub->add_flag("--parallel-passes", a->parallel_passes, "Same as --passes speculative");
     sub->add_option("--stats", a->stats, "Write run statistics as JSON to this file");
     sub->add_flag("--check", a->check, "Run the consistency checker after every pass (slow; debugging)");
     sub->add_flag("-q,--quiet", a->quiet, "Print only errors");
@@ -274,7 +279,11 @@ Command register_improve(CLI::App& app) {
                 o.keep_sizes = a->keep_sizes;
                 o.size_relaxation = a->size_relax;
                 o.seed = static_cast<std::uint64_t>(a->seed);
-                o.parallel_passes = a->parallel_passes;
+                if (a->parallel_passes && a->passes == "sequential")
+                    throw OptionError("--parallel-passes and --passes sequential exclude each other");
+                o.pass_scheduling = a->parallel_passes || a->passes == "speculative" ? PassScheduling::speculative
+                                    : a->passes == "sequential"                      ? PassScheduling::sequential
+                                                                                     : PassScheduling::automatic;
                 o.size_control_phase = !a->no_size_phase;
                 mesh_format(a->output);  // reject a bad output extension before the work
                 TetMesh mesh = load_mesh(a->input, nullptr, a->threads);

@@ -18,6 +18,9 @@
 
 namespace remesh {
 
+/// How the schedule's global passes visit their candidates (ImproveOptions::pass_scheduling).
+enum class PassScheduling { automatic, sequential, speculative };
+
 /// Options of improve_mesh. Defaults follow the reference's best settings:
 /// biased minimum sine, constrained boundary smoothing, every operation on.
 struct ImproveOptions {
@@ -76,14 +79,20 @@ struct ImproveOptions {
     /// the TetMesh is replaced by the renumbered one: earlier handles are
     /// not valid afterwards.
     std::uint64_t seed = 0;
-    /// Run the global passes as speculative rounds (issue 9, docs/parallel.md):
-    /// candidates tested in parallel on per-thread mesh copies from the
-    /// round-start state, committed in a fixed order — the output is the same
-    /// for any thread count, but it differs from the sequential passes (another
-    /// hill-climbing path). Off by default: measured on this 2-core machine the
-    /// rounds' path made the schedule run 2-3× the passes on cube10k and
-    /// bar_delaunay (more CPU time), and no wall-clock gain could be shown.
-    bool parallel_passes = false;
+    /// How the global passes run (issue 9, docs/parallel.md). `speculative`:
+    /// as speculative rounds — candidates tested in parallel on per-thread
+    /// mesh copies from the round-start state, committed in a fixed order;
+    /// the output is the same for any thread count, but another hill-climbing
+    /// path than the sequential passes'. `sequential`: one candidate after
+    /// another (threads only for the whole-mesh work between passes).
+    /// `automatic` (default): speculative on meshes of at least
+    /// speculative_min_tets tets (counted at the start), sequential below —
+    /// a choice that never depends on the thread count. Below ~10⁵ tets the
+    /// rounds gain little at 2 threads and cost ~25 % more CPU at 1 (retests
+    /// of deferred candidates); on armadillo_large (306k tets) the whole
+    /// schedule ran 1.93× faster at 2 threads than at 1 (docs/performance.md).
+    PassScheduling pass_scheduling = PassScheduling::automatic;
+    long speculative_min_tets = 100000;  ///< see pass_scheduling
 
     // ---- size control (reference ch. 6) -----------------------------------
     /// Ideal edge length ℓ(x) (size_field.hpp). If set, the size-control phase

@@ -44,6 +44,7 @@ void validate(const ImproveOptions& o) {
     if (o.quadric_scale < 0 || !std::isfinite(o.quadric_offset)) throw OptionError("invalid quadric parameters");
     if (o.max_rounds < 0 || o.max_failed_rounds < 1) throw OptionError("invalid round limits");
     if (o.resize_escape_max_tets < 0) throw OptionError("resize_escape_max_tets must be >= 0");
+    if (o.speculative_min_tets < 0) throw OptionError("speculative_min_tets must be >= 0");
     if (!(o.min_relative_gain >= 0 && o.min_relative_gain < 1))
         throw OptionError("min_relative_gain must be in [0, 1), got " + std::to_string(o.min_relative_gain));
     if (!(o.worst_fraction > 0 && o.worst_fraction <= 1)) throw OptionError("worst fraction must be in (0, 1]");
@@ -155,6 +156,11 @@ class Schedule {
 public:
     Schedule(TetMesh& mesh, const ImproveOptions& o, const Logger& log, const ProgressCallback& progress)
         : m_mesh(mesh), m_opt(o), m_log(log), m_progress(progress), m_start(Clock::now()) {
+        m_speculative = o.pass_scheduling == PassScheduling::speculative ||
+                        (o.pass_scheduling == PassScheduling::automatic && mesh.num_tets() >= o.speculative_min_tets);
+        if (m_speculative)
+            m_log.info("global passes as speculative rounds (" + std::to_string(mesh.num_tets()) +
+                       " tets; same output for any thread count)");
         m_ctx.quality = o.quality;
         m_ctx.stats = &m_stats;
         m_ctx.logger = &m_log;
@@ -647,8 +653,11 @@ private:
     TopologicalPassOptions m_topo;
     SmoothingPass m_smoother;
     SpeculativeRounds m_spec;  // per-thread mesh copies of the parallel passes (issue 9)
+    // ImproveOptions::pass_scheduling, decided once from the starting mesh:
+    // never from the thread count, so the output is the same for any.
+    bool m_speculative = false;
     // The rounds for the global passes, or null (sequential) unless asked for.
-    SpeculativeRounds* spec() { return m_opt.parallel_passes ? &m_spec : nullptr; }
+    SpeculativeRounds* spec() { return m_speculative ? &m_spec : nullptr; }
     ContractionOptions m_contract;
     InsertionOptions m_insert;
     QualitySummary m_current;
