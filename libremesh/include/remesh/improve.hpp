@@ -87,9 +87,10 @@ struct ImproveOptions {
     /// another (threads only for the whole-mesh work between passes).
     /// `automatic` (default): speculative on meshes of at least
     /// speculative_min_tets tets (counted at the start), sequential below —
-    /// a choice that never depends on the thread count. Below ~10⁵ tets the
-    /// rounds gain little at 2 threads and cost ~25 % more CPU at 1 (retests
-    /// of deferred candidates); on armadillo_large (306k tets) the whole
+    /// a choice that never depends on the thread count. The rounds cost
+    /// 25-35 % more CPU than the sequential passes at 1 thread (retests of
+    /// deferred candidates, another path) and their path would change the
+    /// corpus figures below 10⁵ tets; on armadillo_large (306k tets) the whole
     /// schedule ran 1.93× faster at 2 threads than at 1 (docs/performance.md).
     PassScheduling pass_scheduling = PassScheduling::automatic;
     long speculative_min_tets = 100000;  ///< see pass_scheduling

@@ -656,7 +656,7 @@ private:
     // ImproveOptions::pass_scheduling, decided once from the starting mesh:
     // never from the thread count, so the output is the same for any.
     bool m_speculative = false;
-    // The rounds for the global passes, or null (sequential) unless asked for.
+    // The rounds for the global passes, or null (the sequential passes).
     SpeculativeRounds* spec() { return m_speculative ? &m_spec : nullptr; }
     ContractionOptions m_contract;
     InsertionOptions m_insert;
