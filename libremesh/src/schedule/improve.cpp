@@ -5,7 +5,10 @@
 #include <remesh/error.hpp>
 #include <remesh/improve.hpp>
 #include <remesh/mesh_check.hpp>
+#include <remesh/mesh_quality.hpp>
+#include <remesh/parallel.hpp>
 
+#include "core/parallel_util.hpp"
 #include "ops/edge_contraction.hpp"
 #include "ops/operation.hpp"
 #include "ops/smoothing_pass.hpp"
@@ -421,25 +424,29 @@ private:
     // worst tets are pinned by the surface, most tets fail the angle test, and
     // inserting into all of them doubled the mesh in one pass for nothing
     // (octopus: 1343 → 2936 tets, then → 5119, worst angle unchanged).
+    // The qualities come from the whole-mesh parallel loop and the list is
+    // sorted by (quality, handle), a strict total order: the same list for
+    // any thread count (issue 9).
     std::vector<TetId> target_tets(bool desperate) const {
+        const std::vector<double> quality = tet_qualities(m_mesh, m_opt.quality);
         std::vector<std::pair<double, TetId>> q;
         q.reserve(m_mesh.num_tets());
         const double lo = 40.0 * M_PI / 180.0, hi = 140.0 * M_PI / 180.0;
         const double cap = desperation_cap();
         for (TetId t = 0; t < m_mesh.tet_capacity(); ++t) {
             if (!m_mesh.tet_alive(t)) continue;
+            const double qt = quality[static_cast<std::size_t>(t)];
             if (desperate) {
+                if (qt >= cap) continue;
                 const auto& v = m_mesh.tet(t);
                 auto ang = dihedral_angles(m_opt.quality, m_mesh.point(v[0]), m_mesh.point(v[1]), m_mesh.point(v[2]),
                                            m_mesh.point(v[3]));
                 const auto [mn, mx] = std::minmax_element(ang.begin(), ang.end());
                 if (*mn >= lo && *mx <= hi) continue;
             }
-            const double qt = tet_quality(m_mesh, t, m_opt.quality);
-            if (desperate && qt >= cap) continue;
             q.emplace_back(qt, t);
         }
-        std::sort(q.begin(), q.end());
+        par::sort(q, std::less<>(), resolve_threads(m_opt.quality.threads));
         size_t n = q.size();
         if (!desperate) n = std::max<size_t>(1, static_cast<size_t>(std::ceil(m_opt.worst_fraction * m_mesh.num_tets())));
         n = std::min(n, q.size());
@@ -473,9 +480,10 @@ private:
     // main saving over visiting every tet each pass, as Listing 4.5 does.
     std::vector<TetId> improvable_tets() const {
         const double cap = thresholded_mean_thresholds(m_opt.quality.measure).back();
+        const std::vector<double> quality = tet_qualities(m_mesh, m_opt.quality);  // whole mesh, in parallel
         std::vector<TetId> k;
         for (TetId t = 0; t < m_mesh.tet_capacity(); ++t)
-            if (m_mesh.tet_alive(t) && tet_quality(m_mesh, t, m_opt.quality) < cap) k.push_back(t);
+            if (m_mesh.tet_alive(t) && quality[static_cast<std::size_t>(t)] < cap) k.push_back(t);
         return k;
     }
 
