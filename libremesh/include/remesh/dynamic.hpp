@@ -29,6 +29,7 @@
 #include <remesh/boundary.hpp>
 #include <remesh/log.hpp>
 #include <remesh/mesh_data.hpp>
+#include <remesh/parallel.hpp>
 #include <remesh/quality.hpp>
 
 #include <cstdint>
@@ -83,6 +84,13 @@ struct DynamicOptions {
     bool keep_input_sizes = false;  ///< ℓ = the input's median edge length (when no ℓ is given)
     bool transfer_maps = true;      ///< compute the transfer maps (costs time proportional to the remeshed region)
     bool check_each_step = false;   ///< run the consistency checker after every step (debug; O(mesh))
+    /// The repair's per-tet ImproveTet calls (Listing 8.1) in speculative
+    /// rounds over the step's bad tets (PassScheduling, parallel.hpp): by
+    /// default on meshes of speculative_min_tets tets or more (counted at the
+    /// step), in steps with at least kInsertionSpeculativeMin = 256 bad tets;
+    /// the result is the same for any thread count.
+    PassScheduling pass_scheduling = PassScheduling::automatic;
+    long speculative_min_tets = 100000;  ///< see pass_scheduling
 };
 
 /// Checks options without building a mesher.

@@ -7,6 +7,7 @@
 #include <remesh/boundary.hpp>
 #include <remesh/log.hpp>
 #include <remesh/mesh_quality.hpp>
+#include <remesh/parallel.hpp>
 #include <remesh/quality.hpp>
 #include <remesh/size_field.hpp>
 #include <remesh/tet_mesh.hpp>
@@ -17,9 +18,6 @@
 #include <vector>
 
 namespace remesh {
-
-/// How the schedule's global passes visit their candidates (ImproveOptions::pass_scheduling).
-enum class PassScheduling { automatic, sequential, speculative };
 
 /// Options of improve_mesh. Defaults follow the reference's best settings:
 /// biased minimum sine, constrained boundary smoothing, every operation on.

@@ -26,4 +26,14 @@ int resolve_threads(int requested);
 /// @brief True if the library was built with OpenMP.
 bool openmp_enabled();
 
+/// @brief How the local passes of improve_mesh and of the dynamic step visit
+/// their candidates (ImproveOptions / DynamicOptions::pass_scheduling).
+/// speculative: in speculative rounds — candidates tested in parallel on
+/// per-thread mesh copies, committed in a fixed order (docs/parallel.md); the
+/// result is the same for any thread count but follows another hill-climbing
+/// path than sequential. sequential: one candidate after another. automatic:
+/// speculative from speculative_min_tets tets, a choice made from the mesh,
+/// never from the thread count.
+enum class PassScheduling { automatic, sequential, speculative };
+
 }  // namespace remesh

@@ -12,6 +12,7 @@
 #include "dynamic/dynamic_schedule.hpp"
 #include "dynamic/remeshed_region.hpp"
 #include "dynamic/transfer_maps.hpp"
+#include "ops/speculative_rounds.hpp"
 #include "size/size_limits.hpp"
 
 #include <remesh/size_field.hpp>
@@ -50,6 +51,7 @@ void validate_dynamic_options(const DynamicOptions& o) {
     }
     if (!(o.quality.obtuse_bias > 0 && o.quality.obtuse_bias <= 1)) throw OptionError("obtuse bias must be in (0, 1]");
     if (o.max_rounds < 1) throw OptionError("max_rounds must be >= 1");
+    if (o.speculative_min_tets < 0) throw OptionError("speculative_min_tets must be >= 0");
     if (!(o.topological_mean_gain >= 0)) throw OptionError("topological_mean_gain must be >= 0");
     if (!(o.quadric_scale >= 0) || !std::isfinite(o.quadric_offset)) throw OptionError("invalid quadric parameters");
     if (!(o.shortest > 0 && o.shortest <= 1 && o.longest >= 1 && std::isfinite(o.longest)))
@@ -116,6 +118,7 @@ struct DynamicMesher::Impl {
     long steps = 0;
     double cumulative = 0.0, cumulative_topological = 0.0;
     std::unique_ptr<SizeLimits> size_limits;  // null: no size control
+    SpeculativeRounds rounds;                 // per-thread copies of the repair's rounds (issue 9)
 
     Impl(const MeshData& d, DynamicOptions o, Logger l) : opt(std::move(o)), log(std::move(l)) {
         validate_dynamic_options(opt);
@@ -206,7 +209,10 @@ struct DynamicMesher::Impl {
             return ops;
         }
         const OpContext ctx = context(stats);
-        dynamic_improve_mesh(mesh, schedule_options(), ctx);
+        const bool speculative = opt.pass_scheduling == PassScheduling::speculative ||
+                                 (opt.pass_scheduling == PassScheduling::automatic &&
+                                  mesh.num_tets() >= opt.speculative_min_tets);
+        dynamic_improve_mesh(mesh, schedule_options(), ctx, speculative ? &rounds : nullptr);
         long ops = 0;
         for (const auto& c : stats.ops) ops += c.successes;
         return ops;

@@ -1,5 +1,7 @@
 #include "dynamic/dynamic_schedule.hpp"
 
+#include "ops/speculative_rounds.hpp"
+
 #include <remesh/mesh_quality.hpp>
 
 #include <algorithm>
@@ -104,7 +106,8 @@ private:
 
 }  // namespace
 
-DynamicScheduleResult dynamic_improve_mesh(TetMesh& mesh, const DynamicScheduleOptions& opt, const OpContext& ctx) {
+DynamicScheduleResult dynamic_improve_mesh(TetMesh& mesh, const DynamicScheduleOptions& opt, const OpContext& ctx,
+                                           SpeculativeRounds* spec) {
     DynamicScheduleResult r;
     std::vector<TetId> all;
     all.reserve(mesh.num_tets());
@@ -112,29 +115,80 @@ DynamicScheduleResult dynamic_improve_mesh(TetMesh& mesh, const DynamicScheduleO
         if (mesh.tet_alive(t)) all.push_back(t);
     const std::vector<TetId> B = opt.bound.bad_tets(mesh, all);
     r.bad_before = static_cast<long>(B.size());
-    ImproveTet improve(mesh, opt, ctx);
-    for (TetId t : B) {
-        if (!mesh.tet_alive(t) || !opt.bound.bad(mesh, t)) continue;
-        ++r.attempted;
-        // Each ImproveTet is its own transaction: an operation that meets a
-        // configuration it cannot retriangulate (replace_tets refuses, the
-        // mesh untouched) abandons this tet's repair, not the whole step.
-        const Checkpoint cp = mesh.checkpoint();
+    // Per bad tet, what its last ImproveTet did: written by the attempt itself
+    // (test or commit), and the last attempt of an item is the one whose
+    // outcome the mesh keeps — the same for any thread count.
+    enum class Fate : char { skipped, repaired, failed, abandoned };
+    std::vector<Fate> fate(B.size(), Fate::skipped);
+    std::vector<std::string> abandon_reason(B.size());
+    const bool rounds = spec && static_cast<long>(B.size()) >= kInsertionSpeculativeMin;
+    // One ImproveTet call as an operation: its own transaction; an operation
+    // that meets a configuration it cannot retriangulate (replace_tets
+    // refuses, the mesh untouched) abandons this tet's repair, not the whole
+    // step. A repair that does not bring A within bounds keeps what it
+    // improved (the mesh changed), like the sequential Listing 8.1.
+    auto op = [&](TetMesh& m, long i, const OpContext& c) {
+        const auto k = static_cast<std::size_t>(i);
+        fate[k] = Fate::skipped;
+        const TetId t = B[k];
+        if (!m.tet_alive(t) || !opt.bound.bad(m, t)) return OpOutcome{};
+        const Checkpoint cp = m.checkpoint();
         bool ok = false;
         try {
+            ImproveTet improve(m, opt, c);
             ok = improve(t);
         } catch (const std::logic_error& e) {
-            mesh.rollback_nested(cp);
-            ++r.failed;
-            ++r.abandoned;
-            if (ctx.logger) ctx.logger->warning(std::string("dynamic repair of one tet abandoned: ") + e.what());
-            continue;
+            m.rollback_nested(cp);
+            fate[k] = Fate::abandoned;
+            abandon_reason[k] = e.what();
+            return OpOutcome{};
         }
-        mesh.commit(cp);
-        if (ok)
-            ++r.repaired;
-        else
-            ++r.failed;
+        fate[k] = ok ? Fate::repaired : Fate::failed;
+        OpOutcome out;
+        if (!rounds) {  // sequential: nothing reads the outcome
+            m.commit(cp);
+            out.changed = true;
+            return out;
+        }
+        const JournalChanges changes = m.changes_since(cp);
+        m.commit(cp);
+        // removed: the tets of the state before; created: the tets now alive
+        // that changed, and the stars of moved vertices (their shape changed),
+        // so that the rounds mark every vertex the repair touched.
+        for (const auto& e : changes.tets) {
+            if (e.alive) out.removed.push_back(e.tet);
+            if (m.tet_alive(e.tet)) out.created.push_back(e.tet);
+        }
+        std::vector<TetId> star;
+        for (const auto& v : changes.vertices)
+            if (v.alive && m.vertex_alive(v.vertex) && m.point(v.vertex) != v.position) {
+                m.vertex_star(v.vertex, star);
+                out.created.insert(out.created.end(), star.begin(), star.end());
+            }
+        out.created = alive_unique(m, std::move(out.created));
+        out.changed = !changes.tets.empty() || !changes.vertices.empty();
+        return out;
+    };
+    auto region = [&](const TetMesh& m, long i, std::vector<VertexId>& reg) {
+        const TetId t = B[static_cast<std::size_t>(i)];
+        if (t >= 0 && t < m.tet_capacity() && m.tet_alive(t))
+            for (VertexId v : m.tet(t)) reg.push_back(v);
+    };
+    // ImproveTet costs about what an insertion attempt does: the same round
+    // size and threshold as the insertion pass (a heuristic region, as there:
+    // A grows beyond the tet).
+    run_operations(mesh, static_cast<long>(B.size()), ctx, spec, op, region, [](const OpOutcome&) {},
+                   kInsertionSpeculativeMin, 64);
+    for (std::size_t k = 0; k < B.size(); ++k) {
+        switch (fate[k]) {
+            case Fate::skipped: break;
+            case Fate::repaired: ++r.attempted, ++r.repaired; break;
+            case Fate::failed: ++r.attempted, ++r.failed; break;
+            case Fate::abandoned:
+                ++r.attempted, ++r.failed, ++r.abandoned;
+                if (ctx.logger) ctx.logger->warning("dynamic repair of one tet abandoned: " + abandon_reason[k]);
+                break;
+        }
     }
     return r;
 }

@@ -37,6 +37,10 @@ struct DynamicScheduleResult {
 /// schedule: the remaining bad tets are still attempted, and the caller learns
 /// how many stayed bad. `ctx` carries the objective, statistics and the
 /// caller's acceptance test (frozen regions, size limits).
-DynamicScheduleResult dynamic_improve_mesh(TetMesh& mesh, const DynamicScheduleOptions& opt, const OpContext& ctx);
+/// With `spec` and at least kInsertionSpeculativeMin bad tets, the ImproveTet
+/// calls run in speculative rounds (ops/speculative_rounds.hpp): the result
+/// is the same for any thread count (another path than without `spec`).
+DynamicScheduleResult dynamic_improve_mesh(TetMesh& mesh, const DynamicScheduleOptions& opt, const OpContext& ctx,
+                                           SpeculativeRounds* spec = nullptr);
 
 }  // namespace remesh
