@@ -28,7 +28,7 @@ namespace fs = std::filesystem;
 
 struct DeformArgs {
     std::string input, output, motion = "twist", schedule = "dynamic", boundary = "quadric", axis = "auto";
-    std::string prepare = "static";
+    std::string prepare = "static", passes = "auto";
     double prepare_time = 120;
     int steps = 90, every = 1;
     bool back = false, quiet = false, no_vtu = false, check = false;
@@ -114,6 +114,9 @@ int run_deform(const DeformArgs& a) {
     opt.boundary = parse_boundary_mode(a.boundary);
     opt.check_each_step = a.check;
     opt.quality.threads = a.threads;
+    opt.pass_scheduling = a.passes == "speculative" ? PassScheduling::speculative
+                          : a.passes == "sequential" ? PassScheduling::sequential
+                                                     : PassScheduling::automatic;
 
     validate_dynamic_options(opt);
     if (a.prepare != "static" && a.prepare != "none")
@@ -127,6 +130,7 @@ int run_deform(const DeformArgs& a) {
         ImproveOptions io;
         io.time_limit = a.prepare_time;
         io.quality.threads = a.threads;
+        io.pass_scheduling = opt.pass_scheduling;
         const ImproveResult ir = improve_mesh(m, io);
         if (!a.quiet)
             std::cout << std::fixed << std::setprecision(2) << "prepared the input with the static schedule: dihedral "
@@ -237,6 +241,11 @@ Command register_deform(CLI::App& app) {
     sub->add_option("--stretch-factor", a->stretch_factor, "stretch: x f, then x 1/f")->capture_default_str();
     sub->add_option("--bow-amplitude", a->bow_amplitude, "bow: deflection at the middle / length")->capture_default_str();
     sub->add_option("--prepare", a->prepare, "Improve the input first: static|none")->capture_default_str();
+    sub->add_option("--passes", a->passes,
+                    "How each step's repair visits the bad tets: speculative = deterministic speculative rounds on all "
+                    "threads (same output for any --threads), sequential, or auto = speculative from 100000 tets")
+        ->check(CLI::IsMember({"auto", "sequential", "speculative"}))
+        ->capture_default_str();
     sub->add_option("--prepare-time", a->prepare_time, "Time limit of the preparation (seconds)")->capture_default_str();
     sub->add_option("--every", a->every, "Write a VTU every this many steps")->capture_default_str();
     sub->add_flag("--no-vtu", a->no_vtu, "Write only steps.csv");
