@@ -36,4 +36,10 @@ bool openmp_enabled();
 /// never from the thread count.
 enum class PassScheduling { automatic, sequential, speculative };
 
+/// @brief Whether passes over a mesh of @p tets tets run in speculative rounds
+/// under @p mode (automatic: from @p min_tets tets on).
+inline bool uses_speculative_rounds(PassScheduling mode, long tets, long min_tets) {
+    return mode == PassScheduling::speculative || (mode == PassScheduling::automatic && tets >= min_tets);
+}
+
 }  // namespace remesh

@@ -209,9 +209,7 @@ struct DynamicMesher::Impl {
             return ops;
         }
         const OpContext ctx = context(stats);
-        const bool speculative = opt.pass_scheduling == PassScheduling::speculative ||
-                                 (opt.pass_scheduling == PassScheduling::automatic &&
-                                  mesh.num_tets() >= opt.speculative_min_tets);
+        const bool speculative = uses_speculative_rounds(opt.pass_scheduling, mesh.num_tets(), opt.speculative_min_tets);
         dynamic_improve_mesh(mesh, schedule_options(), ctx, speculative ? &rounds : nullptr);
         long ops = 0;
         for (const auto& c : stats.ops) ops += c.successes;

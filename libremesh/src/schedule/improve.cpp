@@ -159,8 +159,7 @@ class Schedule {
 public:
     Schedule(TetMesh& mesh, const ImproveOptions& o, const Logger& log, const ProgressCallback& progress)
         : m_mesh(mesh), m_opt(o), m_log(log), m_progress(progress), m_start(Clock::now()) {
-        m_speculative = o.pass_scheduling == PassScheduling::speculative ||
-                        (o.pass_scheduling == PassScheduling::automatic && mesh.num_tets() >= o.speculative_min_tets);
+        m_speculative = uses_speculative_rounds(o.pass_scheduling, mesh.num_tets(), o.speculative_min_tets);
         if (m_speculative)
             m_log.info("global passes as speculative rounds (" + std::to_string(mesh.num_tets()) +
                        " tets; same output for any thread count)");
