@@ -13,6 +13,10 @@ fail=0
 /usr/bin/python3 - "$REMESH" "$tmp/twist" "$tmp/twist_none" <<'PY' || fail=1
 import csv, glob, json, os, subprocess, sys
 remesh, out, none = sys.argv[1:]
+def quality(path):  # remesh quality --json, with its stderr in the failure message
+    p = subprocess.run([remesh, "quality", "--json", path], capture_output=True, text=True)
+    assert p.returncode == 0, "remesh quality %s: exit %d: %s" % (path, p.returncode, p.stderr.strip())
+    return json.loads(p.stdout)
 rows = list(csv.DictReader(open(os.path.join(out, "steps.csv"))))
 assert len(rows) == 12, "expected 12 steps, got %d" % len(rows)
 assert list(rows[0].keys()) == ["step", "min_dihedral", "max_dihedral", "inverted", "tets", "remeshed_volume_step",
@@ -26,13 +30,12 @@ for r in rows:
     cum += float(r["remeshed_volume_step"])
     assert abs(cum - float(r["remeshed_volume_cumulative"])) < 1e-9
 for f in frames[1:]:
-    q = json.loads(subprocess.run([remesh, "quality", "--json", f], check=True, capture_output=True, text=True).stdout)
+    q = quality(f)
     assert q["inverted"] == 0, f
     assert q["min_dihedral"] >= 10 - 1e-9 and q["max_dihedral"] <= 170 + 1e-9, (f, q["min_dihedral"], q["max_dihedral"])
     # The motion itself changes the piecewise-linear volume (a twisted face is
     # not flat); remeshing may change it only a little (quadric smoothing).
-    ref = json.loads(subprocess.run([remesh, "quality", "--json", os.path.join(none, os.path.basename(f))],
-                                    check=True, capture_output=True, text=True).stdout)
+    ref = quality(os.path.join(none, os.path.basename(f)))
     assert abs(q["volume"] - ref["volume"]) < 2e-3 * ref["volume"], (f, q["volume"], ref["volume"])
 print("ok   deform twist: 12 steps, cumulative remeshed volume %.2f%%" % (100 * cum))
 PY
