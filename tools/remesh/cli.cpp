@@ -14,6 +14,21 @@ void add_threads_option(CLI::App* sub, int& threads) {
         ->capture_default_str();
 }
 
+void add_passes_option(CLI::App* sub, std::string& passes, const std::string& what) {
+    sub->add_option("--passes", passes,
+                    "How " + what + " run: speculative = deterministic speculative rounds on all threads (another "
+                    "hill-climbing path than sequential; same output for any --threads), sequential, or auto = "
+                    "speculative from 100000 tets")
+        ->check(CLI::IsMember({"auto", "sequential", "speculative"}))
+        ->capture_default_str();
+}
+
+PassScheduling pass_scheduling(const std::string& passes) {
+    if (passes == "speculative") return PassScheduling::speculative;
+    if (passes == "sequential") return PassScheduling::sequential;
+    return PassScheduling::automatic;
+}
+
 int guarded(const std::function<int()>& fn) {
     try {
         return fn();

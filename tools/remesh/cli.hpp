@@ -3,6 +3,8 @@
 // options, call the library, print, map exceptions to exit codes.
 #include <CLI/CLI.hpp>
 
+#include <remesh/parallel.hpp>
+
 #include <functional>
 #include <string>
 
@@ -26,6 +28,12 @@ Command register_deform(CLI::App& app);
 /// loops (0, the default, = all cores, or OMP_NUM_THREADS when set). The
 /// output never depends on it.
 void add_threads_option(CLI::App* sub, int& threads);
+
+/// Adds --passes auto|sequential|speculative (PassScheduling, remesh/parallel.hpp):
+/// how the subcommand's local passes visit their candidates; `what` names them.
+void add_passes_option(CLI::App* sub, std::string& passes, const std::string& what);
+/// The PassScheduling of a --passes value (one add_passes_option accepted).
+PassScheduling pass_scheduling(const std::string& passes);
 
 /// Runs fn, turning library exceptions into one "remesh: error: ..." line on
 /// stderr and the matching exit code.

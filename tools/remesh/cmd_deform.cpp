@@ -114,9 +114,7 @@ int run_deform(const DeformArgs& a) {
     opt.boundary = parse_boundary_mode(a.boundary);
     opt.check_each_step = a.check;
     opt.quality.threads = a.threads;
-    opt.pass_scheduling = a.passes == "speculative" ? PassScheduling::speculative
-                          : a.passes == "sequential" ? PassScheduling::sequential
-                                                     : PassScheduling::automatic;
+    opt.pass_scheduling = pass_scheduling(a.passes);
 
     validate_dynamic_options(opt);
     if (a.prepare != "static" && a.prepare != "none")
@@ -241,11 +239,7 @@ Command register_deform(CLI::App& app) {
     sub->add_option("--stretch-factor", a->stretch_factor, "stretch: x f, then x 1/f")->capture_default_str();
     sub->add_option("--bow-amplitude", a->bow_amplitude, "bow: deflection at the middle / length")->capture_default_str();
     sub->add_option("--prepare", a->prepare, "Improve the input first: static|none")->capture_default_str();
-    sub->add_option("--passes", a->passes,
-                    "How each step's repair visits the bad tets: speculative = deterministic speculative rounds on all "
-                    "threads (same output for any --threads), sequential, or auto = speculative from 100000 tets")
-        ->check(CLI::IsMember({"auto", "sequential", "speculative"}))
-        ->capture_default_str();
+    add_passes_option(sub, a->passes, "each step's repair (and --prepare static) passes");
     sub->add_option("--prepare-time", a->prepare_time, "Time limit of the preparation (seconds)")->capture_default_str();
     sub->add_option("--every", a->every, "Write a VTU every this many steps")->capture_default_str();
     sub->add_flag("--no-vtu", a->no_vtu, "Write only steps.csv");

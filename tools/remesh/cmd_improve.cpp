@@ -231,12 +231,7 @@ Command register_improve(CLI::App& app) {
                     "(0 = none; same N, same output)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
-    sub->add_option("--passes", a->passes,
-                    "How the global passes run: speculative = deterministic speculative rounds on all threads "
-                    "(another hill-climbing path than sequential; same output for any --threads), sequential, "
-                    "or auto = speculative from 100000 tets")
-        ->check(CLI::IsMember({"auto", "sequential", "speculative"}))
-        ->capture_default_str();
+    add_passes_option(sub, a->passes, "the global passes");
     sub->add_flag("--parallel-passes", a->parallel_passes, "Same as --passes speculative");
     sub->add_option("--stats", a->stats, "Write run statistics as JSON to this file");
     sub->add_flag("--check", a->check, "Run the consistency checker after every pass (slow; debugging)");
@@ -281,9 +276,7 @@ Command register_improve(CLI::App& app) {
                 o.seed = static_cast<std::uint64_t>(a->seed);
                 if (a->parallel_passes && a->passes == "sequential")
                     throw OptionError("--parallel-passes and --passes sequential exclude each other");
-                o.pass_scheduling = a->parallel_passes || a->passes == "speculative" ? PassScheduling::speculative
-                                    : a->passes == "sequential"                      ? PassScheduling::sequential
-                                                                                     : PassScheduling::automatic;
+                o.pass_scheduling = a->parallel_passes ? PassScheduling::speculative : pass_scheduling(a->passes);
                 o.size_control_phase = !a->no_size_phase;
                 mesh_format(a->output);  // reject a bad output extension before the work
                 TetMesh mesh = load_mesh(a->input, nullptr, a->threads);
