@@ -97,6 +97,11 @@ double finish_functions(const Setup& s, const Vec3& x, SmoothingWorkspace& ws, d
 /// minimum; `worst_tet` receives the worst tet quality.
 double evaluate_functions(const QualityOptions& qo, const Setup& s, const Vec3& x, SmoothingWorkspace& ws,
                           double& worst_tet) {
+    if (star_kernel_applies(qo)) {
+        star_sine_functions(qo, ws.faces, x, ws.values.data(), ws.gradients.data());
+        ws.functions_per_tet = 6;
+        return finish_functions(s, x, ws, worst_tet);
+    }
     int n = 0;
     for (const OppositeFace& o : ws.opposite) {
         ws.functions_per_tet = quality_functions(qo, o, x, ws.values.data() + n, ws.gradients.data() + n);
@@ -155,6 +160,17 @@ double evaluate_trial(const QualityOptions& qo, const Setup& s, const Vec3& x, S
     if (hint >= 0 && hint < nt) {
         f = std::min(f, quality(hint));
         if (f <= floor) return f;
+    }
+    if (star_kernel_applies(qo)) {
+        // The whole star, a register of tets at a time (the hint, above the
+        // floor, is evaluated again: it cannot be the first one below).
+        double q;
+        const int bad = star_sine_trial(qo, ws.faces, x, floor, q, values, grads);
+        if (bad >= 0) {
+            hint = bad;
+            return q;
+        }
+        return std::min(f, q);
     }
     for (int t = 0; t < nt; ++t) {
         if (t == hint) continue;
@@ -307,6 +323,7 @@ void gather_star(const TetMesh& mesh, VertexId v, SmoothingWorkspace& ws) {
         const int* f = kFaceVertex[k];
         prepare_opposite_face(mesh.point(tv[f[0]]), mesh.point(tv[f[2]]), mesh.point(tv[f[1]]), ws.opposite[i]);
     }
+    ws.faces.assign(ws.opposite);
 }
 
 bool setup_vertex(const TetMesh& mesh, VertexId v, const SmoothingOptions& opt, SmoothingWorkspace& ws, Setup& s) {

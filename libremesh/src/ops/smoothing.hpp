@@ -41,6 +41,7 @@
 // quality, which therefore strictly improves.
 #include "ops/operation.hpp"
 #include "quality/opposite_face.hpp"
+#include "quality/star_kernel.hpp"
 
 #include <remesh/boundary.hpp>
 #include <remesh/tet_mesh.hpp>
@@ -121,6 +122,7 @@ struct SmoothingWorkspace {
     /// Per star tet: the face (a,b,c) with (a,b,c,v) an even permutation,
     /// with its geometry precomputed (v is the only vertex that moves).
     std::vector<OppositeFace> opposite;
+    StarFaces faces;  ///< the same, structure of arrays (sine measures: the star kernel)
     std::vector<double> values;
     std::vector<Vec3> gradients;
     int functions_per_tet = 0;
