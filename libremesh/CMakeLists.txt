@@ -35,5 +35,18 @@ set_source_files_properties(src/quality/star_kernel.cpp PROPERTIES COMPILE_OPTIO
 # for both library types.
 set_target_properties(remesh PROPERTIES POSITION_INDEPENDENT_CODE ON DEFINE_SYMBOL ""
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+# Release builds with GCC: link-time optimization, and calls inside the
+# library bound to its own definitions (-fno-semantic-interposition), so that
+# the small accessors and quality functions used across files inline (the
+# schedule ran 1-6 % faster, output identical; docs/performance.md).
+option(REMESH_LTO "Link-time optimization of the library in Release builds (GCC)" ON)
+if(REMESH_LTO AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT REMESH_IPO_OK OUTPUT REMESH_IPO_ERROR LANGUAGES CXX)
+  if(REMESH_IPO_OK)
+    set_property(TARGET remesh PROPERTY INTERPROCEDURAL_OPTIMIZATION_RELEASE TRUE)
+    target_compile_options(remesh PRIVATE $<$<CONFIG:Release>:-fno-semantic-interposition>)
+  endif()
+endif()
 
 remesh_install_package()  # cmake/RemeshInstall.cmake

@@ -17,27 +17,37 @@ namespace {
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 constexpr double kPosInf = std::numeric_limits<double>::infinity();
 
-// Parity of the permutation taking (0,1,2,3) to p (true = even).
-bool even_permutation(std::array<int, 4> p) {
-    int swaps = 0;
-    for (int i = 0; i < 4; ++i)
-        while (p[i] != i) {
-            std::swap(p[i], p[p[i]]);
-            ++swaps;
+// (lc, ld) for every (la, lb), la != lb: the two other local indices, ordered
+// so that (la, lb, lc, ld) is an even permutation of (0, 1, 2, 3), worked out
+// at compile time: other_pair runs for every tet of every edge ring walked.
+struct OtherPairs {
+    int v[4][4][2];
+};
+constexpr OtherPairs make_other_pairs() {
+    OtherPairs t{};
+    for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) {
+            if (a == b) continue;
+            int o[2] = {0, 0}, k = 0;
+            for (int i = 0; i < 4; ++i)
+                if (i != a && i != b) o[k++] = i;
+            const int p[4] = {a, b, o[0], o[1]};
+            int inversions = 0;
+            for (int i = 0; i < 4; ++i)
+                for (int j = i + 1; j < 4; ++j) inversions += p[i] > p[j];
+            t.v[a][b][0] = inversions % 2 ? o[1] : o[0];
+            t.v[a][b][1] = inversions % 2 ? o[0] : o[1];
         }
-    return swaps % 2 == 0;
+    return t;
 }
+constexpr OtherPairs kOtherPairs = make_other_pairs();
 
 // Local indices (lc, ld) of the two vertices of t other than a and b, ordered
 // so that orient3d(a, b, c, d) > 0 (t is positively oriented).
 void other_pair(const TetMesh& mesh, TetId t, VertexId a, VertexId b, int& lc, int& ld) {
     const int la = mesh.local_index(t, a), lb = mesh.local_index(t, b);
-    int o[2], k = 0;
-    for (int i = 0; i < 4; ++i)
-        if (i != la && i != lb) o[k++] = i;
-    if (!even_permutation({la, lb, o[0], o[1]})) std::swap(o[0], o[1]);
-    lc = o[0];
-    ld = o[1];
+    lc = kOtherPairs.v[la][lb][0];
+    ld = kOtherPairs.v[la][lb][1];
 }
 
 // Value of triangle (r_i, r_j, r_k), i < j < k, in the DP: the worse of its two

@@ -234,14 +234,11 @@ struct EnvelopeLines {
 /// One step of the walk on line c from α = a: the next breakpoint (at most
 /// `next` on entry) and the line nc taking over there (-1 if none). Lines
 /// that cannot meet the envelope ahead are dropped from `live`.
-template <bool kFirst>
-void envelope_round(const EnvelopeLines& L, const Vec3& d, int c, double a, int& num_live, double& next, int& nc) {
+void envelope_round(const EnvelopeLines& L, int c, double a, int& num_live, double& next, int& nc) {
     const double vc = L.v[c], sc = L.s[c];
-    const int count = kFirst ? L.n : num_live;
     int kept = 0;
-    for (int j = 0; j < count; ++j) {
-        const int i = kFirst ? j : L.live[j];
-        if (kFirst) L.s[i] = L.g[i].dot(d);
+    for (int j = 0; j < num_live; ++j) {
+        const int i = L.live[j];
         const double ds = sc - L.s[i];
         if (!(ds > 0.0)) continue;
         L.live[kept++] = i;
@@ -256,6 +253,22 @@ void envelope_round(const EnvelopeLines& L, const Vec3& d, int c, double a, int&
         }
     }
     num_live = kept;
+}
+
+/// The first round: every slope, then the lines below line c's slope in
+/// ascending order (without branches: about half of them, unpredictably),
+/// then envelope_round's breakpoint search over them — the same lines in the
+/// same order, so the same result. The envelope walk was ~7 % of a schedule.
+void first_envelope_round(const EnvelopeLines& L, const Vec3& d, int c, int& num_live, double& next, int& nc) {
+    for (int i = 0; i < L.n; ++i) L.s[i] = L.g[i].dot(d);
+    const double sc = L.s[c];
+    int kept = 0;
+    for (int i = 0; i < L.n; ++i) {
+        L.live[kept] = i;
+        kept += sc - L.s[i] > 0.0;
+    }
+    num_live = kept;
+    envelope_round(L, c, 0.0, num_live, next, nc);
 }
 
 /// The linearized objective along d, m(α) = min_i (v_i + α s_i), is concave
@@ -276,9 +289,9 @@ double envelope_step(const EnvelopeLines& L, const Vec3& d, double cap, double& 
         double next = cap;
         int nc = -1;
         if (guard == 0)
-            envelope_round<true>(L, d, c, a, num_live, next, nc);  // also computes every slope
+            first_envelope_round(L, d, c, num_live, next, nc);  // also computes every slope
         else
-            envelope_round<false>(L, d, c, a, num_live, next, nc);
+            envelope_round(L, c, a, num_live, next, nc);
         a = next;
         if (nc < 0) break;  // reached the cap
         c = nc;
