@@ -124,3 +124,28 @@ TEST_CASE("star kernel: an empty star writes nothing", "[quality]") {
     REQUIRE(star_sine_trial(qo, soa, Vec3::Zero(), 0.0, q, &v, &g) == -1);
     REQUIRE(q == INFINITY);
 }
+
+TEST_CASE("tet_min_sine: bit-identical to the scalar (biased) min sine", "[quality]") {
+    std::mt19937 rng(1214);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::uniform_int_distribution<int> pick(0, 7);
+    auto point = [&] { return Vec3(u(rng), u(rng), u(rng)); };
+    for (int rep = 0; rep < 20000; ++rep) {
+        Vec3 p[4] = {point(), point(), point(), point()};
+        switch (pick(rng)) {
+            case 0: p[3] = p[0]; break;                         // two vertices coincide
+            case 1: p[2] = 0.5 * (p[0] + p[1]); break;          // collinear face
+            case 2: p[3] = p[0] + (p[1] - p[0]) + (p[2] - p[0]); break;  // flat
+            case 3:  // a Kuhn tet: right angles
+                p[0] = Vec3(0, 0, 0), p[1] = Vec3(1, 0, 0), p[2] = Vec3(1, 1, 0), p[3] = Vec3(1, 1, 1);
+                break;
+            default: break;
+        }
+        for (double bias : {0.75, 1.0}) {
+            const TetMeasures m = tet_measures(p[0], p[1], p[2], p[3], bias);
+            INFO("rep " << rep);
+            REQUIRE(same_bits(tet_min_sine(p[0], p[1], p[2], p[3], false, bias), m.min_sine));
+            REQUIRE(same_bits(tet_min_sine(p[0], p[1], p[2], p[3], true, bias), m.biased_min_sine));
+        }
+    }
+}

@@ -178,6 +178,45 @@ void StarFaces::assign(const std::vector<OppositeFace>& faces) {
     }
 }
 
+// One tet, its faces and edges across the lanes: compute_geometry's four
+// normals n_k = P_k × Q_k with P = (e12, e03, e01, e02), Q = (e13, e02, e03,
+// e01), their norms, the six lengths and the six sines, each lane with the
+// scalar code's operations.
+__attribute__((target_clones("avx2", "default")))
+double tet_min_sine(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, bool biased, double bias) {
+    typedef long vi __attribute__((vector_size(8 * kStarLanes)));
+    auto lanes = [](double x, double y, double z, double w) { return vd{x, y, z, w}; };
+    const V3 p = V3{lanes(c.x(), d.x(), b.x(), c.x()), lanes(c.y(), d.y(), b.y(), c.y()), lanes(c.z(), d.z(), b.z(), c.z())} -
+                 V3{lanes(b.x(), a.x(), a.x(), a.x()), lanes(b.y(), a.y(), a.y(), a.y()), lanes(b.z(), a.z(), a.z(), a.z())};
+    const V3 q = V3{lanes(d.x(), c.x(), d.x(), b.x()), lanes(d.y(), c.y(), d.y(), b.y()), lanes(d.z(), c.z(), d.z(), b.z())} -
+                 V3{lanes(b.x(), a.x(), a.x(), a.x()), lanes(b.y(), a.y(), a.y(), a.y()), lanes(b.z(), a.z(), a.z(), a.z())};
+    const V3 n = cross(p, q);
+    const vd area = 0.5 * vsqrt(dot(n, n));
+    const vd lp = vsqrt(dot(p, p));  // |e12|, |e03|, |e01|, |e02|
+    const Vec3 e23 = d - c;
+    const V3 r{lanes(q.x[0], e23.x(), q.x[0], e23.x()), lanes(q.y[0], e23.y(), q.y[0], e23.y()),
+               lanes(q.z[0], e23.z(), q.z[0], e23.z())};
+    const vd lr = vsqrt(dot(r, r));  // |e13|, |e23|, ...
+    const double volume = -((n.x[3] * p.x[1] + n.y[3] * p.y[1]) + n.z[3] * p.z[1]) / 6.0;  // -n3·e03 / 6
+    // Edges 0-3 (kEdgeVertex: 01, 02, 03, 12) and 4-5 (13, 23), faces per kFacesOfEdge.
+    const vd len[2] = {__builtin_shuffle(lp, vi{2, 3, 1, 0}), lr};
+    const vi face_k[2] = {vi{2, 1, 1, 0}, vi{0, 0, 0, 0}}, face_l[2] = {vi{3, 3, 2, 3}, vi{2, 1, 2, 1}};
+    double worst = INFINITY;
+    for (int h = 0; h < 2; ++h) {
+        const vd ak = __builtin_shuffle(area, face_k[h]), al = __builtin_shuffle(area, face_l[h]);
+        const vd aa = ak * al;
+        vd sine = 1.5 * volume * len[h] / aa;
+        sine = aa > 0.0 ? sine : vd{};
+        if (biased) {
+            const V3 nk{__builtin_shuffle(n.x, face_k[h]), __builtin_shuffle(n.y, face_k[h]), __builtin_shuffle(n.z, face_k[h])};
+            const V3 nl{__builtin_shuffle(n.x, face_l[h]), __builtin_shuffle(n.y, face_l[h]), __builtin_shuffle(n.z, face_l[h])};
+            sine = dot(nk, nl) > 1e-12 * (4.0 * ak * al) ? sine * bias : sine;
+        }
+        for (int e = 0; e < (h == 0 ? 4 : 2); ++e) worst = sine[e] < worst ? sine[e] : worst;  // min_sine_value's order
+    }
+    return worst;
+}
+
 bool star_kernel_applies(const QualityOptions& opt) {
     return !opt.tensor && (opt.measure == Measure::min_sine || opt.measure == Measure::biased_min_sine);
 }

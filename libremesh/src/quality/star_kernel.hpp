@@ -35,6 +35,10 @@ private:
     std::vector<double> m_data;
 };
 
+/// The (biased) min-sine quality of tet (a, b, c, d) with its faces and edges
+/// across the lanes: tet_quality's value for the sine measures, bit for bit.
+double tet_min_sine(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, bool biased, double bias);
+
 /// Whether the star kernel evaluates @p opt: the (biased) min-sine measures
 /// of isotropic space. Others go through quality_functions tet by tet.
 bool star_kernel_applies(const QualityOptions& opt);
