@@ -27,8 +27,6 @@ target_compile_options(remesh PRIVATE -Wall -Wextra -Wno-unused-parameter)
 # them (-march=native, the AVX2 clones of quality/star_kernel.cpp): results
 # stay bit-identical across CPUs and between the scalar and the SIMD kernels.
 target_compile_options(remesh PRIVATE -ffp-contract=off)
-# The star kernel's lane loops of sqrt vectorize only without errno.
-set_source_files_properties(src/quality/star_kernel.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 # REMESH_SHARED (top-level CMakeLists.txt) picks shared or static. No export
 # macros: every symbol has default visibility (tests and benches call internal
 # functions), so no remesh_EXPORTS define either, and the objects are the same

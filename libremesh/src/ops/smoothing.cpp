@@ -399,8 +399,12 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
     ws.iterations = 0;
     ws.objective_before = ws.objective_after = 0.0;
     ws.worst_tet_before = ws.worst_tet_after = 0.0;
-    ws.star.clear();
-    if (!vertex_movable(mesh, v, opt.boundary)) return false;
+    const bool star_known = ws.star_of == v;
+    ws.star_of = kNone;
+    if (!vertex_movable(mesh, v, opt.boundary)) {
+        ws.star.clear();
+        return false;
+    }
 
     const auto t_start = std::chrono::steady_clock::now();
     OpCounter* counter = ctx.stats ? &(*ctx.stats)[OpKind::smoothing] : nullptr;
@@ -414,7 +418,7 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
         return moved;
     };
 
-    mesh.vertex_star(v, ws.star);
+    if (!star_known) mesh.vertex_star(v, ws.star);
     if (ws.star.empty()) return finish(false);
     gather_star(mesh, v, ws);
     Setup s;

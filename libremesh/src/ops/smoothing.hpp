@@ -117,6 +117,10 @@ struct SmoothingWorkspace {
     double worst_tet_after = 0.0;       ///< ... after (== before if not moved)
     /// Incident tets of the vertex (the changed tets when moved).
     std::vector<TetId> star;
+    /// Set by a caller that has just filled `star` with vertex_star(v) of the
+    /// current mesh (the smoothing pass's convergence test), so that
+    /// smooth_vertex(v) need not walk it again. Every call resets it.
+    VertexId star_of = kNone;
 
     // ---- scratch ---------------------------------------------------------
     /// Per star tet: the face (a,b,c) with (a,b,c,v) an even permutation,

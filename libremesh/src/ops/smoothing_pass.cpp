@@ -73,6 +73,7 @@ void SmoothingPass::run_speculative(TetMesh& mesh, const OpContext& ctx, Specula
                 return false;
             }
         }
+        if (m_remember) ws.star_of = v;  // star_signature just gathered it
         const bool ok = smooth_vertex(m, v, m_options, c, ws);
         star_region();
         if (ok) {
@@ -98,6 +99,7 @@ void SmoothingPass::run_speculative(TetMesh& mesh, const OpContext& ctx, Specula
                 sig = star_signature(mesh, v, m_ws.star);
                 auto it = m_converged.find(v);
                 if (it != m_converged.end() && it->second == sig) return false;
+                m_ws.star_of = v;
             }
             if (!smooth_vertex(mesh, v, m_options, cctx, m_ws)) {
                 if (m_remember) m_converged[v] = sig;
@@ -163,6 +165,7 @@ SmoothingPassResult SmoothingPass::run(TetMesh& mesh, const std::vector<TetId>& 
                 sig = star_signature(mesh, v, m_ws.star);
                 auto it = m_converged.find(v);
                 if (it != m_converged.end() && it->second == sig) continue;
+                m_ws.star_of = v;
             }
             ++res.attempted;
             if (smooth_vertex(mesh, v, m_options, ctx, m_ws)) {

@@ -25,10 +25,14 @@ REMESH_LANES vd load(const double* p) {
     return x;
 }
 REMESH_LANES vd splat(double s) { return vd{} + s; }
+// Two SSE2 square roots (baseline x86-64, so in every clone): written out
+// because a loop of std::sqrt vectorizes only without errno, and the flag
+// does not survive link-time optimization. IEEE sqrt: the scalar's result.
+typedef double v2 __attribute__((vector_size(16)));
 REMESH_LANES vd vsqrt(vd x) {
-    vd r;
-    for (int i = 0; i < kStarLanes; ++i) r[i] = __builtin_sqrt(x[i]);
-    return r;
+    static_assert(kStarLanes == 4, "two halves of two lanes");
+    const v2 lo = __builtin_ia32_sqrtpd(v2{x[0], x[1]}), hi = __builtin_ia32_sqrtpd(v2{x[2], x[3]});
+    return vd{lo[0], lo[1], hi[0], hi[1]};
 }
 
 struct V3 {
