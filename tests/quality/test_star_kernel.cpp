@@ -91,6 +91,10 @@ void check_star(const QualityOptions& qo, const Star& s) {
 }  // namespace
 
 TEST_CASE("star kernel: bit-identical to quality_functions for the sine measures", "[quality]") {
+    if (!kSimdKernels) {
+        WARN("scalar build: no SIMD kernels to compare");
+        return;
+    }
     std::mt19937 rng(20261214);
     for (Measure m : {Measure::min_sine, Measure::biased_min_sine}) {
         QualityOptions qo;
@@ -126,6 +130,10 @@ TEST_CASE("star kernel: an empty star writes nothing", "[quality]") {
 }
 
 TEST_CASE("tet_min_sine: bit-identical to the scalar (biased) min sine", "[quality]") {
+    if (!kSimdKernels) {
+        WARN("scalar build: no SIMD kernels to compare");
+        return;
+    }
     std::mt19937 rng(1214);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     std::uniform_int_distribution<int> pick(0, 7);

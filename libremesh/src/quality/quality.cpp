@@ -405,7 +405,8 @@ int iso_functions(const QualityOptions& opt, const Geometry& g, double values[6]
 }
 
 double iso_quality(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-    if (opt.measure == Measure::min_sine || opt.measure == Measure::biased_min_sine)  // the same number, in lanes
+    // The sine measures: the same number, computed in SIMD lanes.
+    if (kSimdKernels && (opt.measure == Measure::min_sine || opt.measure == Measure::biased_min_sine))
         return tet_min_sine(a, b, c, d, opt.measure == Measure::biased_min_sine, opt.obtuse_bias);
     Geometry g;
     compute_geometry(a, b, c, d, g);
@@ -498,7 +499,7 @@ void prepare_opposite_face(const Vec3& a, const Vec3& b, const Vec3& c, Opposite
 
 double tet_quality(const QualityOptions& opt, const OppositeFace& f, const Vec3& d) {
     if (opt.tensor) return tet_quality(opt, f.a, f.b, f.c, d);  // E depends on d through the barycenter
-    if (opt.measure == Measure::min_sine || opt.measure == Measure::biased_min_sine)
+    if (kSimdKernels && (opt.measure == Measure::min_sine || opt.measure == Measure::biased_min_sine))
         return tet_min_sine(f.a, f.b, f.c, d, opt.measure == Measure::biased_min_sine, opt.obtuse_bias);
     Geometry g;
     compute_geometry(f, d, g);

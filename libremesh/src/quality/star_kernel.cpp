@@ -10,9 +10,21 @@
 #include <algorithm>
 #include <cmath>
 
+namespace remesh {
+
+#if !defined(__GNUC__) || defined(__clang__) || !defined(__x86_64__)
+// Scalar builds (see kSimdKernels): nothing calls the kernels.
+void StarFaces::assign(const std::vector<OppositeFace>& faces) { m_size = static_cast<int>(faces.size()); }
+bool star_kernel_applies(const QualityOptions&) { return false; }
+void star_sine_functions(const QualityOptions&, const StarFaces&, const Vec3&, double*, Vec3*) {}
+int star_sine_trial(const QualityOptions&, const StarFaces&, const Vec3&, double, double& quality, double*, Vec3*) {
+    quality = INFINITY;
+    return -1;
+}
+double tet_min_sine(const Vec3&, const Vec3&, const Vec3&, const Vec3&, bool, double) { return NAN; }
+#else
 #pragma GCC diagnostic ignored "-Wpsabi"  // 256-bit vectors inside always-inline helpers only
 
-namespace remesh {
 namespace {
 
 typedef double vd __attribute__((vector_size(8 * kStarLanes)));
@@ -25,6 +37,7 @@ REMESH_LANES vd load(const double* p) {
     return x;
 }
 REMESH_LANES vd splat(double s) { return vd{} + s; }
+REMESH_LANES vd lanes(double x, double y, double z, double w) { return vd{x, y, z, w}; }
 // Two SSE2 square roots (baseline x86-64, so in every clone): written out
 // because a loop of std::sqrt vectorizes only without errno, and the flag
 // does not survive link-time optimization. IEEE sqrt: the scalar's result.
@@ -34,6 +47,12 @@ REMESH_LANES vd vsqrt(vd x) {
     const v2 lo = __builtin_ia32_sqrtpd(v2{x[0], x[1]}), hi = __builtin_ia32_sqrtpd(v2{x[2], x[3]});
     return vd{lo[0], lo[1], hi[0], hi[1]};
 }
+
+/// Lane i of the result is lane idx[i] of x (compiles to a permutation).
+struct Lanes {
+    int i[kStarLanes];
+};
+REMESH_LANES vd permute(vd x, const Lanes& idx) { return vd{x[idx.i[0]], x[idx.i[1]], x[idx.i[2]], x[idx.i[3]]}; }
 
 struct V3 {
     vd x, y, z;
@@ -188,8 +207,6 @@ void StarFaces::assign(const std::vector<OppositeFace>& faces) {
 // scalar code's operations.
 __attribute__((target_clones("avx2", "default")))
 double tet_min_sine(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, bool biased, double bias) {
-    typedef long vi __attribute__((vector_size(8 * kStarLanes)));
-    auto lanes = [](double x, double y, double z, double w) { return vd{x, y, z, w}; };
     const V3 p = V3{lanes(c.x(), d.x(), b.x(), c.x()), lanes(c.y(), d.y(), b.y(), c.y()), lanes(c.z(), d.z(), b.z(), c.z())} -
                  V3{lanes(b.x(), a.x(), a.x(), a.x()), lanes(b.y(), a.y(), a.y(), a.y()), lanes(b.z(), a.z(), a.z(), a.z())};
     const V3 q = V3{lanes(d.x(), c.x(), d.x(), b.x()), lanes(d.y(), c.y(), d.y(), b.y()), lanes(d.z(), c.z(), d.z(), b.z())} -
@@ -203,17 +220,18 @@ double tet_min_sine(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, 
     const vd lr = vsqrt(dot(r, r));  // |e13|, |e23|, ...
     const double volume = -((n.x[3] * p.x[1] + n.y[3] * p.y[1]) + n.z[3] * p.z[1]) / 6.0;  // -n3·e03 / 6
     // Edges 0-3 (kEdgeVertex: 01, 02, 03, 12) and 4-5 (13, 23), faces per kFacesOfEdge.
-    const vd len[2] = {__builtin_shuffle(lp, vi{2, 3, 1, 0}), lr};
-    const vi face_k[2] = {vi{2, 1, 1, 0}, vi{0, 0, 0, 0}}, face_l[2] = {vi{3, 3, 2, 3}, vi{2, 1, 2, 1}};
+    constexpr Lanes kLengthOrder{2, 3, 1, 0};
+    const vd len[2] = {permute(lp, kLengthOrder), lr};
+    constexpr Lanes face_k[2] = {{2, 1, 1, 0}, {0, 0, 0, 0}}, face_l[2] = {{3, 3, 2, 3}, {2, 1, 2, 1}};
     double worst = INFINITY;
     for (int h = 0; h < 2; ++h) {
-        const vd ak = __builtin_shuffle(area, face_k[h]), al = __builtin_shuffle(area, face_l[h]);
+        const vd ak = permute(area, face_k[h]), al = permute(area, face_l[h]);
         const vd aa = ak * al;
         vd sine = 1.5 * volume * len[h] / aa;
         sine = aa > 0.0 ? sine : vd{};
         if (biased) {
-            const V3 nk{__builtin_shuffle(n.x, face_k[h]), __builtin_shuffle(n.y, face_k[h]), __builtin_shuffle(n.z, face_k[h])};
-            const V3 nl{__builtin_shuffle(n.x, face_l[h]), __builtin_shuffle(n.y, face_l[h]), __builtin_shuffle(n.z, face_l[h])};
+            const V3 nk{permute(n.x, face_k[h]), permute(n.y, face_k[h]), permute(n.z, face_k[h])};
+            const V3 nl{permute(n.x, face_l[h]), permute(n.y, face_l[h]), permute(n.z, face_l[h])};
             sine = dot(nk, nl) > 1e-12 * (4.0 * ak * al) ? sine * bias : sine;
         }
         for (int e = 0; e < (h == 0 ? 4 : 2); ++e) worst = sine[e] < worst ? sine[e] : worst;  // min_sine_value's order
@@ -264,5 +282,7 @@ int star_sine_trial(const QualityOptions& opt, const StarFaces& star, const Vec3
     quality = worst;
     return -1;
 }
+
+#endif
 
 }  // namespace remesh

@@ -18,6 +18,16 @@ namespace remesh {
 /// Tets evaluated together (one 256-bit register of doubles).
 constexpr int kStarLanes = 4;
 
+/// The kernels use GCC's vector extensions and function clones; other
+/// compilers (clang rejects 256-bit vector values without AVX) take the
+/// scalar path: star_kernel_applies() is false and quality.cpp does not call
+/// tet_min_sine. The results are the same either way.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+constexpr bool kSimdKernels = true;
+#else
+constexpr bool kSimdKernels = false;
+#endif
+
 /// The opposite faces of a star, field-major and padded to a multiple of
 /// kStarLanes (padding lanes repeat the last face, so they compute finite
 /// numbers that nobody reads).
