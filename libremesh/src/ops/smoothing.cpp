@@ -157,13 +157,14 @@ double evaluate_trial(const QualityOptions& qo, const Setup& s, const Vec3& x, S
         f = quadric_quality(s, x);
         if (f <= floor) return f;
     }
-    if (hint >= 0 && hint < nt) {
-        f = std::min(f, quality(hint));
-        if (f <= floor) return f;
-    }
     if (star_kernel_applies(qo)) {
-        // The whole star, a register of tets at a time (the hint, above the
-        // floor, is evaluated again: it cannot be the first one below).
+        // The tet found bad last time first, its value alone (tet_quality:
+        // the same number); then the whole star, a register of tets at a
+        // time (the hint, above the floor, cannot be the first one below).
+        if (hint >= 0 && hint < nt) {
+            f = std::min(f, tet_quality(qo, ws.opposite[hint], x));
+            if (f <= floor) return f;
+        }
         double q;
         const int bad = star_sine_trial(qo, ws.faces, x, floor, q, values, grads);
         if (bad >= 0) {
@@ -171,6 +172,10 @@ double evaluate_trial(const QualityOptions& qo, const Setup& s, const Vec3& x, S
             return q;
         }
         return std::min(f, q);
+    }
+    if (hint >= 0 && hint < nt) {
+        f = std::min(f, quality(hint));
+        if (f <= floor) return f;
     }
     for (int t = 0; t < nt; ++t) {
         if (t == hint) continue;
