@@ -341,7 +341,6 @@ void gather_star(const TetMesh& mesh, VertexId v, SmoothingWorkspace& ws) {
         const int* f = kFaceVertex[k];
         prepare_opposite_face(mesh.point(tv[f[0]]), mesh.point(tv[f[2]]), mesh.point(tv[f[1]]), ws.opposite[i]);
     }
-    ws.faces.assign(ws.opposite);
 }
 
 bool setup_vertex(const TetMesh& mesh, VertexId v, const SmoothingOptions& opt, SmoothingWorkspace& ws, Setup& s) {
@@ -426,6 +425,7 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
     if (!star_known) mesh.vertex_star(v, ws.star);
     if (ws.star.empty()) return finish(false);
     gather_star(mesh, v, ws);
+    if (star_kernel_applies(ctx.quality)) ws.faces.assign(ws.opposite);
     Setup s;
     if (!setup_vertex(mesh, v, opt, ws, s)) return finish(false);
 

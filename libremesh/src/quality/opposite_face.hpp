@@ -11,6 +11,13 @@
 
 namespace remesh {
 
+/// The two faces containing edge e (kEdgeVertex order): the faces opposite
+/// the two vertices not on the edge.
+constexpr int kEdgeFaces[6][2] = {{2, 3}, {1, 3}, {1, 2}, {0, 3}, {0, 2}, {0, 1}};
+
+/// The measures whose quality functions are the six (biased) dihedral sines.
+inline bool sine_measure(Measure m) { return m == Measure::min_sine || m == Measure::biased_min_sine; }
+
 /// The fixed face (a, b, c) of a tet (a, b, c, d) with precomputed geometry.
 struct OppositeFace {
     Vec3 a, b, c;

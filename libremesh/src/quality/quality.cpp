@@ -27,10 +27,6 @@ constexpr double kSqrt3 = 1.7320508075688772935;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kObtuseTolerance = 1e-12;
 
-/// The two faces containing edge e (kEdgeVertex order): the faces opposite the
-/// two vertices not on the edge.
-constexpr int kEdgeFaces[6][2] = {{2, 3}, {1, 3}, {1, 2}, {0, 3}, {0, 2}, {0, 1}};
-
 /// Quantities of Figure 2.3 / Table 2.2 shared by all measures.
 struct Geometry {
     Vec3 e01, e02, e03, e12, e13, e23;  // edge vectors e_ij = p_j - p_i
@@ -406,7 +402,7 @@ int iso_functions(const QualityOptions& opt, const Geometry& g, double values[6]
 
 double iso_quality(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
     // The sine measures: the same number, computed in SIMD lanes.
-    if (kSimdKernels && (opt.measure == Measure::min_sine || opt.measure == Measure::biased_min_sine))
+    if (kSimdKernels && sine_measure(opt.measure))
         return tet_min_sine(a, b, c, d, opt.measure == Measure::biased_min_sine, opt.obtuse_bias);
     Geometry g;
     compute_geometry(a, b, c, d, g);
@@ -499,7 +495,7 @@ void prepare_opposite_face(const Vec3& a, const Vec3& b, const Vec3& c, Opposite
 
 double tet_quality(const QualityOptions& opt, const OppositeFace& f, const Vec3& d) {
     if (opt.tensor) return tet_quality(opt, f.a, f.b, f.c, d);  // E depends on d through the barycenter
-    if (kSimdKernels && (opt.measure == Measure::min_sine || opt.measure == Measure::biased_min_sine))
+    if (kSimdKernels && sine_measure(opt.measure))
         return tet_min_sine(f.a, f.b, f.c, d, opt.measure == Measure::biased_min_sine, opt.obtuse_bias);
     Geometry g;
     compute_geometry(f, d, g);
@@ -516,7 +512,7 @@ int quality_functions(const QualityOptions& opt, const OppositeFace& f, const Ve
 
 int quality_functions_if_above(const QualityOptions& opt, const OppositeFace& f, const Vec3& d, double floor,
                                double& quality, double values[6], Vec3 gradients[6]) {
-    const bool sines = opt.measure == Measure::min_sine || opt.measure == Measure::biased_min_sine;
+    const bool sines = sine_measure(opt.measure);
     if (opt.tensor || !sines) {  // the gradients cost little more than the values here
         const int n = quality_functions(opt, f, d, values, gradients);
         quality = n == 1 ? values[0] : min_value(values, n);  // the smooth measures: the value itself

@@ -70,9 +70,6 @@ enum Field {
     kFields
 };
 
-/// The faces containing edge e (quality.cpp, kEdgeFaces).
-constexpr int kFacesOfEdge[6][2] = {{2, 3}, {1, 3}, {1, 2}, {0, 3}, {0, 2}, {0, 1}};
-
 /// quality.cpp's Geometry for kStarLanes tets.
 struct Geometry {
     V3 e01, e02, e12, e03, e13, e23;
@@ -114,7 +111,7 @@ REMESH_LANES vd sines(const Geometry& g, bool biased, double bias, vd value[6], 
     const vd zero{};
     vd q = splat(INFINITY);
     for (int e = 0; e < 6; ++e) {
-        const int k = kFacesOfEdge[e][0], l = kFacesOfEdge[e][1];
+        const int k = kEdgeFaces[e][0], l = kEdgeFaces[e][1];
         const vd aa = g.area[k] * g.area[l];
         vd s = 1.5 * g.volume * g.len[e] / aa;
         s = aa > 0.0 ? s : zero;
@@ -161,7 +158,7 @@ REMESH_LANES void sine_gradients(const Geometry& g, bool biased, double bias, co
     gl[5] = unit(g.e23, g.len[5]);
     const vd v = g.volume;
     for (int e = 0; e < 6; ++e) {
-        const int k = kFacesOfEdge[e][0], l = kFacesOfEdge[e][1];
+        const int k = kEdgeFaces[e][0], l = kEdgeFaces[e][1];
         const vd ak = g.area[k], al = g.area[l], ell = g.len[e];
         const auto valid = (ak > 0.0) & (al > 0.0);
         const vd c = 1.5 / (ak * al), vl = v * ell;
@@ -177,12 +174,12 @@ REMESH_LANES void sine_gradients(const Geometry& g, bool biased, double bias, co
     }
 }
 
-REMESH_LANES void store(int t, int lanes, const vd value[6], const V3* grad, double* values, Vec3* gradients) {
+REMESH_LANES void store(int t, int lanes, const vd value[6], const V3 grad[6], double* values, Vec3* gradients) {
     for (int i = 0; i < lanes; ++i)
-        for (int e = 0; e < 6; ++e) values[6 * (t + i) + e] = value[e][i];
-    if (grad)
-        for (int i = 0; i < lanes; ++i)
-            for (int e = 0; e < 6; ++e) gradients[6 * (t + i) + e] = Vec3(grad[e].x[i], grad[e].y[i], grad[e].z[i]);
+        for (int e = 0; e < 6; ++e) {
+            values[6 * (t + i) + e] = value[e][i];
+            gradients[6 * (t + i) + e] = Vec3(grad[e].x[i], grad[e].y[i], grad[e].z[i]);
+        }
 }
 
 }  // namespace
@@ -219,7 +216,7 @@ double tet_min_sine(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, 
                lanes(q.z[0], e23.z(), q.z[0], e23.z())};
     const vd lr = vsqrt(dot(r, r));  // |e13|, |e23|, ...
     const double volume = -((n.x[3] * p.x[1] + n.y[3] * p.y[1]) + n.z[3] * p.z[1]) / 6.0;  // -n3·e03 / 6
-    // Edges 0-3 (kEdgeVertex: 01, 02, 03, 12) and 4-5 (13, 23), faces per kFacesOfEdge.
+    // Edges 0-3 (kEdgeVertex: 01, 02, 03, 12) and 4-5 (13, 23), faces per kEdgeFaces.
     constexpr Lanes kLengthOrder{2, 3, 1, 0};
     const vd len[2] = {permute(lp, kLengthOrder), lr};
     constexpr Lanes face_k[2] = {{2, 1, 1, 0}, {0, 0, 0, 0}}, face_l[2] = {{3, 3, 2, 3}, {2, 1, 2, 1}};
@@ -240,7 +237,7 @@ double tet_min_sine(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, 
 }
 
 bool star_kernel_applies(const QualityOptions& opt) {
-    return !opt.tensor && (opt.measure == Measure::min_sine || opt.measure == Measure::biased_min_sine);
+    return !opt.tensor && sine_measure(opt.measure);
 }
 
 __attribute__((target_clones("avx2", "default")))
