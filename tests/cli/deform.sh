@@ -20,7 +20,7 @@ def quality(path):  # remesh quality --json, with its stderr in the failure mess
 rows = list(csv.DictReader(open(os.path.join(out, "steps.csv"))))
 assert len(rows) == 12, "expected 12 steps, got %d" % len(rows)
 assert list(rows[0].keys()) == ["step", "min_dihedral", "max_dihedral", "inverted", "tets", "remeshed_volume_step",
-                                "remeshed_volume_cumulative", "seconds"], rows[0].keys()
+                                "remeshed_volume_cumulative", "seconds", "substeps"], rows[0].keys()
 frames = sorted(glob.glob(os.path.join(out, "step_*.vtu")))
 assert len(frames) == 13, "expected 13 frames, got %d" % len(frames)
 pvd = open(os.path.join(out, "deform.pvd")).read()
@@ -53,10 +53,19 @@ PY
 "$REMESH" deform "$DATA/cube1k.node" -o "$tmp/none" --motion pinch --steps 3 --schedule none --prepare none --no-vtu --quiet \
     || { echo "FAIL deform --schedule none"; fail=1; }
 [ -e "$tmp/none/steps.csv" ] && [ ! -e "$tmp/none/deform.pvd" ] || { echo "FAIL --no-vtu outputs"; fail=1; }
-for bad in "--motion wobble" "--steps 0" "--schedule later" "--min-angle 80" "--boundary soft" "--axis w"; do
+for bad in "--motion wobble" "--steps 0" "--schedule later" "--min-angle 80" "--boundary soft" "--axis w" "--max-substeps 0"; do
     err="$("$REMESH" deform "$DATA/cube1k.node" -o "$tmp/bad" $bad 2>&1 >/dev/null)"; rc=$?
     if [ $rc -ne 2 ] || [ -e "$tmp/bad" ]; then echo "FAIL '$bad': exit $rc: $err"; fail=1; else echo "ok   '$bad': $err"; fi
 done
+# A motion that must invert with one sub-step per step: everything is
+# written, then exit 3 with a message naming the step and the count.
+err="$("$REMESH" deform "$DATA/cube1k.node" -o "$tmp/inv" --motion twist --steps 1 --max-substeps 1 --prepare none --quiet 2>&1 >/dev/null)"; rc=$?
+if [ $rc -ne 3 ] || [ ! -e "$tmp/inv/deform.pvd" ] || [ ! -e "$tmp/inv/step_0001.vtu" ] \
+    || ! grep -q "first: step 1" <<<"$err" || ! grep -q "inverted tets" <<<"$err"; then
+    echo "FAIL inverting motion with --max-substeps 1: exit $rc: $err"; fail=1
+else
+    echo "ok   inverting motion with --max-substeps 1: exit 3: $err"
+fi
 err="$("$REMESH" deform "$DATA/missing.node" -o "$tmp/bad2" 2>&1 >/dev/null)"; rc=$?
 [ $rc -eq 2 ] && [ ! -e "$tmp/bad2" ] || { echo "FAIL missing input: exit $rc: $err"; fail=1; }
 exit $fail

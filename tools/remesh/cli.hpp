@@ -11,7 +11,9 @@
 namespace remesh::cli {
 
 /// Exit codes: 0 success, 1 internal error, 2 bad input or options.
-enum ExitCode { kOk = 0, kInternal = 1, kBadInput = 2 };
+/// 3: the run finished and wrote everything, but a written result holds an
+/// inverted tet (deform: a frame whose step could not be repaired).
+enum ExitCode { kOk = 0, kInternal = 1, kBadInput = 2, kInvertedResult = 3 };
 
 /// A subcommand: registered on the app, run when selected.
 struct Command {

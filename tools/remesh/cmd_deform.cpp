@@ -30,7 +30,7 @@ struct DeformArgs {
     std::string input, output, motion = "twist", schedule = "dynamic", boundary = "quadric", axis = "auto";
     std::string prepare = "static", passes = "auto";
     double prepare_time = 120;
-    int steps = 90, every = 1;
+    int steps = 90, every = 1, max_substeps = DynamicOptions{}.max_substeps;
     bool back = false, quiet = false, no_vtu = false, check = false;
     int threads = 0;
     double min_angle = 10, max_angle = 170;
@@ -115,6 +115,7 @@ int run_deform(const DeformArgs& a) {
     opt.check_each_step = a.check;
     opt.quality.threads = a.threads;
     opt.pass_scheduling = pass_scheduling(a.passes);
+    opt.max_substeps = a.max_substeps;
 
     validate_dynamic_options(opt);
     if (a.prepare != "static" && a.prepare != "none")
@@ -150,7 +151,8 @@ int run_deform(const DeformArgs& a) {
     if (ec) throw IoError(a.output, 0, "cannot create the output directory: " + ec.message());
     std::ofstream csv(out / "steps.csv");
     if (!csv) throw IoError((out / "steps.csv").string(), 0, "cannot create the file");
-    csv << "step,min_dihedral,max_dihedral,inverted,tets,remeshed_volume_step,remeshed_volume_cumulative,seconds\n"
+    csv << "step,min_dihedral,max_dihedral,inverted,tets,remeshed_volume_step,remeshed_volume_cumulative,seconds,"
+           "substeps\n"
         << std::setprecision(10);
 
     const bool tty = isatty(2) && !a.quiet;
@@ -170,28 +172,39 @@ int run_deform(const DeformArgs& a) {
 
     const long total = a.back ? 2L * a.steps : a.steps;
     double worst_min = 180, worst_max = 0, seconds = 0;
-    long failed = 0, inverted_steps = 0;
+    long failed = 0, inverted_steps = 0, substeps = 0, first_inverted = 0, most_inverted = 0;
     StepResult last;
-    std::vector<std::uint8_t> fixed(rest.size());
+    // The clamped vertices are the input's vertices in the clamped region,
+    // fixed once: the mesher carries the flags through its steps, and the
+    // vertices it creates later stay free. (Re-deriving the flags from
+    // transferred rest positions would freeze new vertices near the clamp,
+    // whose rest positions are interpolated, while the motion still moves
+    // them: tets of four such vertices could neither follow nor be repaired.)
+    {
+        std::vector<std::uint8_t> fixed(rest.size());
+        for (size_t i = 0; i < rest.size(); ++i) fixed[i] = motion.fixed(rest[i]) ? 1 : 0;
+        mesher.set_fixed(fixed);
+    }
     for (long k = 1; k <= total; ++k) {
         const double s = k <= a.steps ? double(k) / a.steps : double(2 * a.steps - k) / a.steps;
         std::vector<Vec3> pos(rest.size());
-        for (size_t i = 0; i < rest.size(); ++i) {
-            pos[i] = motion.position(rest[i], s);
-            fixed[i] = motion.fixed(rest[i]) ? 1 : 0;
-        }
-        mesher.set_fixed(fixed);
+        for (size_t i = 0; i < rest.size(); ++i) pos[i] = motion.position(rest[i], s);
         StepResult r = mesher.step(pos);
         if (!r.transfer.identity) rest = transfer_vertex_field(r.transfer, rest);
-        fixed.resize(rest.size());
         const StepStats& st = r.stats;
         worst_min = std::min(worst_min, st.min_dihedral);
         worst_max = std::max(worst_max, st.max_dihedral);
         seconds += st.seconds;
         if (r.status == StepStatus::bounds_not_met) ++failed;
-        if (st.inverted_after > 0) ++inverted_steps;
+        substeps += st.substeps;
+        if (st.inverted_after > 0) {
+            ++inverted_steps;
+            if (!first_inverted) first_inverted = k;
+            most_inverted = std::max(most_inverted, st.inverted_after);
+        }
         csv << k << ',' << st.min_dihedral << ',' << st.max_dihedral << ',' << st.inverted_after << ',' << st.tets
-            << ',' << st.remeshed_volume << ',' << st.cumulative_remeshed_volume << ',' << st.seconds << std::endl;
+            << ',' << st.remeshed_volume << ',' << st.cumulative_remeshed_volume << ',' << st.seconds << ','
+            << st.substeps << std::endl;
         if (k % a.every == 0 || k == total) write_frame(k, &r);
         if (tty)
             std::cerr << "\rstep " << k << "/" << total << std::fixed << std::setprecision(2) << "  dihedral "
@@ -209,10 +222,18 @@ int run_deform(const DeformArgs& a) {
                   << " deg, cumulative remeshed volume " << 100.0 * mesher.cumulative_remeshed_volume() << "% ("
                   << 100.0 * mesher.cumulative_remeshed_volume(false) << "% excluding smoothing), "
                   << (failed ? std::to_string(failed) + " steps out of bounds, " : "") << inverted_steps
-                  << " steps with inverted tets, " << last.stats.tets << " tets, " << seconds << " s remeshing\n"
+                  << " steps with inverted tets, " << substeps << " sub-steps, " << last.stats.tets << " tets, "
+                  << seconds << " s remeshing\n"
                   << "wrote " << (out / "steps.csv").string();
         if (!a.no_vtu) std::cout << " and " << (out / "deform.pvd").string() << " (" << frames.size() << " frames)";
         std::cout << "\n";
+    }
+    if (inverted_steps > 0) {
+        // Everything is written (the frames show where); the run still failed.
+        std::cerr << "remesh deform: error: " << inverted_steps << " step" << (inverted_steps > 1 ? "s" : "")
+                  << " ended with inverted tets (first: step " << first_inverted << ", at most " << most_inverted
+                  << " inverted tets in a step); raise --max-substeps or use smaller steps\n";
+        return kInvertedResult;
     }
     return kOk;
 }
@@ -241,6 +262,9 @@ Command register_deform(CLI::App& app) {
     sub->add_option("--prepare", a->prepare, "Improve the input first: static|none")->capture_default_str();
     add_passes_option(sub, a->passes, "each step's repair (and --prepare static) passes");
     sub->add_option("--prepare-time", a->prepare_time, "Time limit of the preparation (seconds)")->capture_default_str();
+    sub->add_option("--max-substeps", a->max_substeps,
+                    "Cap on the safe sub-steps of one step (1: apply each step's motion at once)")
+        ->capture_default_str();
     sub->add_option("--every", a->every, "Write a VTU every this many steps")->capture_default_str();
     sub->add_flag("--no-vtu", a->no_vtu, "Write only steps.csv");
     sub->add_flag("--check", a->check, "Run the consistency checker after every step");

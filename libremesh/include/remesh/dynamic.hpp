@@ -63,6 +63,16 @@ struct DynamicOptions {
     BoundaryMode boundary = BoundaryMode::quadric;   ///< how boundary vertices may move (§3.2.5)
     double quadric_offset = 0.8;   ///< α of quadric smoothing
     double quadric_scale = 500.0;  ///< β of quadric smoothing
+    /// Degrees; with the quadric boundary only. Boundary edge removal and
+    /// 2-2 boundary flips also act on boundary edges whose two faces fold by
+    /// up to this angle (and have the same marker), so that the surface
+    /// triangulation can follow a shearing motion (a twisted bar's faces are
+    /// helicoids: no two of their faces are coplanar, and without such flips
+    /// the surface triangles only stretch). Each such flip moves the surface
+    /// by the tet between the old and the new pair of faces; sharp features
+    /// (faces meeting at more than this angle) are never flipped. 0: exactly
+    /// flat boundary edges only (the domain is kept).
+    double boundary_flip_angle = 20.0;
     DynamicSchedule schedule = DynamicSchedule::dynamic;
     bool topological = true;        ///< edge/face removal passes (§8.1)
     bool contraction = true;        ///< edge contraction pass
@@ -91,6 +101,22 @@ struct DynamicOptions {
     /// the result is the same for any thread count.
     PassScheduling pass_scheduling = PassScheduling::automatic;
     long speculative_min_tets = 100000;  ///< see pass_scheduling
+    /// Safe sub-steps. A step moves the vertices along straight lines from
+    /// their current to the given positions. If that move would invert a tet
+    /// (its signed volume, a cubic in the fraction t of the move, reaches 0
+    /// at some t in (0, 1]), the step goes substep_margin of the way to the
+    /// first such t (confirmed with the exact orientation predicate), repairs
+    /// there, and continues toward the targets — the targets of new and
+    /// smoothed vertices carried by the sub-step's vertex map — until they
+    /// are reached. The max_substeps-th sub-step moves the whole remaining
+    /// way whatever it inverts; the step then ends inverted_input if tets
+    /// stay inverted. 1 = no sub-steps (the positions are applied at once).
+    int max_substeps = 32;
+    double substep_margin = 0.5;  ///< in (0, 1): how far toward the first inversion a sub-step goes
+    /// Work cap of a step: once the mesh holds max_tet_growth × the tets it
+    /// had when the step started, no further bad tet is attempted in any of its sub-steps (the
+    /// step reports what stays out of bounds instead of growing the mesh).
+    double max_tet_growth = 1.5;
 };
 
 /// Checks options without building a mesher.
@@ -137,9 +163,9 @@ const char* step_status_name(StepStatus s);
 /// (1.0 = 100%).
 struct StepStats {
     long step = 0;              ///< 1 for the first step
-    long bad_tets_before = 0;   ///< tets out of bounds at the given positions
-    long bad_tets_after = 0;    ///< ... after repair
-    long inverted_before = 0;   ///< tets with non-positive orientation at the given positions
+    long bad_tets_before = 0;   ///< tets out of bounds at the first sub-step's positions (the given ones if substeps == 1)
+    long bad_tets_after = 0;    ///< ... after the repair of the last sub-step
+    long inverted_before = 0;   ///< tets with non-positive orientation at the first sub-step's positions
     long inverted_after = 0;
     long tets_changed = 0;      ///< new tets that are created or have a moved vertex
     long tets = 0, vertices = 0;
@@ -151,6 +177,7 @@ struct StepStats {
     double domain_volume = 0.0;  ///< absolute, after repair
     double seconds = 0.0;        ///< wall time of the step
     long operations = 0;         ///< successful local operations
+    long substeps = 0;           ///< sub-steps taken (1 if the move was safe as given; DynamicOptions::max_substeps)
 };
 
 /// Everything a step returns.

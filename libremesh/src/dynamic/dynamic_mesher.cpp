@@ -11,6 +11,7 @@
 
 #include "dynamic/dynamic_schedule.hpp"
 #include "dynamic/remeshed_region.hpp"
+#include "dynamic/safe_fraction.hpp"
 #include "dynamic/transfer_maps.hpp"
 #include "ops/speculative_rounds.hpp"
 #include "size/size_limits.hpp"
@@ -52,6 +53,13 @@ void validate_dynamic_options(const DynamicOptions& o) {
     if (!(o.quality.obtuse_bias > 0 && o.quality.obtuse_bias <= 1)) throw OptionError("obtuse bias must be in (0, 1]");
     if (o.max_rounds < 1) throw OptionError("max_rounds must be >= 1");
     if (o.speculative_min_tets < 0) throw OptionError("speculative_min_tets must be >= 0");
+    if (!(o.boundary_flip_angle >= 0.0 && o.boundary_flip_angle < 90.0))
+        throw OptionError("boundary_flip_angle must be in [0, 90) degrees, got " + std::to_string(o.boundary_flip_angle));
+    if (o.max_substeps < 1) throw OptionError("max_substeps must be >= 1, got " + std::to_string(o.max_substeps));
+    if (!(o.substep_margin > 0.0 && o.substep_margin < 1.0))
+        throw OptionError("substep_margin must be in (0, 1), got " + std::to_string(o.substep_margin));
+    if (!(o.max_tet_growth >= 1.0) || !std::isfinite(o.max_tet_growth))
+        throw OptionError("max_tet_growth must be a finite number >= 1, got " + std::to_string(o.max_tet_growth));
     if (!(o.topological_mean_gain >= 0)) throw OptionError("topological_mean_gain must be >= 0");
     if (!(o.quadric_scale >= 0) || !std::isfinite(o.quadric_offset)) throw OptionError("invalid quadric parameters");
     if (!(o.shortest > 0 && o.shortest <= 1 && o.longest >= 1 && std::isfinite(o.longest)))
@@ -116,6 +124,7 @@ struct DynamicMesher::Impl {
     Numbering numbering;
     QualityBound bound;
     long steps = 0;
+    long step_start_tets = 0;  // the work cap's reference: tets when the step started (all its sub-steps)
     double cumulative = 0.0, cumulative_topological = 0.0;
     std::unique_ptr<SizeLimits> size_limits;  // null: no size control
     SpeculativeRounds rounds;                 // per-thread copies of the repair's rounds (issue 9)
@@ -159,6 +168,7 @@ struct DynamicMesher::Impl {
         // §9.1: tets whose four vertices are fixed (a clamped region) are never touched.
         ctx.accept = [](const TetMesh& m, const std::vector<TetId>&) { return m.protected_removals() == 0; };
         ctx.size_limits = size_limits.get();
+        if (opt.boundary == BoundaryMode::quadric) ctx.boundary_fold_angle = opt.boundary_flip_angle * kDeg;
         return ctx;
     }
 
@@ -170,6 +180,7 @@ struct DynamicMesher::Impl {
         s.insertion = opt.insertion;
         s.smoothing = opt.smoothing;
         s.max_rounds = opt.max_rounds;
+        s.max_tets = static_cast<long>(std::ceil(opt.max_tet_growth * step_start_tets));
         s.topological_mean_gain = opt.topological_mean_gain;
         s.smooth.boundary = opt.boundary;
         s.smooth.quadric_offset = opt.quadric_offset;
@@ -210,111 +221,223 @@ struct DynamicMesher::Impl {
         }
         const OpContext ctx = context(stats);
         const bool speculative = uses_speculative_rounds(opt.pass_scheduling, mesh.num_tets(), opt.speculative_min_tets);
-        dynamic_improve_mesh(mesh, schedule_options(), ctx, speculative ? &rounds : nullptr);
+        const DynamicScheduleResult r = dynamic_improve_mesh(mesh, schedule_options(), ctx, speculative ? &rounds : nullptr);
+        if (r.capped > 0)
+            log.warning("dynamic repair stopped at the work cap (" + std::to_string(mesh.num_tets()) +
+                        " tets, max_tet_growth " + std::to_string(opt.max_tet_growth) + "): " +
+                        std::to_string(r.capped) + " bad tets not repaired");
         long ops = 0;
         for (const auto& c : stats.ops) ops += c.successes;
         return ops;
     }
 
-    StepResult run_step() {
+    /// What one repair at the current positions did.
+    struct Substep {
+        Scan before, after;
+        RemeshedRegion region;
+        long operations = 0;
+    };
+
+    /// Scans, repairs the out-of-bounds tets inside one transaction and scans
+    /// again (the body of a step or of one of its sub-steps).
+    Substep repair_here() {
+        Substep s;
+        s.before = scan(mesh, bound, opt.quality.threads);
+        const bool act = s.before.bad > 0 && opt.schedule != DynamicSchedule::none;
+        if (!act) {
+            s.after = s.before;
+            return s;
+        }
+        // A deforming body's boundary is re-read at its current shape:
+        // facets where it is still flat, quadrics of its current faces (§3.2.5).
+        BoundaryOptions boundary;
+        boundary.threads = opt.quality.threads;
+        classify_boundary(mesh, boundary);
+        mesh.set_protect_fixed_tets(true);
+        const Checkpoint cp = mesh.checkpoint();
+        OpStatistics stats;
+        bool repaired = true;
+        try {
+            s.operations = repair(stats);
+        } catch (const std::logic_error& e) {
+            // The operations assume a valid mesh; around tets the caller
+            // inverted they can meet configurations they cannot handle.
+            // Then the step keeps the given mesh (failed, input intact);
+            // with valid input this is a library bug and is rethrown.
+            mesh.rollback_nested(cp);
+            mesh.set_protect_fixed_tets(false);
+            if (s.before.inverted == 0) throw;
+            log.warning(std::string("repair around inverted tets abandoned: ") + e.what());
+            repaired = false;
+        } catch (...) {
+            mesh.rollback_nested(cp);  // the step's input state, then the caller sees the error
+            mesh.set_protect_fixed_tets(false);
+            throw;
+        }
+        if (repaired) {
+            s.region = find_remeshed_region(mesh, mesh.changes_since(cp));
+            mesh.commit(cp);
+        }
+        mesh.set_protect_fixed_tets(false);
+        s.after = scan(mesh, bound, opt.quality.threads);
+        return s;
+    }
+
+    /// Moves every vertex toward its target (compact numbering) as far as no
+    /// tet inverts: the whole way if the straight-line move keeps every tet
+    /// positive, else `substep_margin` of the way to the first inversion
+    /// (the cubic root of safe_fraction.hpp, confirmed with the exact
+    /// predicate). `last`: the whole way regardless. Returns the fraction.
+    double move_toward(const std::vector<Vec3>& target, bool last) {
+        const size_t n = vertex_handle.size();
+        auto move_all = [&](double t) {
+            for (size_t i = 0; i < n; ++i) {
+                const VertexId v = vertex_handle[i];
+                mesh.move_vertex(v, t >= 1.0 ? target[i] : Vec3(data.points[i] + t * (target[i] - data.points[i])));
+            }
+        };
+        if (last) {
+            move_all(1.0);
+            return 1.0;
+        }
+        std::vector<Vec3> displacement(mesh.vertex_capacity(), Vec3::Zero());
+        for (size_t i = 0; i < n; ++i) displacement[vertex_handle[i]] = target[i] - data.points[i];
+        const double collapse = first_collapse_fraction(mesh, displacement, 0.0, opt.quality.threads);
+        if (collapse > 1.0) {
+            move_all(1.0);
+            return 1.0;
+        }
+        std::vector<std::uint8_t> positive(mesh.tet_capacity(), 0);
+        for (TetId t = 0; t < mesh.tet_capacity(); ++t)
+            positive[t] = mesh.tet_alive(t) && positively_oriented(mesh, mesh.tet(t));
+        double t = opt.substep_margin * collapse;
+        for (int attempt = 0; attempt < 40; ++attempt, t *= 0.5) {
+            move_all(t);
+            bool ok = true;
+            for (TetId k = 0; k < mesh.tet_capacity() && ok; ++k)
+                ok = !positive[k] || positively_oriented(mesh, mesh.tet(k));
+            if (ok) return t;
+        }
+        move_all(0.0);  // rounding defeats every fraction: stay (the cap ends the step)
+        return 0.0;
+    }
+
+    /// One step: sub-steps toward `target` (null: repair in place) until the
+    /// targets are reached or the cap forces the last one.
+    StepResult run_step(const std::vector<Vec3>* target_in) {
         const auto t0 = std::chrono::steady_clock::now();
         StepResult res;
         StepStats& st = res.stats;
         st.step = ++steps;
-        const Scan before = scan(mesh, bound, opt.quality.threads);
-        st.bad_tets_before = before.bad;
-        st.inverted_before = before.inverted;
-        RemeshedRegion region;
-        const bool act = before.bad > 0 && opt.schedule != DynamicSchedule::none;
-        if (act) {
-            // A deforming body's boundary is re-read at its current shape:
-            // facets where it is still flat, quadrics of its current faces (§3.2.5).
-            BoundaryOptions boundary;
-            boundary.threads = opt.quality.threads;
-            classify_boundary(mesh, boundary);
-            mesh.set_protect_fixed_tets(true);
-            const Checkpoint cp = mesh.checkpoint();
-            OpStatistics stats;
-            bool repaired = true;
-            try {
-                st.operations = repair(stats);
-            } catch (const std::logic_error& e) {
-                // The operations assume a valid mesh; around tets the caller
-                // inverted they can meet configurations they cannot handle.
-                // Then the step keeps the given mesh (failed, input intact);
-                // with valid input this is a library bug and is rethrown.
-                mesh.rollback_nested(cp);
-                mesh.set_protect_fixed_tets(false);
-                if (before.inverted == 0) throw;
-                log.warning(std::string("repair around inverted tets abandoned: ") + e.what());
-                repaired = false;
-            } catch (...) {
-                mesh.rollback_nested(cp);  // the step's input state, then the caller sees the error
-                mesh.set_protect_fixed_tets(false);
-                throw;
+        step_start_tets = mesh.num_tets();
+        std::vector<Vec3> target = target_in ? *target_in : std::vector<Vec3>{};
+        TransferMaps maps = identity_transfer(numbering.tets, numbering.vertices);
+        std::vector<std::uint8_t> changed_handle, created_handle;  // by tet handle, over all sub-steps
+        Scan after;
+        bool changed = false;
+        for (int sub = 1;; ++sub) {
+            const double t = target_in ? move_toward(target, sub >= opt.max_substeps) : 1.0;
+            std::vector<Vec3> moved;  // positions before the repair (compact, old numbering)
+            if (t < 1.0) {
+                moved.resize(vertex_handle.size());
+                for (size_t i = 0; i < moved.size(); ++i) moved[i] = mesh.point(vertex_handle[i]);
             }
-            if (repaired) {
-                region = find_remeshed_region(mesh, mesh.changes_since(cp));
-                mesh.commit(cp);
+            Substep s = repair_here();
+            st.substeps = sub;
+            st.operations += s.operations;
+            if (sub == 1) {
+                st.bad_tets_before = s.before.bad;
+                st.inverted_before = s.before.inverted;
             }
-            mesh.set_protect_fixed_tets(false);
+            after = s.after;
+            if (!s.region.empty()) {
+                changed = true;
+                changed_handle.resize(mesh.tet_capacity(), 0);
+                created_handle.resize(mesh.tet_capacity(), 0);
+                for (size_t k = 0; k < s.region.new_tets.size(); ++k) {
+                    changed_handle[s.region.new_tets[k]] = 1;
+                    if (s.region.new_created[k]) created_handle[s.region.new_tets[k]] = 1;
+                }
+                const Numbering old_numbering = std::move(numbering);
+                refresh();
+                if (opt.transfer_maps || t < 1.0) {
+                    TransferMaps m;
+                    build_transfer_maps(mesh, s.region, old_numbering, numbering, m);
+                    // The rest of the move, carried to the new mesh by the
+                    // vertex map (exact for unmoved vertices: they keep their
+                    // targets; a new or smoothed vertex goes where the old
+                    // mesh's displacement field takes it).
+                    if (t < 1.0) target = retarget(m, target, moved);
+                    if (opt.transfer_maps) maps = compose_transfer_maps(maps, m);
+                }
+            } else {
+                for (size_t i = 0; i < data.points.size(); ++i) data.points[i] = mesh.point(vertex_handle[i]);
+            }
+            if (t >= 1.0) break;
         }
-        const Scan after = act ? scan(mesh, bound, opt.quality.threads) : before;
         st.bad_tets_after = after.bad;
         st.inverted_after = after.inverted;
         st.min_dihedral = after.min_dihedral;
         st.max_dihedral = after.max_dihedral;
         st.domain_volume = after.volume;
-        if (opt.check_each_step && before.inverted == 0) {
-            // (Inverted input is the caller's; it is reported by the status.)
+        if (opt.check_each_step && after.inverted == 0) {
+            // (Inverted tets left by the cap are reported by the status.)
             const CheckReport rep = check_mesh(mesh);
             if (!rep.ok()) throw std::logic_error("dynamic step left an invalid mesh: " + rep.problems.front());
         }
-        if (region.empty()) {
-            for (size_t i = 0; i < data.points.size(); ++i) data.points[i] = mesh.point(vertex_handle[i]);
-            res.changed_tets.assign(data.tets.size(), 0);
-            if (opt.transfer_maps) res.transfer = identity_transfer(numbering.tets, numbering.vertices);
-        } else {
-            const Numbering old_numbering = std::move(numbering);
-            refresh();
-            if (opt.transfer_maps) build_transfer_maps(mesh, region, old_numbering, numbering, res.transfer);
-            res.changed_tets.assign(data.tets.size(), 0);
+        res.changed_tets.assign(data.tets.size(), 0);
+        if (changed) {
             double vol = 0.0, vol_topo = 0.0;
-            for (size_t k = 0; k < region.new_tets.size(); ++k) {
-                const TetId t = region.new_tets[k];
+            for (TetId t = 0; t < mesh.tet_capacity(); ++t) {
+                if (!mesh.tet_alive(t) || t >= static_cast<TetId>(changed_handle.size()) || !changed_handle[t]) continue;
                 res.changed_tets[numbering.tet_index[t]] = 1;
                 const double v = std::abs(mesh.volume(t));
                 vol += v;
-                if (region.new_created[k]) vol_topo += v;
+                if (created_handle[t]) vol_topo += v;
+                ++st.tets_changed;
             }
-            st.tets_changed = static_cast<long>(region.new_tets.size());
             if (after.volume > 0) {
                 st.remeshed_volume = vol / after.volume;
                 st.remeshed_volume_topological = vol_topo / after.volume;
             }
         }
+        // Maps that were not asked for are left empty, not "identity": a
+        // caller cannot mistake them for a 1:1 numbering.
+        if (opt.transfer_maps) res.transfer = std::move(maps);
+        else res.transfer = TransferMaps{}, res.transfer.identity = !changed;
         cumulative += st.remeshed_volume;
         cumulative_topological += st.remeshed_volume_topological;
         st.cumulative_remeshed_volume = cumulative;
         st.cumulative_remeshed_volume_topological = cumulative_topological;
         st.tets = mesh.num_tets();
         st.vertices = mesh.num_vertices();
-        res.status = after.inverted > 0 || before.inverted > 0 ? StepStatus::inverted_input
-                     : after.bad > 0                            ? StepStatus::bounds_not_met
-                     : region.empty()                           ? StepStatus::unchanged
-                                                                : StepStatus::repaired;
-        if (res.status == StepStatus::inverted_input && after.inverted == 0 && after.bad == 0)
-            res.status = StepStatus::repaired;  // the repair removed every inverted tet
+        res.status = after.inverted > 0 ? StepStatus::inverted_input
+                     : after.bad > 0    ? StepStatus::bounds_not_met
+                     : !changed         ? StepStatus::unchanged
+                                        : StepStatus::repaired;
         res.mesh = data;
         res.fixed = fixed;
         st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (before.bad > 0) {
+        if (st.bad_tets_before > 0 || st.substeps > 1) {
             std::ostringstream m;
-            m << "step " << st.step << ": " << before.bad << " bad tets -> " << after.bad << ", remeshed "
+            m << "step " << st.step << ": " << st.bad_tets_before << " bad tets -> " << after.bad << " in "
+              << st.substeps << " sub-step" << (st.substeps > 1 ? "s" : "") << ", remeshed "
               << 100.0 * st.remeshed_volume << "% (" << step_status_name(res.status) << ")";
+            if (after.inverted > 0) m << ", " << after.inverted << " inverted tets left";
             log.info(m.str());
         }
         return res;
+    }
+
+    /// Targets on the new numbering: each new vertex's position plus the
+    /// old mesh's remaining displacement (target - moved) at it.
+    std::vector<Vec3> retarget(const TransferMaps& m, const std::vector<Vec3>& target, const std::vector<Vec3>& moved) const {
+        std::vector<Vec3> remaining(target.size());
+        for (size_t i = 0; i < target.size(); ++i) remaining[i] = target[i] - moved[i];
+        const std::vector<Vec3> carried = transfer_vertex_field(m, remaining);
+        std::vector<Vec3> out(data.points.size());
+        for (size_t i = 0; i < out.size(); ++i) out[i] = data.points[i] + carried[i];
+        return out;
     }
 };
 
@@ -332,8 +455,7 @@ StepResult DynamicMesher::step(const std::vector<Vec3>& positions) {
     for (size_t i = 0; i < positions.size(); ++i)
         if (!positions[i].allFinite())
             throw OptionError("DynamicMesher::step: position of vertex " + std::to_string(i) + " is not finite");
-    for (size_t i = 0; i < positions.size(); ++i) I.mesh.move_vertex(I.vertex_handle[i], positions[i]);
-    return I.run_step();
+    return I.run_step(&positions);
 }
 
 StepResult DynamicMesher::step_displacements(const std::vector<Vec3>& d) {
@@ -346,7 +468,7 @@ StepResult DynamicMesher::step_displacements(const std::vector<Vec3>& d) {
     return step(p);
 }
 
-StepResult DynamicMesher::improve() { return m_impl->run_step(); }
+StepResult DynamicMesher::improve() { return m_impl->run_step(nullptr); }
 
 void DynamicMesher::set_fixed(int vertex, bool f) {
     Impl& I = *m_impl;

@@ -48,6 +48,10 @@ public:
     bool operator()(TetId t) {
         std::vector<TetId> A{t};
         for (int round = 0; round < m_opt.max_rounds; ++round) {
+            if (over_cap()) {
+                m_capped = true;
+                break;
+            }
             if (m_opt.topological && topological_until_stalled(A)) return true;
             // Contraction, insertion and smoothing aim at the bad tets of A;
             // the good ones stay in A (§8.2.2) and keep their neighbourhood
@@ -70,7 +74,10 @@ public:
         return good(A);
     }
 
+    bool capped() const { return m_capped; }
+
 private:
+    bool over_cap() const { return m_opt.max_tets > 0 && m_mesh.num_tets() > m_opt.max_tets; }
     std::vector<TetId> bad(const std::vector<TetId>& A) const { return m_opt.bound.bad_tets(m_mesh, A); }
     bool good(const std::vector<TetId>& A) const { return m_opt.bound.all_good(m_mesh, A); }
 
@@ -102,6 +109,7 @@ private:
     const DynamicScheduleOptions& m_opt;
     const OpContext& m_ctx;
     SmoothingPass m_smoother;
+    bool m_capped = false;
 };
 
 }  // namespace
@@ -118,7 +126,7 @@ DynamicScheduleResult dynamic_improve_mesh(TetMesh& mesh, const DynamicScheduleO
     // Per bad tet, what its last ImproveTet did: written by the attempt itself
     // (test or commit), and the last attempt of an item is the one whose
     // outcome the mesh keeps — the same for any thread count.
-    enum class Fate : char { skipped, repaired, failed, abandoned };
+    enum class Fate : char { skipped, repaired, failed, abandoned, capped };
     std::vector<Fate> fate(B.size(), Fate::skipped);
     std::vector<std::string> abandon_reason(B.size());
     const bool rounds = spec && static_cast<long>(B.size()) >= kInsertionSpeculativeMin;
@@ -132,18 +140,26 @@ DynamicScheduleResult dynamic_improve_mesh(TetMesh& mesh, const DynamicScheduleO
         fate[k] = Fate::skipped;
         const TetId t = B[k];
         if (!m.tet_alive(t) || !opt.bound.bad(m, t)) return OpOutcome{};
+        // Bounded work: a repair that keeps growing the mesh (insertions
+        // around inverted or collapsing input) stops here, and the step
+        // reports the tets it left out of bounds.
+        if (opt.max_tets > 0 && m.num_tets() > opt.max_tets) {
+            fate[k] = Fate::capped;
+            return OpOutcome{};
+        }
         const Checkpoint cp = m.checkpoint();
         bool ok = false;
         try {
             ImproveTet improve(m, opt, c);
             ok = improve(t);
+            if (improve.capped()) fate[k] = Fate::capped;
         } catch (const std::logic_error& e) {
             m.rollback_nested(cp);
             fate[k] = Fate::abandoned;
             abandon_reason[k] = e.what();
             return OpOutcome{};
         }
-        fate[k] = ok ? Fate::repaired : Fate::failed;
+        if (fate[k] != Fate::capped) fate[k] = ok ? Fate::repaired : Fate::failed;
         OpOutcome out;
         if (!rounds) {  // sequential: nothing reads the outcome
             m.commit(cp);
@@ -184,6 +200,7 @@ DynamicScheduleResult dynamic_improve_mesh(TetMesh& mesh, const DynamicScheduleO
             case Fate::skipped: break;
             case Fate::repaired: ++r.attempted, ++r.repaired; break;
             case Fate::failed: ++r.attempted, ++r.failed; break;
+            case Fate::capped: ++r.capped; break;
             case Fate::abandoned:
                 ++r.attempted, ++r.failed, ++r.abandoned;
                 if (ctx.logger) ctx.logger->warning("dynamic repair of one tet abandoned: " + abandon_reason[k]);

@@ -17,6 +17,7 @@ struct DynamicScheduleOptions {
     QualityBound bound;
     bool topological = true, contraction = true, insertion = true, smoothing = true;
     int max_rounds = 10;                   ///< Listing 8.1: iterations of ImproveTet
+    long max_tets = 0;                     ///< work cap: no ImproveTet (or round of one) starts above this many tets (0 = none)
     double topological_mean_gain = 0.005;  ///< §8.2.1
     TopologicalPassOptions topo{};
     ContractionOptions contract{};
@@ -30,6 +31,7 @@ struct DynamicScheduleResult {
     long repaired = 0;    ///< calls that succeeded
     long failed = 0;      ///< calls that did not bring A within bounds
     long abandoned = 0;   ///< of those, calls undone because an operation threw (mesh restored)
+    long capped = 0;      ///< bad tets not attempted (or cut short) because the mesh reached max_tets
 };
 
 /// DynamicImproveMesh: every bad tet (worst first) that still exists and is

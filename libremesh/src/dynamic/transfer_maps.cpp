@@ -3,7 +3,8 @@
 #include "geometry/tet_intersection.hpp"
 #include "geometry/tet_locator.hpp"
 
-#include <remesh/quality.hpp>
+
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <unordered_map>
@@ -85,41 +86,79 @@ void balance_overlaps(Rows& rows, const std::vector<double>& new_volume, const s
     }
 }
 
-/// Weights for a point outside the old domain (quadric smoothing moved a
-/// boundary vertex off it). Linear extrapolation from the best-shaped old tet
-/// at the vertex (or the nearest one), so that linear fields — positions, a
-/// rest shape under an affine motion — stay exact; the closest point of the
-/// nearest tet if that tet is too flat for a stable extrapolation.
-TetLocator::Location extrapolated(const Vec3& p, TetLocator::Location loc,
-                                  const std::unordered_map<VertexId, std::vector<int>>& old_star, VertexId v,
-                                  const std::vector<std::array<Vec3, 4>>& old_geom) {
-    std::vector<int> cand{loc.id};
-    if (auto it = old_star.find(v); it != old_star.end()) cand = it->second;
-    const QualityOptions q{Measure::min_sine, 0.7};
-    int best = -1;
-    double best_q = -1.0;
-    for (int i : cand) {
-        const auto& g = old_geom[i];
-        const double x = tet_quality(q, g[0], g[1], g[2], g[3]);
-        if (x > best_q) best_q = x, best = i;
+/// Weights for a point outside the old domain (quadric smoothing, or an
+/// insertion on a curved boundary face, put a boundary vertex off it).
+/// Barycentric extrapolation from one old tet is unstable: the tet at such a
+/// vertex is often the boundary sliver the repair was removing, and its
+/// coordinates blow up normal offsets (a vertex of a twisted bar got a rest
+/// position 0.02 off, a fifth of an edge, and the next step's motion of that
+/// rest position inverted its tets). Instead: the affine weights of least
+/// distance-weighted norm over the old vertices around p — Σ w = 1 and
+/// Σ w x = p, so linear fields stay exact, spread over a neighbourhood whose
+/// extent is an edge length in every direction, so no sliver dominates.
+/// Falls back to the closest point of the nearest tet if the neighbourhood
+/// is degenerate or the weights are not tame.
+bool affine_extrapolation(const Vec3& p, const std::vector<Vec3>& x, std::vector<double>& w) {
+    const size_t n = x.size();
+    if (n < 4) return false;
+    Eigen::Matrix<double, 4, Eigen::Dynamic> A(4, static_cast<Eigen::Index>(n));
+    Eigen::VectorXd D(static_cast<Eigen::Index>(n));
+    double scale = 0.0;
+    for (size_t i = 0; i < n; ++i) scale = std::max(scale, (x[i] - p).norm());
+    if (!(scale > 0.0)) return false;
+    for (size_t i = 0; i < n; ++i) {
+        const Vec3 d = (x[i] - p) / scale;
+        A.col(static_cast<Eigen::Index>(i)) << d, 1.0;
+        D[static_cast<Eigen::Index>(i)] = 1.0 / (d.squaredNorm() + 1e-3);
     }
-    if (best >= 0 && best_q > 0.05) {
-        const std::array<double, 4> w = barycentric_coordinates(old_geom[best], p);
-        if (std::all_of(w.begin(), w.end(), [](double x) { return std::abs(x) < 4.0; })) {
-            loc.id = best;
-            loc.weights = w;
-            return loc;
-        }
-    }
-    const Vec3 c = closest_point_in_tet(old_geom[loc.id], p);
-    std::array<double, 4> w = barycentric_coordinates(old_geom[loc.id], c);
+    const Eigen::Matrix4d M = A * D.asDiagonal() * A.transpose();
+    // M is symmetric positive semi-definite; singular when the points are
+    // coplanar (no affine fit in 3D).
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(M);
+    const Eigen::Vector4d ev = eig.eigenvalues();
+    if (!(ev[0] > 1e-10 * ev[3])) return false;
+    const Eigen::Vector4d lambda = eig.eigenvectors() * (eig.eigenvectors().transpose() * Eigen::Vector4d(0, 0, 0, 1)).cwiseQuotient(ev);
+    const Eigen::VectorXd wv = D.asDiagonal() * (A.transpose() * lambda);
+    w.assign(wv.data(), wv.data() + n);
+    return std::all_of(w.begin(), w.end(), [](double v) { return std::abs(v) < 2.0; });
+}
+
+/// The closest point of the tet, as clamped barycentric weights.
+std::array<double, 4> closest_point_weights(const std::array<Vec3, 4>& tet, const Vec3& p) {
+    const Vec3 c = closest_point_in_tet(tet, p);
+    std::array<double, 4> w = barycentric_coordinates(tet, c);
     double sum = 0.0;
     for (double& x : w) sum += (x = std::clamp(x, 0.0, 1.0));
-    if (sum > 0.0) {
+    if (sum > 0.0)
         for (double& x : w) x /= sum;
-        loc.weights = w;
+    return w;
+}
+
+/// Old vertices (old index, position at the step's start) around v: those of
+/// the nearest old tet, of v's old star, and of v's two-ring now.
+std::vector<std::pair<std::int32_t, Vec3>> old_neighbourhood(const TetMesh& mesh, const RemeshedRegion& region,
+                                                             const Numbering& old_num, VertexId v, int nearest,
+                                                             const std::vector<int>* old_star) {
+    std::vector<VertexId> handles(region.old_tets[nearest].begin(), region.old_tets[nearest].end());
+    if (old_star)
+        for (int i : *old_star) handles.insert(handles.end(), region.old_tets[i].begin(), region.old_tets[i].end());
+    std::vector<VertexId> ring, ring2;
+    mesh.vertex_neighbors(v, ring);
+    handles.insert(handles.end(), ring.begin(), ring.end());
+    for (VertexId u : ring) {
+        mesh.vertex_neighbors(u, ring2);
+        handles.insert(handles.end(), ring2.begin(), ring2.end());
     }
-    return loc;
+    std::vector<std::pair<std::int32_t, Vec3>> out;
+    for (VertexId u : handles) {
+        if (u < 0 || u >= static_cast<VertexId>(old_num.vertex_index.size())) continue;
+        const std::int32_t k = old_num.vertex_index[u];
+        if (k >= 0) out.emplace_back(k, region.old_point(mesh, u));
+    }
+    std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    out.erase(std::unique(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
+              out.end());
+    return out;
 }
 
 }  // namespace
@@ -202,16 +241,34 @@ void build_transfer_maps(const TetMesh& mesh, const RemeshedRegion& region, cons
     maps.vertex_offsets.reserve(new_num.vertices + 1);
     maps.vertex_offsets.push_back(0);
     maps.vertex_old_tet.assign(new_num.vertices, -1);
+    std::vector<double> hood_weights;
     for (VertexId v = 0; v < mesh.vertex_capacity(); ++v) {
         if (!mesh.vertex_alive(v)) continue;
         if (!is_moved[v] || region.old_tets.empty()) {
             maps.vertex_sources.push_back(old_num.vertex_index[v]);
             maps.vertex_weights.push_back(1.0);
         } else {
-            auto loc = locator.locate(mesh.point(v));
-            if (!loc.inside) loc = extrapolated(mesh.point(v), loc, old_star, v, old_geom);
+            const Vec3& p = mesh.point(v);
+            auto loc = locator.locate(p);
             const TetVertices& ov = region.old_tets[loc.id];
             maps.vertex_old_tet[new_num.vertex_index[v]] = old_num.tet_index[region.old_handles[loc.id]];
+            if (!loc.inside) {
+                const auto it = old_star.find(v);
+                const auto hood = old_neighbourhood(mesh, region, old_num, v, loc.id,
+                                                    it == old_star.end() ? nullptr : &it->second);
+                std::vector<Vec3> x;
+                for (const auto& h : hood) x.push_back(h.second);
+                if (affine_extrapolation(p, x, hood_weights)) {
+                    for (size_t k = 0; k < hood.size(); ++k) {
+                        if (hood_weights[k] == 0.0) continue;
+                        maps.vertex_sources.push_back(hood[k].first);
+                        maps.vertex_weights.push_back(hood_weights[k]);
+                    }
+                    maps.vertex_offsets.push_back(static_cast<std::int32_t>(maps.vertex_sources.size()));
+                    continue;
+                }
+                loc.weights = closest_point_weights(old_geom[loc.id], p);
+            }
             for (int k = 0; k < 4; ++k) {
                 if (loc.weights[k] == 0.0) continue;
                 maps.vertex_sources.push_back(old_num.vertex_index[ov[k]]);

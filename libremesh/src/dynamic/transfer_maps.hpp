@@ -27,4 +27,9 @@ void build_transfer_maps(const TetMesh& mesh, const RemeshedRegion& region, cons
 /// Identity maps for a step that changed nothing.
 TransferMaps identity_transfer(int tets, int vertices);
 
+/// The map of `first` followed by `second` (second's old numbering must be
+/// first's new one): the maps of a step taken in sub-steps.
+/// @throws std::logic_error if the numberings do not chain.
+TransferMaps compose_transfer_maps(const TransferMaps& first, const TransferMaps& second);
+
 }  // namespace remesh

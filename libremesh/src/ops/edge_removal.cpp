@@ -7,6 +7,7 @@
 #include <remesh/predicates.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <utility>
 
@@ -152,7 +153,7 @@ void ring_from_tet(const TetMesh& mesh, TetId t0, VertexId a, VertexId b, EdgeRi
     }
 }
 
-bool flat_boundary_ring(const TetMesh& mesh, const EdgeRing& ring) {
+bool flat_boundary_ring(const TetMesh& mesh, const EdgeRing& ring, double fold_angle) {
     const size_t m = ring.tets.size();
     if (!ring.boundary || m < 2) return false;
     // Boundary face (a,b,r_0) of the first tet is opposite r_1; face (a,b,r_m)
@@ -165,7 +166,18 @@ bool flat_boundary_ring(const TetMesh& mesh, const EdgeRing& ring) {
     const Vec3 &pa = mesh.point(ring.a), &pb = mesh.point(ring.b);
     const Vec3 &r0 = mesh.point(ring.ring.front()), &rm = mesh.point(ring.ring.back());
     // Exactly coplanar, and r_0, r_m on opposite sides of line ab: 180°.
-    return orient3d(pa, pb, r0, rm) == 0 && coplanar_side(pa, pb, r0, rm) < 0;
+    if (orient3d(pa, pb, r0, rm) == 0) return coplanar_side(pa, pb, r0, rm) < 0;
+    if (!(fold_angle > 0.0)) return false;
+    // A surface the boundary mode lets move (a deforming body's curved faces,
+    // whose triangles a shearing motion stretches and only flips can follow):
+    // the two faces may fold by up to fold_angle at ab. The fold is π minus
+    // the angle between the directions from line ab to r_0 and to r_m.
+    const Vec3 u = (pb - pa).normalized();
+    const Vec3 w0 = (r0 - pa) - (r0 - pa).dot(u) * u, wm = (rm - pa) - (rm - pa).dot(u) * u;
+    const double n0 = w0.norm(), nm = wm.norm();
+    if (!(n0 > 0.0 && nm > 0.0)) return false;
+    const double cos_angle = std::clamp(w0.dot(wm) / (n0 * nm), -1.0, 1.0);
+    return M_PI - std::acos(cos_angle) <= fold_angle;
 }
 
 bool same_label(const TetMesh& mesh, const std::vector<TetId>& tets) {
@@ -256,7 +268,7 @@ OpOutcome remove_edge(TetMesh& mesh, TetId t, VertexId a, VertexId b, const OpCo
     detail::ring_from_tet(mesh, t, a, b, ring);
     const int m = static_cast<int>(ring.tets.size());
     if (ring.boundary) {
-        if (!opt.boundary || !detail::flat_boundary_ring(mesh, ring)) return {};
+        if (!opt.boundary || !detail::flat_boundary_ring(mesh, ring, ctx.boundary_fold_angle)) return {};
     } else if (!opt.interior) {
         return {};
     }

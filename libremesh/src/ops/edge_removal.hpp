@@ -74,8 +74,10 @@ void ring_from_tet(const TetMesh& mesh, TetId t, VertexId a, VertexId b, EdgeRin
 
 /// True if `ring` is a boundary edge whose two boundary faces are exactly
 /// coplanar, have equal markers, and lie on opposite sides of the edge (the
-/// tets subtend exactly 180°), so that removing it keeps the domain.
-bool flat_boundary_ring(const TetMesh& mesh, const EdgeRing& ring);
+/// tets subtend exactly 180°), so that removing it keeps the domain; or, with
+/// fold_angle > 0 (radians, OpContext::boundary_fold_angle), whose faces have
+/// equal markers and fold by at most fold_angle (the domain changes).
+bool flat_boundary_ring(const TetMesh& mesh, const EdgeRing& ring, double fold_angle = 0.0);
 
 /// Edge removal on an already validated ring (interior, or flat boundary),
 /// counted and timed as `kind`.

@@ -76,6 +76,12 @@ struct OpContext {
     const SizeLimits* size_limits = nullptr;
     OpStatistics* stats = nullptr;  ///< may be null
     const Logger* logger = nullptr; ///< may be null
+    /// Radians. Boundary edge removal and 2-2 boundary flips act on exactly
+    /// flat boundary edges (the domain is kept), and, if > 0, also on edges
+    /// whose two boundary faces fold by at most this angle: the surface then
+    /// moves by the tets between the old and the new faces. Only for boundary
+    /// modes that let the surface move (the dynamic mesher's quadric mode).
+    double boundary_fold_angle = 0.0;
 };
 
 /// Quality of tet t under ctx.quality.
