@@ -50,7 +50,7 @@ for r in rows:
     assert float(r["min_dihedral"]) >= 10 - 1e-9 and float(r["max_dihedral"]) <= 170 + 1e-9, r
 print("ok   deform pinch: 8 steps within 10-170, cumulative remeshed volume %.2f%%" % (100 * float(rows[-1]["remeshed_volume_cumulative"])))
 PY
-"$REMESH" deform "$DATA/cube1k.node" -o "$tmp/none" --motion pinch --steps 3 --schedule none --prepare none --no-vtu --quiet \
+"$REMESH" deform "$DATA/cube1k.node" -o "$tmp/none" --motion pinch --pinch-depth 0.1 --steps 3 --schedule none --prepare none --no-vtu --quiet \
     || { echo "FAIL deform --schedule none"; fail=1; }
 [ -e "$tmp/none/steps.csv" ] && [ ! -e "$tmp/none/deform.pvd" ] || { echo "FAIL --no-vtu outputs"; fail=1; }
 for bad in "--motion wobble" "--steps 0" "--schedule later" "--min-angle 80" "--boundary soft" "--axis w" "--max-substeps 0"; do

@@ -2,7 +2,8 @@
 # Robustness matrix of `remesh deform` (safe sub-steps): meshes x motions with
 # --return and few, large steps, bounds 10-170. Every written frame is read
 # back with `remesh quality --json`: 0 frames with an inverted tet, at most
-# 2 % of the frames out of bounds, exit 0, a substeps column in steps.csv.
+# 2 % of the frames out of bounds, exit 0, a substeps column in steps.csv;
+# the consistency checker runs after every step (--check).
 # Plus the README's twist example (bar_delaunay, 90 steps and back).
 #
 # Not in the matrix: the 360° twists of cube1k, lshape_delaunay and ball2k in
@@ -15,7 +16,7 @@ tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
 fail=0
 run() {  # name mesh args...
     local name="$1" mesh="$2"; shift 2
-    "$REMESH" deform "$DATA/$mesh.node" -o "$tmp/$name" --return --quiet "$@"; local rc=$?
+    "$REMESH" deform "$DATA/$mesh.node" -o "$tmp/$name" --return --check --quiet "$@"; local rc=$?
     /usr/bin/python3 - "$REMESH" "$tmp/$name" "$name" "$rc" <<'PY' || fail=1
 import csv, glob, json, os, subprocess, sys
 remesh, out, name, rc = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])

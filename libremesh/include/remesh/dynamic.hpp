@@ -110,7 +110,8 @@ struct DynamicOptions {
     /// smoothed vertices carried by the sub-step's vertex map — until they
     /// are reached. The max_substeps-th sub-step moves the whole remaining
     /// way whatever it inverts; the step then ends inverted_input if tets
-    /// stay inverted. 1 = no sub-steps (the positions are applied at once).
+    /// stay inverted. 1 = no sub-steps (the positions are applied at once;
+    /// also what DynamicSchedule::none does, having no repair to run).
     int max_substeps = 32;
     double substep_margin = 0.5;  ///< in (0, 1): how far toward the first inversion a sub-step goes
     /// Work cap of a step: once the mesh holds max_tet_growth × the tets it

@@ -336,7 +336,9 @@ struct DynamicMesher::Impl {
         Scan after;
         bool changed = false;
         for (int sub = 1;; ++sub) {
-            const double t = target_in ? move_toward(target, sub >= opt.max_substeps) : 1.0;
+            // Without a repair (schedule none) sub-steps could not change anything.
+            const bool last = sub >= opt.max_substeps || opt.schedule == DynamicSchedule::none;
+            const double t = target_in ? move_toward(target, last) : 1.0;
             std::vector<Vec3> moved;  // positions before the repair (compact, old numbering)
             if (t < 1.0) {
                 moved.resize(vertex_handle.size());

@@ -177,7 +177,11 @@ bool flat_boundary_ring(const TetMesh& mesh, const EdgeRing& ring, double fold_a
     const double n0 = w0.norm(), nm = wm.norm();
     if (!(n0 > 0.0 && nm > 0.0)) return false;
     const double cos_angle = std::clamp(w0.dot(wm) / (n0 * nm), -1.0, 1.0);
-    return M_PI - std::acos(cos_angle) <= fold_angle;
+    if (M_PI - std::acos(cos_angle) > fold_angle) return false;
+    // The new boundary edge r_0 r_m must not exist yet: on a folded surface
+    // (a concave corner, two sheets close together) it can, and the flip
+    // would leave an edge on four boundary faces.
+    return mesh.find_edge_tet(ring.ring.front(), ring.ring.back()) == kNone;
 }
 
 bool same_label(const TetMesh& mesh, const std::vector<TetId>& tets) {
