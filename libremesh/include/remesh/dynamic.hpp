@@ -138,17 +138,21 @@ struct TransferMaps {
     /// Per new vertex: the old vertices of its containing old tet with
     /// barycentric weights in [0, 1] summing to 1 (a single weight 1 for a
     /// vertex that neither moved nor is new). Reproduces linear fields
-    /// exactly. A vertex that quadric boundary smoothing moved just outside
-    /// the old domain gets the linear extrapolation from the best-shaped old
-    /// tet at it (weights sum to 1, may be slightly outside [0, 1]), or the
-    /// closest point of the nearest old tet when no stable extrapolation exists.
+    /// exactly. A vertex that quadric smoothing or a curved-face insertion put
+    /// just outside the old domain gets affine extrapolation weights over the
+    /// old vertices around it (sum 1, reproduce linear fields, may be
+    /// negative), or the closest point of the nearest old tet when that
+    /// neighbourhood is degenerate. After sub-steps: the product of their maps.
     std::vector<std::int32_t> vertex_offsets;
     std::vector<std::int32_t> vertex_sources;
     std::vector<double> vertex_weights;
     /// Per new vertex: its containing old tet, or -1 if it maps 1:1.
     std::vector<std::int32_t> vertex_old_tet;
     int old_tets = 0, old_vertices = 0;
-    bool identity = true;  ///< true if the step changed nothing (every map is 1:1, numbering unchanged)
+    /// true if the step changed nothing (every map is 1:1, numbering
+    /// unchanged). With DynamicOptions::transfer_maps = false the vectors are
+    /// empty and this is still false after a step that changed the mesh.
+    bool identity = true;
 };
 
 /// How a step ended.
