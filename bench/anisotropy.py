@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Anisotropy benchmark (issue 6, reference ch. 7).
+"""Anisotropy benchmark (reference ch. 7).
 
 Runs `remesh improve --tensor ...` and prints one row per run: tets, the
 isotropic-space dihedral range before/after, and the physical shape of the
@@ -12,7 +12,7 @@ y/z-extent (we accept 0.25-0.42).
 
 Usage: bench/anisotropy.py [--remesh build/rel/tools/remesh]
                            [--meshes ../shared/meshes] [--only stretch scale sink swirl sine]
-Figures: docs/performance.md, section "Anisotropy (issue 6)".
+Figures: docs/performance.md, section "Anisotropy".
 """
 import argparse
 import json

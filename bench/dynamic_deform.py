@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Dynamic-improvement benchmark (issue 7 targets): runs `remesh deform` and
+"""Dynamic-improvement benchmark: runs `remesh deform` and
 prints one row per run from the written steps.csv.
 
 usage: bench/dynamic_deform.py [REMESH_BINARY] [--quick]

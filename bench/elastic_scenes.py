@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""elastic_sim scene benchmark (issue 8 targets, reference §9.4): runs every
+"""elastic_sim scene benchmark (reference §9.4): runs every
 scene with the given remesh modes, checks every written VTU frame for
 inverted tets (signed volumes recomputed from the file) and prints one row per
 run from summary.json / steps.csv.

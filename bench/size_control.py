@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Size-control benchmark (issue 6 targets, reference ch. 6).
+"""Size-control benchmark (reference ch. 6).
 
 Runs `remesh improve` and prints one row per target:
   coarsen cube10k to 2x its median edge length: tets 10-17% of the input,
@@ -10,7 +10,7 @@ Runs `remesh improve` and prints one row per target:
 
 Usage: bench/size_control.py [--remesh build/release/tools/remesh]
                              [--meshes ../shared/meshes] [--only NAME ...]
-Figures: docs/performance.md, section "Size control (issue 6)".
+Figures: docs/performance.md, section "Size control".
 """
 import argparse
 import json

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# ThreadSanitizer run of the test suite (issue 9): clang + LLVM's libomp
+# ThreadSanitizer run of the test suite: clang + LLVM's libomp
 # (GCC's libgomp is not instrumented, so TSan would report its internal
 # synchronization as races), build in build/tsan, tests run with 2 threads
 # (the OpenMP regions really run in parallel).

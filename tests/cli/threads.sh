@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # --threads N on every subcommand: the written files and reports are
-# byte-identical for 1 and 2 threads (issue 9: deterministic for any thread
-# count), and a bad count is rejected with exit 2.
+# byte-identical for 1 and 2 threads (the library is deterministic for any
+# thread count), and a bad count is rejected with exit 2.
 set -u
 REMESH="$1"; DATA="$2"
 tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT

@@ -1,4 +1,4 @@
-// Thread control and determinism of the parallel whole-mesh work (issue 9):
+// Thread control and determinism of the parallel whole-mesh work:
 // the same mesh, report, classification and error message for 1, 2 or 3
 // threads, and no OpenMP setting changed by a library call.
 #include <catch2/catch.hpp>

@@ -1,4 +1,4 @@
-// Deterministic parallel passes (issue 9, speculative rounds,
+// Deterministic parallel passes (speculative rounds,
 // src/ops/speculative_rounds.hpp): each pass and a whole improve_mesh run give
 // bit-identical meshes and identical operation counts at 1, 2 and 3 threads;
 // the mesh stays valid and its worst quality never falls; the per-thread

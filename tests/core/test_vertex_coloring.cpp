@@ -1,4 +1,4 @@
-// Vertex colouring for independent-set smoothing (issue 9): valid (no tet has
+// Vertex colouring for independent-set smoothing: valid (no tet has
 // two vertices of one colour), complete, deterministic across thread counts,
 // and the colour classes partition the vertices in ascending order.
 #include <catch2/catch.hpp>

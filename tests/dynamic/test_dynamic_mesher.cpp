@@ -19,21 +19,10 @@ using namespace remesh;
 namespace {
 
 // A 3 x 1 x 1 bar of Kuhn cubes (6n^3 · 3 tets).
-MeshData bar(int n) {
-    MeshData d = test::kuhn_cube(n);
-    MeshData out = d;
-    // Three cubes side by side along x: reuse the generator by scaling x by 3.
-    for (Vec3& p : out.points) p.x() *= 3.0;
-    return out;
-}
+MeshData bar(int n) { return test::kuhn_bar(n); }
 
-// Twist about the x axis through the bar's centre; the rotation grows from 0
-// at x <= x_fixed to `degrees` at x = 3.
 Vec3 twisted(const Vec3& rest, double degrees, double x_fixed) {
-    const double w = std::clamp((rest.x() - x_fixed) / (3.0 - x_fixed), 0.0, 1.0);
-    const Eigen::AngleAxisd R(w * degrees * M_PI / 180.0, Vec3::UnitX());
-    const Vec3 c(rest.x(), 0.5, 0.5);
-    return c + R * (rest - c);
+    return test::twisted_bar_point(rest, degrees, x_fixed);
 }
 
 double signed_volume(const MeshData& m, int t) {

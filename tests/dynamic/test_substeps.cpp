@@ -22,18 +22,10 @@ using namespace remesh;
 
 namespace {
 
-MeshData bar(int n) {
-    MeshData d = test::kuhn_cube(n);
-    for (Vec3& p : d.points) p.x() *= 3.0;
-    return d;
-}
+MeshData bar(int n) { return test::kuhn_bar(n); }
 
-// Rotation about the bar's axis growing linearly from x_fixed to x = 3.
 Vec3 twisted(const Vec3& rest, double degrees, double x_fixed) {
-    const double w = std::clamp((rest.x() - x_fixed) / (3.0 - x_fixed), 0.0, 1.0);
-    const Eigen::AngleAxisd R(w * degrees * M_PI / 180.0, Vec3::UnitX());
-    const Vec3 c(rest.x(), 0.5, 0.5);
-    return c + R * (rest - c);
+    return test::twisted_bar_point(rest, degrees, x_fixed);
 }
 
 double signed_volume(const MeshData& m, size_t t) {

@@ -2,6 +2,10 @@
 
 #include <remesh/predicates.hpp>
 
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <random>
 
@@ -61,6 +65,19 @@ MeshData jittered_kuhn_cube(int n, unsigned seed) {
         if (!boundary) p += Vec3(u(rng), u(rng), u(rng));
     }
     return d;
+}
+
+MeshData kuhn_bar(int n) {
+    MeshData d = kuhn_cube(n);
+    for (Vec3& p : d.points) p.x() *= 3.0;
+    return d;
+}
+
+Vec3 twisted_bar_point(const Vec3& rest, double degrees, double x_fixed) {
+    const double w = std::clamp((rest.x() - x_fixed) / (3.0 - x_fixed), 0.0, 1.0);
+    const Eigen::AngleAxisd R(w * degrees * M_PI / 180.0, Vec3::UnitX());
+    const Vec3 c(rest.x(), 0.5, 0.5);
+    return c + R * (rest - c);
 }
 
 }  // namespace remesh::test

@@ -27,5 +27,10 @@ MeshData kuhn_cube(int n);
 /// kuhn_cube(n) with every interior vertex moved by a (deterministic, from
 /// `seed`) random offset of up to 0.15/n per coordinate: no tet inverts.
 MeshData jittered_kuhn_cube(int n, unsigned seed);
+/// kuhn_cube(n) stretched to a 3 x 1 x 1 bar along x (the dynamic tests' bar).
+MeshData kuhn_bar(int n);
+/// Rotation of `rest` about the bar's axis (y = z = 0.5) by `degrees` × w,
+/// w growing linearly from 0 at x <= x_fixed to 1 at x = 3.
+Vec3 twisted_bar_point(const Vec3& rest, double degrees, double x_fixed);
 
 }  // namespace remesh::test

@@ -77,7 +77,7 @@ struct ImproveOptions {
     /// the TetMesh is replaced by the renumbered one: earlier handles are
     /// not valid afterwards.
     std::uint64_t seed = 0;
-    /// How the global passes run (issue 9, docs/parallel.md). `speculative`:
+    /// How the global passes run (docs/parallel.md). `speculative`:
     /// as speculative rounds — candidates tested in parallel on per-thread
     /// mesh copies from the round-start state, committed in a fixed order;
     /// the output is the same for any thread count, but another hill-climbing

@@ -1,6 +1,6 @@
 #pragma once
 /// @file parallel.hpp
-/// @brief Thread control of the library's whole-mesh loops (issue 9).
+/// @brief Thread control of the library's whole-mesh loops.
 ///
 /// Every option struct with a `threads` field (QualityOptions, BoundaryOptions,
 /// TetMesh::from_data's argument, ...) follows one convention: 0 means

@@ -1,5 +1,6 @@
 #pragma once
-// Deterministic parallel building blocks for whole-mesh loops (issue 9).
+// Deterministic parallel building blocks for whole-mesh loops: results
+// independent of the thread count.
 //
 // Each helper gives the same result for any thread count:
 // - for_chunks splits [0, n) into chunks of a fixed size (never derived from

@@ -1,5 +1,5 @@
 #pragma once
-// Vertex colouring for independent-set smoothing (issue 9, design in
+// Vertex colouring for independent-set smoothing (design in
 // docs/parallel.md). Two vertices of one colour never share a tet, so
 // smoothing every vertex of one colour changes disjoint sets of tets: the
 // moves of a colour class can run in parallel, and their result does not

@@ -127,7 +127,7 @@ struct DynamicMesher::Impl {
     long step_start_tets = 0;  // the work cap's reference: tets when the step started (all its sub-steps)
     double cumulative = 0.0, cumulative_topological = 0.0;
     std::unique_ptr<SizeLimits> size_limits;  // null: no size control
-    SpeculativeRounds rounds;                 // per-thread copies of the repair's rounds (issue 9)
+    SpeculativeRounds rounds;                 // per-thread copies of the repair's speculative rounds
 
     Impl(const MeshData& d, DynamicOptions o, Logger l) : opt(std::move(o)), log(std::move(l)) {
         validate_dynamic_options(opt);

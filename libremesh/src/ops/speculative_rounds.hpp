@@ -1,6 +1,5 @@
 #pragma once
-// Deterministic parallel execution of a pass over a candidate list (issue 9,
-// docs/parallel.md "Speculative rounds"): speculate in parallel, commit in
+// Deterministic parallel execution of a pass over a candidate list (docs/parallel.md "Speculative rounds"): speculate in parallel, commit in
 // order (internal header).
 //
 // The candidates are processed in rounds of kSpeculativeRound (a constant,

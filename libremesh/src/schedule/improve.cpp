@@ -101,7 +101,7 @@ constexpr int kSmoothingChain = 3;
 constexpr long kFastScheduleMinTets = 2000;
 // Cavity improvement's attempts (Listing 3.2: 8) on meshes of at least
 // kLargeMeshTets, where an insertion pass costs seconds. Measured on the six
-// large curved meshes (session 5): 4 attempts took 320 s CPU instead of
+// large curved meshes: 4 attempts took 320 s CPU instead of
 // 459 s, worst angle −5°…+2.6° per mesh (bunny_q 28.1 → 24.8°, bunny_tetwild
 // 13.8 → 16.5°), all far above Stellar's figures. Not below: with 4 attempts
 // from 2000 tets on, cube10k ended at 39.5° instead of 40.6°, ball17k 34.8°
@@ -425,7 +425,7 @@ private:
     // (octopus: 1343 → 2936 tets, then → 5119, worst angle unchanged).
     // The qualities come from the whole-mesh parallel loop and the list is
     // sorted by (quality, handle), a strict total order: the same list for
-    // any thread count (issue 9).
+    // any thread count (outputs must not depend on it).
     std::vector<TetId> target_tets(bool desperate) const {
         const std::vector<double> quality = tet_qualities(m_mesh, m_opt.quality);
         std::vector<std::pair<double, TetId>> q;
@@ -659,7 +659,7 @@ private:
     SmoothingOptions m_smooth;
     TopologicalPassOptions m_topo;
     SmoothingPass m_smoother;
-    SpeculativeRounds m_spec;  // per-thread mesh copies of the parallel passes (issue 9)
+    SpeculativeRounds m_spec;  // per-thread mesh copies of the parallel passes
     // ImproveOptions::pass_scheduling, decided once from the starting mesh:
     // never from the thread count, so the output is the same for any.
     bool m_speculative = false;
