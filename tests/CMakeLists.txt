@@ -7,7 +7,9 @@ file(GLOB_RECURSE REMESH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 if(NOT TARGET elastic_sim)
   list(FILTER REMESH_TEST_SOURCES EXCLUDE REGEX "/sim/test_")
 endif()
-add_executable(remesh_tests main.cpp support/test_support.cpp ${REMESH_TEST_SOURCES})
+# tests/tools/ tests the command's own pieces (the scripted motions of deform).
+add_executable(remesh_tests main.cpp support/test_support.cpp ${REMESH_TEST_SOURCES}
+                            ${PROJECT_SOURCE_DIR}/tools/remesh/motion.cpp)
 target_link_libraries(remesh_tests PRIVATE remesh::remesh Catch2::Catch2)
 if(OpenMP_CXX_FOUND)
   # libremesh links OpenMP privately; the thread-control tests query omp_* themselves.
@@ -21,12 +23,13 @@ if(TARGET elastic_sim)
   add_dependencies(remesh_tests elastic_sim_cli)
 endif()
 # Tests may exercise internal headers.
-target_include_directories(remesh_tests PRIVATE ${PROJECT_SOURCE_DIR}/libremesh/src ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(remesh_tests PRIVATE ${PROJECT_SOURCE_DIR}/libremesh/src ${CMAKE_CURRENT_SOURCE_DIR}
+                                                ${PROJECT_SOURCE_DIR}/tools/remesh)
 get_filename_component(REMESH_SHARED_MESHES "${PROJECT_SOURCE_DIR}/../shared/meshes" ABSOLUTE)
 target_compile_definitions(remesh_tests PRIVATE
   REMESH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   REMESH_SHARED_MESH_DIR="${REMESH_SHARED_MESHES}")
-# Issue 9: every test passes with 1 and with 2 threads. The discovered tests
+# Every test passes with 1 and with 2 threads. The discovered tests
 # run with 2 (the library's parallel loops really split; results must not
 # change), and the whole binary runs once more on one thread.
 catch_discover_tests(remesh_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")

@@ -108,6 +108,7 @@ int run_deform(const DeformArgs& a) {
     mp.stretch_factor = a.stretch_factor;
     mp.bow_amplitude = a.bow_amplitude;
     DynamicOptions opt;
+    check_angle_flags(a.min_angle, a.max_angle);
     opt.min_dihedral = a.min_angle;
     opt.max_dihedral = a.max_angle;
     opt.schedule = parse_schedule(a.schedule);
@@ -190,7 +191,17 @@ int run_deform(const DeformArgs& a) {
         std::vector<Vec3> pos(rest.size());
         for (size_t i = 0; i < rest.size(); ++i) pos[i] = motion.position(rest[i], s);
         StepResult r = mesher.step(pos);
-        if (!r.transfer.identity) rest = transfer_vertex_field(r.transfer, rest);
+        if (!r.transfer.identity) {
+            // A vertex the repair created or moved is the material point now
+            // at its position: its rest position is the motion's exact
+            // inverse there. (Interpolating rest positions over the old tets
+            // is exact only for a motion affine on every tet; a strong twist
+            // is far from that at the scale of a tet, and the error, mapped
+            // forward by the deformation gradient, sends new vertices'
+            // targets several edge lengths astray.)
+            rest.resize(r.mesh.points.size());
+            for (size_t i = 0; i < rest.size(); ++i) rest[i] = motion.rest_position(r.mesh.points[i], s);
+        }
         const StepStats& st = r.stats;
         worst_min = std::min(worst_min, st.min_dihedral);
         worst_max = std::max(worst_max, st.max_dihedral);

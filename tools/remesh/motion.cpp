@@ -42,41 +42,60 @@ bool Motion::fixed(const Vec3& x) const {
     return x[m_axis] <= m_lo[m_axis] + m_p.fixed_fraction * len;
 }
 
-Vec3 Motion::position(const Vec3& x, double s) const {
+double Motion::axis_phase(double x_axis) const {
+    return (x_axis - m_lo[m_axis]) / (m_hi[m_axis] - m_lo[m_axis]);  // 0..1 along the axis
+}
+
+double Motion::twist_angle(double u, double s) const {
+    // Rotation grows linearly from the end of the fixed region to the free end (Fig. 9.2).
+    const double f = m_p.fixed_fraction;
+    const double w = std::clamp((u - f) / (1.0 - f), 0.0, 1.0);
+    return s * w * m_p.twist_degrees * M_PI / 180.0;
+}
+
+double Motion::pinch_scale(double u, double s) const {
+    // The cross-section shrinks around the axis, most in the middle.
+    const double g = std::exp(-std::pow((u - 0.5) / 0.2, 2));
+    return 1.0 - s * m_p.pinch_depth * g;
+}
+
+double Motion::stretch_log_factor(double s) const {
+    // ×f over the first half, then down to ×1/f (geometric in time).
+    const double lf = std::log(m_p.stretch_factor);
+    return s <= 0.5 ? 2.0 * s * lf : lf - 2.0 * (s - 0.5) * 2.0 * lf;
+}
+
+Vec3 Motion::position(const Vec3& x, double s) const { return map(x, s, +1.0); }
+
+Vec3 Motion::rest_position(const Vec3& y, double s) const { return map(y, s, -1.0); }
+
+// Twist, pinch and bow keep the axis coordinate, stretch scales it about the
+// low end: each motion is inverted by running it with the opposite sign
+// (rotation, deflection, log-factor) or the reciprocal scale.
+Vec3 Motion::map(const Vec3& x, double s, double direction) const {
     const double len = m_hi[m_axis] - m_lo[m_axis];
-    const double u = (x[m_axis] - m_lo[m_axis]) / len;  // 0..1 along the axis
+    const double u = axis_phase(x[m_axis]);
     Vec3 axis_dir = Vec3::Zero();
     axis_dir[m_axis] = 1.0;
+    Vec3 c = m_center;
+    c[m_axis] = x[m_axis];
     switch (m_p.kind) {
         case MotionKind::twist: {
-            // Rotation grows linearly from the end of the fixed region to the free end (Fig. 9.2).
-            const double f = m_p.fixed_fraction;
-            const double w = std::clamp((u - f) / (1.0 - f), 0.0, 1.0);
-            const double angle = s * w * m_p.twist_degrees * M_PI / 180.0;
-            const Eigen::AngleAxisd R(angle, axis_dir);
-            Vec3 c = m_center;
-            c[m_axis] = x[m_axis];
+            const Eigen::AngleAxisd R(direction * twist_angle(u, s), axis_dir);
             return c + R * (x - c);
         }
         case MotionKind::pinch: {
-            // The cross-section shrinks around the axis, most in the middle.
-            const double g = std::exp(-std::pow((u - 0.5) / 0.2, 2));
-            const double scale = 1.0 - s * m_p.pinch_depth * g;
-            Vec3 c = m_center;
-            c[m_axis] = x[m_axis];
-            return c + scale * (x - c);
+            const double scale = pinch_scale(u, s);
+            return c + (direction > 0 ? scale : 1.0 / scale) * (x - c);
         }
         case MotionKind::stretch: {
-            // ×f over the first half, then down to ×1/f (geometric in time).
-            const double lf = std::log(m_p.stretch_factor);
-            const double e = s <= 0.5 ? 2.0 * s * lf : lf - 2.0 * (s - 0.5) * 2.0 * lf;
             Vec3 y = x;
-            y[m_axis] = m_lo[m_axis] + std::exp(e) * (x[m_axis] - m_lo[m_axis]);
+            y[m_axis] = m_lo[m_axis] + std::exp(direction * stretch_log_factor(s)) * (x[m_axis] - m_lo[m_axis]);
             return y;
         }
         case MotionKind::bow: {
             Vec3 y = x;
-            y[m_side] += s * m_p.bow_amplitude * len * std::sin(M_PI * u);
+            y[m_side] += direction * s * m_p.bow_amplitude * len * std::sin(M_PI * u);
             return y;
         }
     }

@@ -28,11 +28,21 @@ public:
     /// [0, 1] (0 = rest, 1 = extreme). The stretch motion runs its two
     /// halves (stretch, then compress) over s in [0, 0.5] and [0.5, 1].
     Vec3 position(const Vec3& x, double s) const;
+    /// The inverse: the rest position of the material point found at y at
+    /// phase s (every motion keeps the axis coordinate's order and is
+    /// invertible in closed form).
+    Vec3 rest_position(const Vec3& y, double s) const;
     /// True if the material point at x never moves (twist's fixed region).
     bool fixed(const Vec3& x) const;
     int axis() const { return m_axis; }
 
 private:
+    Vec3 map(const Vec3& x, double s, double direction) const;
+    double axis_phase(double x_axis) const;
+    double twist_angle(double u, double s) const;
+    double pinch_scale(double u, double s) const;
+    double stretch_log_factor(double s) const;
+
     MotionParameters m_p;
     int m_axis = 0, m_side = 1;
     Vec3 m_lo, m_hi, m_center;
