@@ -1,6 +1,6 @@
 #include "bench_support.hpp"
 
-#include <remesh/predicates.hpp>
+#include <remesh/mesh_generators.hpp>
 
 #include <cstdio>
 #include <cstdlib>
@@ -11,36 +11,17 @@
 namespace remesh::bench {
 
 MeshData jittered_cube(int n, double jitter) {
-    MeshData d;
-    auto id = [n](int i, int j, int k) { return (k * (n + 1) + j) * (n + 1) + i; };
     std::mt19937 rng(12345);
     std::uniform_real_distribution<double> u(-jitter, jitter);
     const double h = 1.0 / n;
-    for (int k = 0; k <= n; ++k)
-        for (int j = 0; j <= n; ++j)
-            for (int i = 0; i <= n; ++i) {
-                Vec3 p(i * h, j * h, k * h);
-                const bool interior = i > 0 && j > 0 && k > 0 && i < n && j < n && k < n;
-                if (interior) p += h * Vec3(u(rng), u(rng), u(rng));
-                d.points.push_back(p);
-            }
-    const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-    for (int k = 0; k < n; ++k)
-        for (int j = 0; j < n; ++j)
-            for (int i = 0; i < n; ++i)
-                for (const auto& p : perms) {
-                    int c[3] = {i, j, k};
-                    TetVertices t;
-                    t[0] = id(c[0], c[1], c[2]);
-                    for (int s = 0; s < 3; ++s) {
-                        c[p[s]] += 1;
-                        t[s + 1] = id(c[0], c[1], c[2]);
-                    }
-                    if (orient3d(d.points[t[0]], d.points[t[1]], d.points[t[2]], d.points[t[3]]) < 0)
-                        std::swap(t[0], t[1]);
-                    d.tets.push_back(t);
-                }
-    return d;
+    // kuhn_grid_mesh places the points in (k, j, i) order: the jitter draws
+    // follow the same sequence for every n.
+    return kuhn_grid_mesh({n, n, n}, [&](int i, int j, int k) {
+        Vec3 p(i * h, j * h, k * h);
+        const bool interior = i > 0 && j > 0 && k > 0 && i < n && j < n && k < n;
+        if (interior) p += h * Vec3(u(rng), u(rng), u(rng));
+        return p;
+    });
 }
 
 std::string shared_mesh(const std::string& name) {

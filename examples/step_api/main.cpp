@@ -27,6 +27,7 @@
 // exception.
 #include <remesh/dynamic.hpp>
 #include <remesh/error.hpp>
+#include <remesh/mesh_generators.hpp>
 #include <remesh/quality.hpp>
 
 #include <algorithm>
@@ -45,33 +46,10 @@ constexpr int kCells = 6;        // cubes per side
 constexpr double kHeight = 1.0;  // box height (z from 0 to kHeight)
 constexpr double kPi = 3.14159265358979323846;
 
-// The box as 6·kCells³ tets: each cube is split into the six tets along its
+// The box as 6·kCells³ tets: each cube split into the six tets along its
 // main diagonal (Kuhn subdivision, conforming between neighbouring cubes).
 remesh::MeshData make_box() {
-    remesh::MeshData m;
-    const int n = kCells;
-    auto id = [n](int i, int j, int k) { return (k * (n + 1) + j) * (n + 1) + i; };
-    for (int k = 0; k <= n; ++k)
-        for (int j = 0; j <= n; ++j)
-            for (int i = 0; i <= n; ++i)
-                m.points.emplace_back(-0.5 + double(i) / n, -0.5 + double(j) / n, kHeight * k / n);
-    const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-    for (int k = 0; k < n; ++k)
-        for (int j = 0; j < n; ++j)
-            for (int i = 0; i < n; ++i)
-                for (const auto& p : perms) {
-                    int c[3] = {i, j, k};
-                    remesh::TetVertices t{};
-                    t[0] = id(c[0], c[1], c[2]);
-                    for (int a = 0; a < 3; ++a) {
-                        ++c[p[a]];
-                        t[a + 1] = id(c[0], c[1], c[2]);
-                    }
-                    const auto& P = m.points;
-                    if (remesh::signed_volume(P[t[0]], P[t[1]], P[t[2]], P[t[3]]) < 0) std::swap(t[2], t[3]);
-                    m.tets.push_back(t);
-                }
-    return m;
+    return remesh::box_mesh({kCells, kCells, kCells}, remesh::Vec3(-0.5, -0.5, 0.0), remesh::Vec3(0.5, 0.5, kHeight));
 }
 
 // Position at time fraction t in [0, 1] of the material point at rest position X.

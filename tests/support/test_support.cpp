@@ -1,5 +1,7 @@
 #include "support/test_support.hpp"
 
+#include <remesh/mesh_generators.hpp>
+
 #include <remesh/predicates.hpp>
 
 #include <Eigen/Geometry>
@@ -30,31 +32,7 @@ std::vector<TetId> alive_tets(const TetMesh& m) {
     return k;
 }
 
-MeshData kuhn_cube(int n) {
-    MeshData d;
-    auto id = [n](int i, int j, int k) { return (k * (n + 1) + j) * (n + 1) + i; };
-    for (int k = 0; k <= n; ++k)
-        for (int j = 0; j <= n; ++j)
-            for (int i = 0; i <= n; ++i) d.points.emplace_back(double(i) / n, double(j) / n, double(k) / n);
-    // Kuhn: the 6 paths from corner 000 to 111 through the cube's vertices.
-    const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-    for (int k = 0; k < n; ++k)
-        for (int j = 0; j < n; ++j)
-            for (int i = 0; i < n; ++i)
-                for (const auto& p : perms) {
-                    int c[3] = {i, j, k};
-                    TetVertices t;
-                    t[0] = id(c[0], c[1], c[2]);
-                    for (int s = 0; s < 3; ++s) {
-                        c[p[s]] += 1;
-                        t[s + 1] = id(c[0], c[1], c[2]);
-                    }
-                    const auto& P = d.points;
-                    if (orient3d(P[t[0]], P[t[1]], P[t[2]], P[t[3]]) < 0) std::swap(t[0], t[1]);
-                    d.tets.push_back(t);
-                }
-    return d;
-}
+MeshData kuhn_cube(int n) { return box_mesh({n, n, n}); }
 
 MeshData jittered_kuhn_cube(int n, unsigned seed) {
     MeshData d = kuhn_cube(n);
