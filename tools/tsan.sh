@@ -33,10 +33,10 @@ CC=clang CXX=clang++ cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Re
   "${extra[@]}" >/dev/null
 jobs="${TSAN_JOBS:-2}"
 if [ $core = 1 ]; then
-  lib=(core/tet_mesh core/boundary core/parallel core/vertex_coloring core/mesh_check quality/quality
+  lib=(core/tet_mesh core/boundary core/parallel core/mesh_check quality/quality
        quality/mesh_quality geometry/predicates io/mesh_io io/tetgen_io io/text_input io/text_output io/medit_io
        io/vtu_io io/vtk_legacy_io io/vtk_support io/vtk_cells)
-  tests=(main support/test_support core/test_parallel core/test_vertex_coloring core/test_tet_mesh
+  tests=(main support/test_support core/test_parallel core/test_tet_mesh
          core/test_boundary quality/test_mesh_quality quality/test_quality io/test_io)
   objs=()
   for f in "${lib[@]}"; do objs+=("libremesh/CMakeFiles/remesh.dir/src/$f.cpp.o"); done

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include "core/mesh_patch.hpp"
+#include "core/tet_mesh_internals.hpp"
 #include "dynamic/dynamic_schedule.hpp"
 #include "ops/edge_contraction.hpp"
 #include "ops/smoothing_pass.hpp"
@@ -271,7 +272,7 @@ TEST_CASE("MeshPatch replays a change after an unrelated one, with other handles
 TEST_CASE("assign_changes brings a copy to the journalled state bit-identically", "[core][parallel]") {
     TetMesh m = load_mesh(test::data_path("bar_delaunay.node"));
     TetMesh copy;
-    copy.assign_state(m);
+    TetMeshInternals::assign_state(copy, m);
     REQUIRE(copy.bit_identical(m));
     const Checkpoint cp = m.checkpoint();
     OpContext ctx;
@@ -279,7 +280,7 @@ TEST_CASE("assign_changes brings a copy to the journalled state bit-identically"
     edge_contraction_pass(m, worst_tets(m, 0.2), co, ctx);      // removes vertices and tets
     insertion_pass(m, worst_tets(m, 0.02), InsertionOptions{}, ctx);  // adds some
     REQUIRE_FALSE(copy.bit_identical(m));
-    copy.assign_changes(m, cp);
+    TetMeshInternals::assign_changes(copy, m, cp);
     CHECK(copy.bit_identical(m));
     m.commit(cp);
     CHECK(copy.bit_identical(m));

@@ -167,7 +167,7 @@ TEST_CASE("nested checkpoints roll back independently", "[core][journal]") {
     CHECK(m.bit_identical(start));
 }
 
-TEST_CASE("committed changes stay; slots are reused", "[core][journal]") {
+TEST_CASE("committed changes stay and their slots are reused", "[core][journal]") {
     TetMesh m = TetMesh::from_data(two_tets());
     Checkpoint cp = m.checkpoint();
     std::vector<TetVertices> created = {{0, 1, 3, 4}, {1, 2, 3, 4}, {2, 0, 3, 4}};

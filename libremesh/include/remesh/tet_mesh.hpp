@@ -189,26 +189,12 @@ public:
     /// find the remeshed region and build transfer maps (ch. 8).
     JournalChanges changes_since(const Checkpoint& cp) const;
 
-    /// Protection of frozen regions (ch. 9: "fixed-region tets are never
-    /// touched"): while on, replace_tets journals every removed tet whose four
-    /// vertices are all fixed, or that takes a fixed vertex out of the mesh (a
-    /// cavity swallowing it), and protected_removals() counts those entries
-    /// still in the journal. An operation's acceptance test rejects the
-    /// operation while the count is non-zero; its rollback clears it.
-    void set_protect_fixed_tets(bool on) { m_protect_fixed = on; }
+    /// Removals of protected tets still in the journal while the dynamic
+    /// mesher protects its frozen regions (ch. 9: "fixed-region tets are never
+    /// touched"); an operation's acceptance test rejects the operation while
+    /// the count is non-zero, and its rollback clears it. 0 otherwise.
     long protected_removals() const { return m_protected_removals; }
 
-    /// Makes this mesh a copy of src's state (everything bit_identical
-    /// compares, plus the frozen-region protection flag and count) without
-    /// src's journal. This mesh's journal must be closed. Reuses this mesh's
-    /// allocations, so a repeated copy costs no allocation. Used for the
-    /// per-thread copies of speculative rounds (src/ops/speculative_rounds.hpp).
-    void assign_state(const TetMesh& src);
-    /// Brings this mesh from src's state at src's open checkpoint cp (which
-    /// this mesh must equal, with a closed journal) to src's current state,
-    /// bit-identically, by copying every element src journalled since cp and
-    /// the free lists. Cost O(changes since cp + free-list lengths).
-    void assign_changes(const TetMesh& src, const Checkpoint& cp);
 
     /// Axis-aligned bounding box diagonal length of the alive vertices.
     double bbox_diagonal() const;
@@ -266,8 +252,26 @@ private:
     bool m_protect_fixed = false;
     long m_protected_removals = 0;
 
-    friend class TetMeshBuilder;
-    friend class MeshPatch;  // src/core/mesh_patch.hpp: records and replays journalled changes
+    friend class MeshPatch;         // src/core/mesh_patch.hpp: records and replays journalled changes
+    friend class TetMeshInternals;  // src/core/tet_mesh_internals.hpp: the parallel and dynamic code's access
+
+    // Reached through TetMeshInternals only.
+    /// While on, replace_tets journals every removed tet whose four vertices
+    /// are all fixed, or that takes a fixed vertex out of the mesh (a cavity
+    /// swallowing it), and protected_removals() counts those entries.
+    void set_protect_fixed_tets(bool on) { m_protect_fixed = on; }
+    /// Makes this mesh a copy of src's state (everything bit_identical
+    /// compares, plus the frozen-region protection flag and count) without
+    /// src's journal. This mesh's journal must be closed. Reuses this mesh's
+    /// allocations, so a repeated copy costs no allocation. Used for the
+    /// per-thread copies of speculative rounds (src/ops/speculative_rounds.hpp).
+    void assign_state(const TetMesh& src);
+    /// Brings this mesh from src's state at src's open checkpoint cp (which
+    /// this mesh must equal, with a closed journal) to src's current state,
+    /// bit-identically, by copying every element src journalled since cp and
+    /// the free lists. Cost O(changes since cp + free-list lengths).
+    void assign_changes(const TetMesh& src, const Checkpoint& cp);
+
 };
 
 }  // namespace remesh

@@ -8,6 +8,7 @@
 #include <remesh/parallel.hpp>
 
 #include "core/parallel_util.hpp"
+#include "core/tet_mesh_internals.hpp"
 
 #include "dynamic/dynamic_schedule.hpp"
 #include "dynamic/remeshed_region.hpp"
@@ -46,11 +47,11 @@ void validate_dynamic_options(const DynamicOptions& o) {
         if (!(o.min_quality < 1.0)) throw OptionError("min_quality must be in (0, 1), got " + std::to_string(o.min_quality));
     } else {
         if (!(o.min_dihedral >= 0.0 && o.min_dihedral < 70.5))
-            throw OptionError("min dihedral bound must be in [0, 70.5) degrees, got " + std::to_string(o.min_dihedral));
+            throw OptionError("min_dihedral must be in [0, 70.5) degrees, got " + std::to_string(o.min_dihedral));
         if (!(o.max_dihedral > 70.5 && o.max_dihedral <= 180.0))
-            throw OptionError("max dihedral bound must be in (70.5, 180] degrees, got " + std::to_string(o.max_dihedral));
+            throw OptionError("max_dihedral must be in (70.5, 180] degrees, got " + std::to_string(o.max_dihedral));
     }
-    if (!(o.quality.obtuse_bias > 0 && o.quality.obtuse_bias <= 1)) throw OptionError("obtuse bias must be in (0, 1]");
+    if (!(o.quality.obtuse_bias > 0 && o.quality.obtuse_bias <= 1)) throw OptionError("quality.obtuse_bias must be in (0, 1]");
     if (o.max_rounds < 1) throw OptionError("max_rounds must be >= 1");
     if (o.speculative_min_tets < 0) throw OptionError("speculative_min_tets must be >= 0");
     if (!(o.boundary_flip_angle >= 0.0 && o.boundary_flip_angle < 90.0))
@@ -61,11 +62,11 @@ void validate_dynamic_options(const DynamicOptions& o) {
     if (!(o.max_tet_growth >= 1.0) || !std::isfinite(o.max_tet_growth))
         throw OptionError("max_tet_growth must be a finite number >= 1, got " + std::to_string(o.max_tet_growth));
     if (!(o.topological_mean_gain >= 0)) throw OptionError("topological_mean_gain must be >= 0");
-    if (!(o.quadric_scale >= 0) || !std::isfinite(o.quadric_offset)) throw OptionError("invalid quadric parameters");
+    if (!(o.quadric_scale >= 0) || !std::isfinite(o.quadric_offset)) throw OptionError("quadric_scale must be >= 0 and quadric_offset finite");
     if (!(o.shortest > 0 && o.shortest <= 1 && o.longest >= 1 && std::isfinite(o.longest)))
-        throw OptionError("size range must satisfy 0 < s <= 1 <= l");
+        throw OptionError("shortest and longest must satisfy 0 < shortest <= 1 <= longest");
     if (!(o.ideal_edge_length >= 0) || !std::isfinite(o.ideal_edge_length))
-        throw OptionError("ideal edge length must be >= 0");
+        throw OptionError("ideal_edge_length must be >= 0");
 }
 
 namespace {
@@ -253,7 +254,7 @@ struct DynamicMesher::Impl {
         BoundaryOptions boundary;
         boundary.threads = opt.quality.threads;
         classify_boundary(mesh, boundary);
-        mesh.set_protect_fixed_tets(true);
+        TetMeshInternals::set_protect_fixed_tets(mesh, true);
         const Checkpoint cp = mesh.checkpoint();
         OpStatistics stats;
         bool repaired = true;
@@ -265,20 +266,20 @@ struct DynamicMesher::Impl {
             // Then the step keeps the given mesh (failed, input intact);
             // with valid input this is a library bug and is rethrown.
             mesh.rollback_nested(cp);
-            mesh.set_protect_fixed_tets(false);
+            TetMeshInternals::set_protect_fixed_tets(mesh, false);
             if (s.before.inverted == 0) throw;
             log.warning(std::string("repair around inverted tets abandoned: ") + e.what());
             repaired = false;
         } catch (...) {
             mesh.rollback_nested(cp);  // the step's input state, then the caller sees the error
-            mesh.set_protect_fixed_tets(false);
+            TetMeshInternals::set_protect_fixed_tets(mesh, false);
             throw;
         }
         if (repaired) {
             s.region = find_remeshed_region(mesh, mesh.changes_since(cp));
             mesh.commit(cp);
         }
-        mesh.set_protect_fixed_tets(false);
+        TetMeshInternals::set_protect_fixed_tets(mesh, false);
         s.after = scan(mesh, bound, opt.quality.threads);
         return s;
     }

@@ -1,5 +1,6 @@
 // Speculative rounds (speculative_rounds.hpp; docs/parallel.md).
 #include "ops/speculative_rounds.hpp"
+#include "core/tet_mesh_internals.hpp"
 
 #include "core/parallel_util.hpp"
 
@@ -39,7 +40,7 @@ void SpeculativeRounds::begin(TetMesh& mesh, const OpContext& ctx) {
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static, 1) num_threads(copies) if (copies > 1)
 #endif
-    for (int k = 0; k < copies; ++k) m_copies[static_cast<std::size_t>(k)]->assign_state(mesh);
+    for (int k = 0; k < copies; ++k) TetMeshInternals::assign_state(*m_copies[static_cast<std::size_t>(k)], mesh);
 }
 
 void SpeculativeRounds::end(const OpContext& ctx) {
@@ -244,7 +245,7 @@ void SpeculativeRounds::run_impl(TetMesh& mesh, long n, long round, const TestFn
                 sync = sync_first;
             }
             if (sync) {
-                m_copies[static_cast<std::size_t>(thread - 1)]->assign_changes(mesh, cp);
+                TetMeshInternals::assign_changes(*m_copies[static_cast<std::size_t>(thread - 1)], mesh, cp);
                 arrive(to_sync);
             }
             if (p == Phase::finish) return;
