@@ -7,14 +7,14 @@ target_include_directories(remesh_bench PRIVATE ${PROJECT_SOURCE_DIR}/libremesh/
 get_filename_component(REMESH_SHARED_MESHES "${PROJECT_SOURCE_DIR}/../shared/meshes" ABSOLUTE)
 target_compile_definitions(remesh_bench PRIVATE REMESH_SHARED_MESH_DIR="${REMESH_SHARED_MESHES}")
 
-# Issue 9: whole-mesh work at 1 vs N threads with the outputs compared
+# Whole-mesh work at 1 vs N threads with the outputs compared
 # (a plain program: it times and checks, Google Benchmark cannot compare outputs).
 add_executable(remesh_bench_parallel parallel_scaling.cpp bench_support.cpp)
 target_link_libraries(remesh_bench_parallel PRIVATE remesh::remesh)
 target_include_directories(remesh_bench_parallel PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(remesh_bench_parallel PRIVATE REMESH_SHARED_MESH_DIR="${REMESH_SHARED_MESHES}")
 
-# Issue 9: the static schedule at a given thread count, fixed work (--rounds).
+# The static schedule at a given thread count, fixed work (--rounds).
 add_executable(remesh_bench_improve improve_scaling.cpp bench_support.cpp)
 target_link_libraries(remesh_bench_improve PRIVATE remesh::remesh)
 target_include_directories(remesh_bench_improve PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -15,5 +15,6 @@ target_compile_definitions(elastic_sim PRIVATE EIGEN_DONT_PARALLELIZE)
 
 add_executable(elastic_sim_cli ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)
 set_target_properties(elastic_sim_cli PROPERTIES OUTPUT_NAME elastic-sim)
-target_link_libraries(elastic_sim_cli PRIVATE elastic_sim)
+find_package(CLI11 2.0 REQUIRED CONFIG)  # Debian libcli11-dev
+target_link_libraries(elastic_sim_cli PRIVATE elastic_sim CLI11::CLI11)
 remesh_install_program(elastic_sim_cli)  # -> <prefix>/bin/elastic-sim

@@ -16,6 +16,9 @@ target_include_directories(remesh
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(remesh PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL ${VTK_LIBRARIES})
+# The public headers use C++17 (inline constexpr variables): clients
+# of the installed package get the requirement with the target.
+target_compile_features(remesh PUBLIC cxx_std_17)
 # OpenMP is private: no public header uses it, and a public link would turn
 # on every client's own `#pragma omp` (and Eigen's parallel paths) behind its
 # back. Thread counts are options (parallel.hpp), not OpenMP calls.

@@ -3,8 +3,10 @@
 /// selection of prescribed vertices.
 #include <elastic_sim/scene.hpp>
 
+#include <remesh/dynamic.hpp>
 #include <remesh/error.hpp>
 #include <remesh/improve.hpp>
+#include <remesh/mesh_generators.hpp>
 #include <remesh/mesh_io.hpp>
 #include <remesh/tet_mesh.hpp>
 
@@ -216,8 +218,15 @@ MeshSpec parse_mesh(const Node& n, const std::string& base_dir) {
             if (im.has("min_dihedral")) m.improve_min_dihedral = im.child("min_dihedral").non_negative();
             if (im.has("max_dihedral")) m.improve_max_dihedral = im.child("max_dihedral").positive();
             if (im.has("time_limit")) m.improve_time_limit = im.child("time_limit").positive();
-            if (!(m.improve_min_dihedral < 70.5 && m.improve_max_dihedral > 70.6 && m.improve_max_dihedral <= 180.0))
-                im.fail("needs min_dihedral < 70.5 < max_dihedral <= 180");
+            // The library's own check, so the scene accepts what improve_mesh accepts.
+            remesh::ImproveOptions io;
+            io.min_angle_goal = m.improve_min_dihedral;
+            io.max_angle_goal = m.improve_max_dihedral;
+            try {
+                remesh::validate_improve_options(io);
+            } catch (const remesh::OptionError& e) {
+                im.fail(e.what());
+            }
         }
     }
     return m;
@@ -379,8 +388,15 @@ Scene parse_scene(const std::string& text, const std::string& file_name, const s
                                           : RestTransfer::rest_positions;
         if (r.has("min_dihedral")) s.remesh.min_dihedral = r.child("min_dihedral").non_negative();
         if (r.has("max_dihedral")) s.remesh.max_dihedral = r.child("max_dihedral").positive();
-        if (!(s.remesh.min_dihedral < 70.5 && s.remesh.max_dihedral > 70.6 && s.remesh.max_dihedral <= 180.0))
-            r.fail("need 0 <= min_dihedral < 70.53 < max_dihedral <= 180 (degrees)");
+        // The library's own check, so the scene accepts what the mesher accepts.
+        remesh::DynamicOptions dyn;
+        dyn.min_dihedral = s.remesh.min_dihedral;
+        dyn.max_dihedral = s.remesh.max_dihedral;
+        try {
+            remesh::validate_dynamic_options(dyn);
+        } catch (const remesh::OptionError& e) {
+            r.fail(e.what());
+        }
     }
     if (n.has("output")) {
         const Node o = n.child("output");
@@ -481,60 +497,19 @@ SimulationOptions resolve_prescribed(const Scene& scene, const remesh::MeshData&
     return o;
 }
 
-namespace {
-
-/// Kuhn triangulation of an (nx, ny, nz) grid of points given by pos(i, j, k).
-template <class Pos>
-remesh::MeshData kuhn_grid(const std::array<int, 3>& cells, Pos pos) {
-    remesh::MeshData d;
-    const int nx = cells[0], ny = cells[1], nz = cells[2];
-    auto id = [&](int i, int j, int k) { return (k * (ny + 1) + j) * (nx + 1) + i; };
-    for (int k = 0; k <= nz; ++k)
-        for (int j = 0; j <= ny; ++j)
-            for (int i = 0; i <= nx; ++i) d.points.push_back(pos(i, j, k));
-    const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-    for (int k = 0; k < nz; ++k)
-        for (int j = 0; j < ny; ++j)
-            for (int i = 0; i < nx; ++i)
-                for (const auto& p : perms) {
-                    int c[3] = {i, j, k};
-                    remesh::TetVertices t;
-                    t[0] = id(c[0], c[1], c[2]);
-                    for (int s = 0; s < 3; ++s) {
-                        c[p[s]] += 1;
-                        t[s + 1] = id(c[0], c[1], c[2]);
-                    }
-                    const auto& P = d.points;
-                    if (edge_matrix(P[t[0]], P[t[1]], P[t[2]], P[t[3]]).determinant() < 0.0) std::swap(t[0], t[1]);
-                    d.tets.push_back(t);
-                }
-    return d;
-}
-
-}  // namespace
-
 remesh::MeshData generate_bar(const Vec3& size, const std::array<int, 3>& cells) {
-    return kuhn_grid(cells, [&](int i, int j, int k) {
-        return Vec3(size.x() * i / cells[0], size.y() * j / cells[1], size.z() * k / cells[2]);
-    });
+    return remesh::box_mesh(cells, Vec3::Zero(), size);
 }
 
 remesh::MeshData generate_ball(double radius, int cells) {
     const int n = 2 * cells;
-    // Kuhn cells mirrored per octant (the diagonal of each cell points away
-    // from the centre), so that the radial map keeps every tet positive.
-    remesh::MeshData d = kuhn_grid({n, n, n}, [&](int i, int j, int k) {
+    // The radial map of the grid keeps every tet non-degenerate
+    // (kuhn_grid_mesh orients each exactly and throws on a flat one).
+    return remesh::kuhn_grid_mesh({n, n, n}, [&](int i, int j, int k) {
         const Vec3 p(-1.0 + 2.0 * i / n, -1.0 + 2.0 * j / n, -1.0 + 2.0 * k / n);
         const double r2 = p.norm();
         return r2 > 0.0 ? Vec3(radius * p * p.lpNorm<Eigen::Infinity>() / r2) : Vec3::Zero();
     });
-    for (auto& t : d.tets) {
-        const auto& P = d.points;
-        const double det = edge_matrix(P[t[0]], P[t[1]], P[t[2]], P[t[3]]).determinant();
-        if (det < 0.0) std::swap(t[0], t[1]);
-        if (det == 0.0) throw std::logic_error("generate_ball: degenerate tet");
-    }
-    return d;
 }
 
 }  // namespace elastic_sim

@@ -61,7 +61,7 @@ TEST_CASE("VolumeCubic: coefficients reproduce the signed volume along the path"
     }
 }
 
-TEST_CASE("first_crossing: the first root in (0, 1], not a later one", "[dynamic][substeps]") {
+TEST_CASE("first_crossing: the first root of the interval, not a later one", "[dynamic][substeps]") {
     // The apex falls through the base plane z = 0 at t = 0.25 (linear volume).
     const std::array<Vec3, 4> p{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0.2, 0.2, 1)};
     std::array<Vec3, 4> d{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3(0, 0, -4)};

@@ -283,7 +283,7 @@ TEST_CASE("TetGen: 1-based indices, attributes, markers, comments, .face", "[io]
     CHECK(d.faces[1].marker == 22);
 }
 
-TEST_CASE("TetGen: 10-node tets keep the corners; short headers default", "[io]") {
+TEST_CASE("TetGen: 10-node tets keep the corners, short headers default", "[io]") {
     TempDir dir;
     write_text(dir.file("q.node"), "4\n0 0 0 0\n1 1 0 0\n2 0 1 0\n3 0 0 1\n");
     write_text(dir.file("q.ele"), "1 10\n0 0 1 2 3 0 1 2 3 0 1\n");

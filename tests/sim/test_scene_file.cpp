@@ -93,7 +93,7 @@ TEST_CASE("scene file errors name the key and the problem", "[sim]") {
                Catch::Contains("prescribed[0].rotate: missing key \"center\""));
     CHECK_THAT(error_of(with(R"("remesh": {"mode": "sometimes"})")),
                Catch::Contains("remesh.mode: 'sometimes' is not one of: none, static, dynamic"));
-    CHECK_THAT(error_of(with(R"("remesh": {"min_dihedral": 80})")), Catch::Contains("remesh: need 0 <= min_dihedral"));
+    CHECK_THAT(error_of(with(R"("remesh": {"min_dihedral": 80})")), Catch::Contains("remesh: min_dihedral must be in [0, 70.5) degrees"));
     CHECK_THAT(error_of(with(R"("remesh": {"boundary": "free"})")),
                Catch::Contains("remesh.boundary: 'free' is not one of: quadric, constrained, fixed"));
     CHECK_THAT(error_of(with(R"("remesh": {"transfer": "strain"})")),

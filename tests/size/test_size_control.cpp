@@ -183,7 +183,7 @@ TEST_CASE("keep_sizes keeps the median edge length while improving", "[size]") {
     CHECK(check_mesh(kept).ok());
 }
 
-TEST_CASE("keep_sizes' desperation relaxation repairs more and stays within [s/F, F*l]", "[size]") {
+TEST_CASE("keep_sizes' desperation relaxation repairs more and stays within s/F and F*l", "[size]") {
     // rand1: with s = 1 and no relaxation the worst tets cannot be repaired
     // (every repair needs an edge shorter than the median); F = 3 lets the
     // desperation pass create them and keeps the median closer.

@@ -14,6 +14,13 @@ void add_threads_option(CLI::App* sub, int& threads) {
         ->capture_default_str();
 }
 
+void check_angle_flags(double min_angle, double max_angle) {
+    if (!(min_angle >= 0 && min_angle < 70.5))
+        throw OptionError("--min-angle must be in [0, 70.5) degrees, got " + std::to_string(min_angle));
+    if (!(max_angle > 70.5 && max_angle <= 180))
+        throw OptionError("--max-angle must be in (70.5, 180] degrees, got " + std::to_string(max_angle));
+}
+
 void add_passes_option(CLI::App* sub, std::string& passes, const std::string& what) {
     sub->add_option("--passes", passes,
                     "How " + what + " run: speculative = deterministic speculative rounds on all threads (another "

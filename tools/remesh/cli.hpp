@@ -31,6 +31,10 @@ Command register_deform(CLI::App& app);
 /// output never depends on it.
 void add_threads_option(CLI::App* sub, int& threads);
 
+/// Checks --min-angle/--max-angle (degrees): the library would reject the
+/// same values, but in the words of its options rather than of the flags.
+void check_angle_flags(double min_angle, double max_angle);
+
 /// Adds --passes auto|sequential|speculative (PassScheduling, remesh/parallel.hpp):
 /// how the subcommand's local passes visit their candidates; `what` names them.
 void add_passes_option(CLI::App* sub, std::string& passes, const std::string& what);

@@ -243,6 +243,7 @@ Command register_improve(CLI::App& app) {
                 o.quality.obtuse_bias = a->bias;
                 o.quality.threads = a->threads;
                 o.boundary = parse_boundary(a->boundary);
+                check_angle_flags(a->min_angle, a->max_angle);
                 o.min_angle_goal = a->min_angle;
                 o.max_angle_goal = a->max_angle;
                 o.time_limit = a->time_limit;

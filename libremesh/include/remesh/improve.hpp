@@ -199,10 +199,16 @@ struct ImproveResult {
     int tensor_stages = 0;         ///< stages E^(k/n) run (ImproveOptions::tensor_stages; 0 without a tensor)
 };
 
+/// Checks options before any work: every error names the option (the field
+/// of ImproveOptions) and the value it got.
+/// @throws OptionError on impossible options (including keep_sizes together
+///         with a size field, or size_shortest/size_longest outside
+///         0 < s <= 1 <= l).
+void validate_improve_options(const ImproveOptions& options);
+
 /// Improves the mesh in place. Progress is reported after every pass; if the
 /// callback returns false the schedule stops (the mesh stays valid).
-/// @throws OptionError on impossible options (including keep_sizes together
-///         with a size field, or s, l outside 0 < s <= 1 <= l).
+/// @throws OptionError as validate_improve_options.
 ImproveResult improve_mesh(TetMesh& mesh, const ImproveOptions& options = {}, const Logger& logger = {},
                            const ProgressCallback& progress = {});
 

@@ -36,38 +36,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-void validate(const ImproveOptions& o) {
-    if (!(o.quality.obtuse_bias > 0 && o.quality.obtuse_bias <= 1))
-        throw OptionError("obtuse bias must be in (0, 1], got " + std::to_string(o.quality.obtuse_bias));
-    if (!(o.min_angle_goal >= 0 && o.min_angle_goal < 70.5))
-        throw OptionError("--min-angle must be in [0, 70.5) degrees, got " + std::to_string(o.min_angle_goal));
-    if (!(o.max_angle_goal > 70.5 && o.max_angle_goal <= 180))
-        throw OptionError("--max-angle must be in (70.5, 180] degrees, got " + std::to_string(o.max_angle_goal));
-    if (!(o.time_limit >= 0) || !std::isfinite(o.time_limit)) throw OptionError("time limit must be >= 0 seconds");
-    if (o.quadric_scale < 0 || !std::isfinite(o.quadric_offset)) throw OptionError("invalid quadric parameters");
-    if (o.max_rounds < 0 || o.max_failed_rounds < 1) throw OptionError("invalid round limits");
-    if (o.resize_escape_max_tets < 0) throw OptionError("resize_escape_max_tets must be >= 0");
-    if (o.speculative_min_tets < 0) throw OptionError("speculative_min_tets must be >= 0");
-    if (!(o.min_relative_gain >= 0 && o.min_relative_gain < 1))
-        throw OptionError("min_relative_gain must be in [0, 1), got " + std::to_string(o.min_relative_gain));
-    if (!(o.worst_fraction > 0 && o.worst_fraction <= 1)) throw OptionError("worst fraction must be in (0, 1]");
-    if (o.keep_sizes && o.size_field)
-        throw OptionError("keep-sizes (ideal length = the input's median edge) and a size field exclude each other");
-    const bool sized = o.keep_sizes || o.size_field || (o.quality.tensor && o.tensor_size_control);
-    if (!sized && (o.size_shortest != 0 || o.size_longest != 0))
-        throw OptionError("a size range (s, l) needs a size field or keep-sizes");
-    if (o.size_shortest != 0 && !(o.size_shortest > 0 && o.size_shortest <= 1))
-        throw OptionError("size range: s must be in (0, 1], got " + std::to_string(o.size_shortest));
-    if (o.size_longest != 0 && !(o.size_longest >= 1 && std::isfinite(o.size_longest)))
-        throw OptionError("size range: l must be a finite number >= 1, got " + std::to_string(o.size_longest));
-    if (o.size_max_rounds < 0) throw OptionError("size_max_rounds must be >= 0");
-    if (!(o.size_relaxation == 0 || (std::isfinite(o.size_relaxation) && o.size_relaxation >= 1)))
-        throw OptionError("size relaxation: must be 0 (default) or a finite number >= 1, got " +
-                          std::to_string(o.size_relaxation));
-    if (o.tensor_stages < 0 || o.tensor_stages > 100) throw OptionError("tensor stages must be in 0..100 (0 = auto)");
-    if (!(o.tensor_stage_ratio > 1) || !std::isfinite(o.tensor_stage_ratio))
-        throw OptionError("tensor stage ratio must be a finite number > 1");
-}
 
 bool goal_requested(const ImproveOptions& o) { return o.min_angle_goal > 0 || o.max_angle_goal < 180; }
 
@@ -93,19 +61,16 @@ constexpr double kMeanGain = 1e-4, kWorstGain = 1e-5;
 // Deviations for speed (§5.2: most of the gain comes early): a chain of
 // successful smoothing passes is cut after kSmoothingChain (see run()), and
 // cavity improvement abandons hopeless insertions (InsertionOptions::
-// abandon_ratio). Both apply to meshes of at least kFastScheduleMinTets tets.
-// On smaller ones a pass costs milliseconds, and the random meshes' last
-// degrees come from the full schedule: with the deviations rand1 ended at
-// 37.2° instead of 41.2°, rand2 at 31.7° instead of 36.4°.
+// abandon_ratio). Both apply to meshes of at least kFastScheduleMinTets tets
+// only: on smaller ones a pass costs milliseconds, and their last degrees come
+// from the full schedule (docs/performance.md, "Schedule deviations").
 constexpr int kSmoothingChain = 3;
 constexpr long kFastScheduleMinTets = 2000;
-// Cavity improvement's attempts (Listing 3.2: 8) on meshes of at least
-// kLargeMeshTets, where an insertion pass costs seconds. Measured on the six
-// large curved meshes: 4 attempts took 320 s CPU instead of
-// 459 s, worst angle −5°…+2.6° per mesh (bunny_q 28.1 → 24.8°, bunny_tetwild
-// 13.8 → 16.5°), all far above Stellar's figures. Not below: with 4 attempts
-// from 2000 tets on, cube10k ended at 39.5° instead of 40.6°, ball17k 34.8°
-// instead of 36.3°.
+// Cavity improvement's attempts (Listing 3.2: 8) are halved on meshes of at
+// least kLargeMeshTets, where an insertion pass costs seconds: the time saved
+// outweighs the few degrees lost there, while below that size the lost
+// degrees are larger than the time saved (docs/performance.md, "Schedule
+// deviations").
 constexpr long kLargeMeshTets = 20000;
 constexpr int kLargeMeshCavityAttempts = 4;
 
@@ -685,6 +650,39 @@ private:
 
 }  // namespace
 
+void validate_improve_options(const ImproveOptions& o) {
+    if (!(o.quality.obtuse_bias > 0 && o.quality.obtuse_bias <= 1))
+        throw OptionError("quality.obtuse_bias must be in (0, 1], got " + std::to_string(o.quality.obtuse_bias));
+    if (!(o.min_angle_goal >= 0 && o.min_angle_goal < 70.5))
+        throw OptionError("min_angle_goal must be in [0, 70.5) degrees, got " + std::to_string(o.min_angle_goal));
+    if (!(o.max_angle_goal > 70.5 && o.max_angle_goal <= 180))
+        throw OptionError("max_angle_goal must be in (70.5, 180] degrees, got " + std::to_string(o.max_angle_goal));
+    if (!(o.time_limit >= 0) || !std::isfinite(o.time_limit)) throw OptionError("time_limit must be >= 0 seconds");
+    if (o.quadric_scale < 0 || !std::isfinite(o.quadric_offset)) throw OptionError("quadric_scale must be >= 0 and quadric_offset finite");
+    if (o.max_rounds < 0 || o.max_failed_rounds < 1) throw OptionError("max_rounds must be >= 0 and max_failed_rounds >= 1");
+    if (o.resize_escape_max_tets < 0) throw OptionError("resize_escape_max_tets must be >= 0");
+    if (o.speculative_min_tets < 0) throw OptionError("speculative_min_tets must be >= 0");
+    if (!(o.min_relative_gain >= 0 && o.min_relative_gain < 1))
+        throw OptionError("min_relative_gain must be in [0, 1), got " + std::to_string(o.min_relative_gain));
+    if (!(o.worst_fraction > 0 && o.worst_fraction <= 1)) throw OptionError("worst_fraction must be in (0, 1]");
+    if (o.keep_sizes && o.size_field)
+        throw OptionError("keep_sizes (ideal length = the input's median edge) and a size field exclude each other");
+    const bool sized = o.keep_sizes || o.size_field || (o.quality.tensor && o.tensor_size_control);
+    if (!sized && (o.size_shortest != 0 || o.size_longest != 0))
+        throw OptionError("a size range (size_shortest, size_longest) needs a size field or keep_sizes");
+    if (o.size_shortest != 0 && !(o.size_shortest > 0 && o.size_shortest <= 1))
+        throw OptionError("size_shortest must be in (0, 1], got " + std::to_string(o.size_shortest));
+    if (o.size_longest != 0 && !(o.size_longest >= 1 && std::isfinite(o.size_longest)))
+        throw OptionError("size_longest must be a finite number >= 1, got " + std::to_string(o.size_longest));
+    if (o.size_max_rounds < 0) throw OptionError("size_max_rounds must be >= 0");
+    if (!(o.size_relaxation == 0 || (std::isfinite(o.size_relaxation) && o.size_relaxation >= 1)))
+        throw OptionError("size_relaxation must be 0 (default) or a finite number >= 1, got " +
+                          std::to_string(o.size_relaxation));
+    if (o.tensor_stages < 0 || o.tensor_stages > 100) throw OptionError("tensor_stages must be in 0..100 (0 = auto)");
+    if (!(o.tensor_stage_ratio > 1) || !std::isfinite(o.tensor_stage_ratio))
+        throw OptionError("tensor_stage_ratio must be a finite number > 1");
+}
+
 namespace {
 
 /// E(x)^t, by the eigendecomposition of eq. 7.1: U diag(S_i^t) Uᵀ.
@@ -722,7 +720,7 @@ double max_anisotropy(const TetMesh& mesh, const TensorField& e) {
 
 ImproveResult improve_mesh(TetMesh& mesh, const ImproveOptions& options, const Logger& logger,
                            const ProgressCallback& progress) {
-    validate(options);
+    validate_improve_options(options);
     if (options.seed != 0) mesh = seeded_renumbering(mesh, options.seed, options.quality.threads);
     // Anisotropy with size control (ch. 7), optionally in stages: approach E
     // through E^(k/n), k = 1..n, each with size control and the schedule
