@@ -7,8 +7,9 @@
 # Plus the README's twist example (bar_delaunay, 90 steps and back).
 #
 # Not in the matrix: the 360° twists of cube1k, lshape_delaunay and ball2k in
-# 8 steps and back. They do not hold yet (a step reaches the sub-step cap
-# near 180-270° of twist and leaves inverted tets; the figures are in
+# 8 steps and back. They do not hold yet (cube1k and ball2k reach the sub-step
+# cap on the way back and leave inverted tets; lshape_delaunay holds no
+# inverted tet but 4 of its 16 frames end below 10°; the figures are in
 # docs/performance.md, "Dynamic robustness matrix").
 set -u
 REMESH="$1"; DATA="$2"
