@@ -235,4 +235,9 @@ TEST_CASE("DynamicMesher: sub-step options are validated", "[dynamic][substeps]"
     o = DynamicOptions{};
     o.boundary_flip_angle = 95;
     REQUIRE_THROWS_AS(validate_dynamic_options(o), OptionError);
+    o = DynamicOptions{};
+    o.min_volume_length = -0.1;
+    REQUIRE_THROWS_WITH(validate_dynamic_options(o), Catch::Contains("min_volume_length"));
+    o.min_volume_length = 1.0;
+    REQUIRE_THROWS_AS(validate_dynamic_options(o), OptionError);
 }

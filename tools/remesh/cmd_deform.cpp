@@ -33,7 +33,7 @@ struct DeformArgs {
     int steps = 90, every = 1, max_substeps = DynamicOptions{}.max_substeps;
     bool back = false, quiet = false, no_vtu = false, check = false;
     int threads = 0;
-    double min_angle = 10, max_angle = 170;
+    double min_angle = 10, max_angle = 170, min_volume_length = DynamicOptions{}.min_volume_length;
     double angle = 360, fixed_fraction = 0.25, pinch_depth = 0.5, stretch_factor = 5, bow_amplitude = 0.25;
 };
 
@@ -117,6 +117,7 @@ int run_deform(const DeformArgs& a) {
     opt.quality.threads = a.threads;
     opt.pass_scheduling = pass_scheduling(a.passes);
     opt.max_substeps = a.max_substeps;
+    opt.min_volume_length = a.min_volume_length;
 
     validate_dynamic_options(opt);
     if (a.prepare != "static" && a.prepare != "none")
@@ -275,6 +276,9 @@ Command register_deform(CLI::App& app) {
     sub->add_option("--prepare-time", a->prepare_time, "Time limit of the preparation (seconds)")->capture_default_str();
     sub->add_option("--max-substeps", a->max_substeps,
                     "Cap on the safe sub-steps of one step (1: apply each step's motion at once)")
+        ->capture_default_str();
+    sub->add_option("--min-volume-length", a->min_volume_length,
+                    "Spire guard: repairs create no tet with a volume-length measure below this (0: off)")
         ->capture_default_str();
     sub->add_option("--every", a->every, "Write a VTU every this many steps")->capture_default_str();
     sub->add_flag("--no-vtu", a->no_vtu, "Write only steps.csv");

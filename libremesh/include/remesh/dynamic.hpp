@@ -73,6 +73,16 @@ struct DynamicOptions {
     /// (faces meeting at more than this angle) are never flipped. 0: exactly
     /// flat boundary edges only (the domain is kept).
     double boundary_flip_angle = 20.0;
+    /// Spire guard (§2.1: spires have good dihedral angles and almost no
+    /// volume). No repair operation leaves a tet it creates or reshapes with a
+    /// volume-length measure (§2.1.3, 1 for the equilateral tet) below
+    /// min(min_volume_length, the worst one among the tets it replaces). The
+    /// dihedral bounds alone admit spires, and the slightest motion across
+    /// one inverts it: without the guard, repairs of a strongly sheared mesh
+    /// pile them up until every sub-step is cut short by one (cube1k twisted
+    /// a full turn in 30 steps and back: hundreds of spires, then inverted
+    /// tets from step 40; with the guard, none). 0: off.
+    double min_volume_length = 0.003;
     DynamicSchedule schedule = DynamicSchedule::dynamic;
     bool topological = true;        ///< edge/face removal passes (§8.1)
     bool contraction = true;        ///< edge contraction pass

@@ -56,6 +56,8 @@ void validate_dynamic_options(const DynamicOptions& o) {
     if (o.speculative_min_tets < 0) throw OptionError("speculative_min_tets must be >= 0");
     if (!(o.boundary_flip_angle >= 0.0 && o.boundary_flip_angle < 90.0))
         throw OptionError("boundary_flip_angle must be in [0, 90) degrees, got " + std::to_string(o.boundary_flip_angle));
+    if (!(o.min_volume_length >= 0.0 && o.min_volume_length < 1.0))
+        throw OptionError("min_volume_length must be in [0, 1), got " + std::to_string(o.min_volume_length));
     if (o.max_substeps < 1) throw OptionError("max_substeps must be >= 1, got " + std::to_string(o.max_substeps));
     if (!(o.substep_margin > 0.0 && o.substep_margin < 1.0))
         throw OptionError("substep_margin must be in (0, 1), got " + std::to_string(o.substep_margin));
@@ -115,6 +117,9 @@ Scan scan(const TetMesh& mesh, const QualityBound& bound, int threads) {
 
 }  // namespace
 
+/// Most sweeps of the repair over the bad tets in one sub-step.
+constexpr int kRepairSweeps = 4;
+
 struct DynamicMesher::Impl {
     DynamicOptions opt;
     Logger log;
@@ -168,6 +173,7 @@ struct DynamicMesher::Impl {
         ctx.logger = &log;
         // §9.1: tets whose four vertices are fixed (a clamped region) are never touched.
         ctx.accept = [](const TetMesh& m, const std::vector<TetId>&) { return m.protected_removals() == 0; };
+        ctx.min_volume_length = opt.min_volume_length;
         ctx.size_limits = size_limits.get();
         if (opt.boundary == BoundaryMode::quadric) ctx.boundary_fold_angle = opt.boundary_flip_angle * kDeg;
         return ctx;
@@ -222,7 +228,17 @@ struct DynamicMesher::Impl {
         }
         const OpContext ctx = context(stats);
         const bool speculative = uses_speculative_rounds(opt.pass_scheduling, mesh.num_tets(), opt.speculative_min_tets);
-        const DynamicScheduleResult r = dynamic_improve_mesh(mesh, schedule_options(), ctx, speculative ? &rounds : nullptr);
+        // Listing 8.1 visits each bad tet once; a repair in its
+        // neighbourhood can turn a tet it failed on repairable (or make a
+        // neighbour bad). Sweep again while the count of bad tets falls.
+        DynamicScheduleResult r;
+        long previous_bad = -1;
+        for (int sweep = 0; sweep < kRepairSweeps; ++sweep) {
+            r = dynamic_improve_mesh(mesh, schedule_options(), ctx, speculative ? &rounds : nullptr);
+            if (previous_bad >= 0 && r.bad_before >= previous_bad) break;
+            if (r.capped > 0 || r.failed == 0) break;
+            previous_bad = r.bad_before;
+        }
         if (r.capped > 0)
             log.warning("dynamic repair stopped at the work cap (" + std::to_string(mesh.num_tets()) +
                         " tets, max_tet_growth " + std::to_string(opt.max_tet_growth) + "): " +
@@ -284,6 +300,33 @@ struct DynamicMesher::Impl {
         return s;
     }
 
+    /// How far a sub-step goes, given the first collapse along the move.
+    /// `substep_margin` of the way to it, but at least past the point where
+    /// the collapsing tet leaves the bounds: a tet inside the bounds is not
+    /// repaired, and a needle (nearly collinear corners, dihedral angles
+    /// well inside the bounds, almost no volume) leaves them only just
+    /// before it inverts. Stopping short of that would shrink every
+    /// following sub-step by the margin while the tet stays untouched, until
+    /// the sub-step cap; stopping between its exit and its collapse hands
+    /// the repair a tet it must fix.
+    double substep_fraction(const Collapse& collapse, const std::vector<Vec3>& displacement) const {
+        const double margin_point = opt.substep_margin * collapse.fraction;
+        const TetVertices& v = mesh.tet(collapse.tet);
+        if (bound.bad(mesh, collapse.tet)) return margin_point;  // the repair sees it now
+        auto corners_at = [&](double t) {
+            std::array<Vec3, 4> p;
+            for (int k = 0; k < 4; ++k) p[k] = mesh.point(v[k]) + t * displacement[v[k]];
+            return p;
+        };
+        // Bad at the collapse, good now: bisect for a point where it turns bad.
+        double good = 0.0, bad = collapse.fraction;
+        for (int it = 0; it < 50 && bad - good > 1e-9 * collapse.fraction; ++it) {
+            const double mid = 0.5 * (good + bad);
+            (bound.bad(corners_at(mid)) ? bad : good) = mid;
+        }
+        return std::max(margin_point, bad + opt.substep_margin * (collapse.fraction - bad));
+    }
+
     /// Moves every vertex toward its target (compact numbering) as far as no
     /// tet inverts: the whole way if the straight-line move keeps every tet
     /// positive, else `substep_margin` of the way to the first inversion
@@ -303,15 +346,15 @@ struct DynamicMesher::Impl {
         }
         std::vector<Vec3> displacement(mesh.vertex_capacity(), Vec3::Zero());
         for (size_t i = 0; i < n; ++i) displacement[vertex_handle[i]] = target[i] - data.points[i];
-        const double collapse = first_collapse_fraction(mesh, displacement, 0.0, opt.quality.threads);
-        if (collapse > 1.0) {
+        const Collapse collapse = first_collapse(mesh, displacement, 0.0, opt.quality.threads);
+        if (collapse.fraction > 1.0) {
             move_all(1.0);
             return 1.0;
         }
         std::vector<std::uint8_t> positive(mesh.tet_capacity(), 0);
         for (TetId t = 0; t < mesh.tet_capacity(); ++t)
             positive[t] = mesh.tet_alive(t) && positively_oriented(mesh, mesh.tet(t));
-        double t = opt.substep_margin * collapse;
+        double t = substep_fraction(collapse, displacement);
         for (int attempt = 0; attempt < 40; ++attempt, t *= 0.5) {
             move_all(t);
             bool ok = true;

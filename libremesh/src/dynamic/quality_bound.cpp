@@ -1,5 +1,7 @@
 #include "dynamic/quality_bound.hpp"
 
+#include <remesh/predicates.hpp>
+
 #include <algorithm>
 
 namespace remesh {
@@ -7,8 +9,17 @@ namespace remesh {
 bool QualityBound::bad(const TetMesh& mesh, TetId t) const {
     const TetVertices& v = mesh.tet(t);
     if (!positively_oriented(mesh, v)) return true;
-    if (min_quality > 0.0) return tet_quality(mesh, t, quality) < min_quality;
-    const auto a = dihedral_angles(quality, mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
+    return bad_shape({mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3])});
+}
+
+bool QualityBound::bad(const std::array<Vec3, 4>& p) const {
+    if (orient3d(p[0], p[1], p[2], p[3]) <= 0) return true;
+    return bad_shape(p);
+}
+
+bool QualityBound::bad_shape(const std::array<Vec3, 4>& p) const {
+    if (min_quality > 0.0) return tet_quality(quality, p[0], p[1], p[2], p[3]) < min_quality;
+    const auto a = dihedral_angles(quality, p[0], p[1], p[2], p[3]);
     const auto [lo, hi] = std::minmax_element(a.begin(), a.end());
     return *lo < min_angle || *hi > max_angle;
 }

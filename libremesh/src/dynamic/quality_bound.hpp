@@ -6,6 +6,7 @@
 
 #include <remesh/tet_mesh.hpp>
 
+#include <array>
 #include <vector>
 
 namespace remesh {
@@ -17,9 +18,14 @@ struct QualityBound {
     QualityOptions quality{};
 
     bool bad(const TetMesh& mesh, TetId t) const;
+    /// The same test on corner positions that are not (yet) the mesh's.
+    bool bad(const std::array<Vec3, 4>& p) const;
     /// Alive bad tets of `tets`, worst quality first (ties by handle).
     std::vector<TetId> bad_tets(const TetMesh& mesh, const std::vector<TetId>& tets) const;
     bool all_good(const TetMesh& mesh, const std::vector<TetId>& tets) const;
+
+private:
+    bool bad_shape(const std::array<Vec3, 4>& p) const;  ///< angles or quality only
 };
 
 }  // namespace remesh

@@ -69,11 +69,11 @@ double first_crossing(const VolumeCubic& v, double level) {
     return 2.0;
 }
 
-double first_collapse_fraction(const TetMesh& mesh, const std::vector<Vec3>& displacement, double keep, int threads) {
+Collapse first_collapse(const TetMesh& mesh, const std::vector<Vec3>& displacement, double keep, int threads) {
     const long capacity = mesh.tet_capacity();
-    std::vector<double> partial(static_cast<size_t>(par::chunk_count(capacity)), 2.0);
+    std::vector<Collapse> partial(static_cast<size_t>(par::chunk_count(capacity)));
     par::for_chunks(capacity, resolve_threads(threads), [&](long begin, long end, long chunk) {
-        double best = 2.0;
+        Collapse best;
         for (long i = begin; i < end; ++i) {
             const auto t = static_cast<TetId>(i);
             if (!mesh.tet_alive(t)) continue;
@@ -82,13 +82,20 @@ double first_collapse_fraction(const TetMesh& mesh, const std::vector<Vec3>& dis
             for (int k = 0; k < 4; ++k) p[k] = mesh.point(tv[k]), d[k] = displacement[tv[k]];
             const VolumeCubic v = VolumeCubic::of(p, d);
             if (!(v.c[0] > 0.0)) continue;
-            best = std::min(best, first_crossing(v, keep * v.c[0]));
+            const double f = first_crossing(v, keep * v.c[0]);
+            if (f < best.fraction) best = {f, t};
         }
         partial[static_cast<size_t>(chunk)] = best;
     });
-    double best = 2.0;
-    for (double x : partial) best = std::min(best, x);
+    // Chunks in handle order and a strict comparison: the first handle wins ties.
+    Collapse best;
+    for (const Collapse& c : partial)
+        if (c.fraction < best.fraction) best = c;
     return best;
+}
+
+double first_collapse_fraction(const TetMesh& mesh, const std::vector<Vec3>& displacement, double keep, int threads) {
+    return first_collapse(mesh, displacement, keep, threads).fraction;
 }
 
 }  // namespace remesh

@@ -29,4 +29,12 @@ double first_crossing(const VolumeCubic& v, double level);
 /// Parallel over tets; the result does not depend on the thread count.
 double first_collapse_fraction(const TetMesh& mesh, const std::vector<Vec3>& displacement, double keep, int threads);
 
+/// The fraction and the tet of the first collapse (the smallest handle among
+/// equal fractions); tet is kNone when no tet collapses on (0, 1].
+struct Collapse {
+    double fraction = 2.0;
+    TetId tet = kNone;
+};
+Collapse first_collapse(const TetMesh& mesh, const std::vector<Vec3>& displacement, double keep, int threads);
+
 }  // namespace remesh

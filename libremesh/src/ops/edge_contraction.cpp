@@ -70,6 +70,7 @@ OpOutcome try_contract(TetMesh& m, VertexId s, VertexId r, const ContractionOpti
         edges_before.take(m, s);
     }
 
+    const double spire_ref = spire_reference(m, before, ctx);
     Checkpoint cp = m.checkpoint();
     std::vector<TetId> created;
     if (!try_replace_tets(m, star_r, fresh, created, ctx)) {
@@ -102,7 +103,7 @@ OpOutcome try_contract(TetMesh& m, VertexId s, VertexId r, const ContractionOpti
         ctx.size_limits->count_rejection();
         ok = false;
     }
-    ok = ok && (!ctx.accept || ctx.accept(m, star_s));
+    ok = ok && spire_guard_holds(m, star_s, spire_ref, ctx) && (!ctx.accept || ctx.accept(m, star_s));
     if (!ok) {
         m.rollback(cp);
         return out;

@@ -197,6 +197,7 @@ bool apply_replacement(TetMesh& mesh, const std::vector<TetId>& old_tets, const 
         out = OpOutcome{};
         return false;
     }
+    const double spire_ref = spire_reference(mesh, old_tets, ctx);
     const Checkpoint cp = mesh.checkpoint();
     std::vector<TetId> created;
     if (!try_replace_tets(mesh, old_tets, new_tets, created, ctx)) {
@@ -204,7 +205,7 @@ bool apply_replacement(TetMesh& mesh, const std::vector<TetId>& old_tets, const 
         out = OpOutcome{};
         return false;
     }
-    if (ctx.accept && !ctx.accept(mesh, created)) {
+    if (!spire_guard_holds(mesh, created, spire_ref, ctx) || (ctx.accept && !ctx.accept(mesh, created))) {
         mesh.rollback(cp);
         out = OpOutcome{};
         return false;

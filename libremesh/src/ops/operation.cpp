@@ -57,6 +57,28 @@ bool try_replace_tets(TetMesh& mesh, const std::vector<TetId>& old_tets, const s
     }
 }
 
+namespace {
+
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+
+QualityOptions volume_length_options(const OpContext& ctx) {
+    QualityOptions q = ctx.quality;
+    q.measure = Measure::volume_length;
+    return q;
+}
+
+}  // namespace
+
+double spire_reference(const TetMesh& mesh, const std::vector<TetId>& before, const OpContext& ctx) {
+    if (!(ctx.min_volume_length > 0.0)) return kNegInf;
+    return std::min(ctx.min_volume_length, worst_quality(mesh, before, volume_length_options(ctx)));
+}
+
+bool spire_guard_holds(const TetMesh& mesh, const std::vector<TetId>& after, double reference, const OpContext& ctx) {
+    if (reference == kNegInf) return true;
+    return worst_quality(mesh, after, volume_length_options(ctx)) >= reference;
+}
+
 bool positively_oriented(const TetMesh& mesh, const TetVertices& v) {
     return orient3d(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3])) > 0;
 }

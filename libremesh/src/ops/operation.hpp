@@ -82,6 +82,12 @@ struct OpContext {
     /// moves by the tets between the old and the new faces. Only for boundary
     /// modes that let the surface move (the dynamic mesher's quadric mode).
     double boundary_fold_angle = 0.0;
+    /// Spire guard (§2.1 "spires"; the dynamic mesher's
+    /// DynamicOptions::min_volume_length): if > 0, no operation leaves a tet
+    /// it creates or reshapes with a volume-length measure below
+    /// min(this, the worst volume-length among the tets it replaces or
+    /// reshapes). 0: off.
+    double min_volume_length = 0.0;
 };
 
 /// Quality of tet t under ctx.quality.
@@ -96,6 +102,13 @@ double worst_quality(const TetMesh& mesh, const std::vector<TetId>& tets, const 
 /// never produces but a mesh whose surface a motion folded onto itself can.
 bool try_replace_tets(TetMesh& mesh, const std::vector<TetId>& old_tets, const std::vector<TetVertices>& new_tets,
                       std::vector<TetId>& created, const OpContext& ctx);
+/// The spire guard's reference for an operation on `before` (alive tets,
+/// evaluated before the operation): min(ctx.min_volume_length, their worst
+/// volume-length measure), or -inf when the guard is off.
+double spire_reference(const TetMesh& mesh, const std::vector<TetId>& before, const OpContext& ctx);
+/// True if every alive tet of `after` has a volume-length measure of at
+/// least `reference` (spire_reference of the operation's tets).
+bool spire_guard_holds(const TetMesh& mesh, const std::vector<TetId>& after, double reference, const OpContext& ctx);
 /// Exact positive orientation of a candidate tet.
 bool positively_oriented(const TetMesh& mesh, const TetVertices& v);
 

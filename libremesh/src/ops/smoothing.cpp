@@ -595,9 +595,10 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
         }
     }
 
+    const double spire_ref = spire_reference(mesh, ws.star, ctx);
     const Checkpoint cp = mesh.checkpoint();
     mesh.move_vertex(v, x);
-    if (ctx.accept && !ctx.accept(mesh, ws.star)) {
+    if (!spire_guard_holds(mesh, ws.star, spire_ref, ctx) || (ctx.accept && !ctx.accept(mesh, ws.star))) {
         mesh.rollback(cp);
         return finish(false);
     }

@@ -113,9 +113,10 @@ void SmoothingPass::run_speculative(TetMesh& mesh, const OpContext& ctx, Specula
             return true;
         }
         // As smooth_vertex applies its result (smoothing.cpp).
+        const double spire_ref = spire_reference(mesh, r.star, ctx);
         const Checkpoint cp = mesh.checkpoint();
         mesh.move_vertex(v, r.x);
-        if (ctx.accept && !ctx.accept(mesh, r.star)) {
+        if (!spire_guard_holds(mesh, r.star, spire_ref, ctx) || (ctx.accept && !ctx.accept(mesh, r.star))) {
             mesh.rollback(cp);
             if (m_remember) m_converged[v] = r.sig;
             return false;

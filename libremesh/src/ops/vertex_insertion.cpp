@@ -132,6 +132,7 @@ OpOutcome insert_impl(TetMesh& m, const Vec3& p, const Vec3& home, const std::ve
                 }
     }
 
+    const double spire_ref = spire_reference(m, cav.tets, ctx);
     Checkpoint cp = m.checkpoint();
     VertexData data;
     data.home = home;
@@ -157,7 +158,7 @@ OpOutcome insert_impl(TetMesh& m, const Vec3& p, const Vec3& home, const std::ve
         ctx.size_limits->count_rejection();
         ok = false;
     }
-    ok = ok && (!ctx.accept || ctx.accept(m, K));
+    ok = ok && spire_guard_holds(m, K, spire_ref, ctx) && (!ctx.accept || ctx.accept(m, K));
     if (!ok) {
         m.rollback(cp);
         return record(), out;
