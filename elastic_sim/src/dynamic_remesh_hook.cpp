@@ -2,6 +2,8 @@
 #include <elastic_sim/dynamic_remesh_hook.hpp>
 #include <elastic_sim/simulation.hpp>
 
+#include <string>
+
 namespace elastic_sim {
 
 DynamicRemeshHook::DynamicRemeshHook(remesh::DynamicOptions options) : m_options(std::move(options)) {}
@@ -23,6 +25,13 @@ std::optional<RemeshUpdate> DynamicRemeshHook::after_step(const SimState& state)
     m_mesher->set_fixed(fixed);
     remesh::StepResult r = m_mesher->step(positions);
     m_last = r.stats;
+    // The simulation's positions hold no inverted tet (Newton's line search);
+    // the mesher's sub-steps toward them can still end at their cap with some.
+    // A state on such a mesh would be wrong, so the run stops here, saying so.
+    if (r.status == remesh::StepStatus::inverted_input)
+        throw SimulationError("dynamic remesh: the repair left " + std::to_string(r.stats.inverted_after) +
+                              " inverted tets after " + std::to_string(r.stats.substeps) +
+                              " sub-steps (max_substeps reached)");
     if (r.transfer.identity) return std::nullopt;
     RemeshUpdate up;
     up.mesh = std::move(r.mesh);
