@@ -1,4 +1,4 @@
-// Issue-2 benchmarks: load + adjacency build and whole-mesh quality
+// Load + adjacency build and whole-mesh quality
 // evaluation on a generated ~1M-tet mesh, in tets per second.
 #include "bench_support.hpp"
 

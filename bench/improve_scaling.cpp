@@ -1,4 +1,4 @@
-// Issue-9 benchmark: the static schedule (improve_mesh) on one mesh at a given
+// The static schedule (improve_mesh) on one mesh at a given
 // thread count, for a fixed amount of work: --rounds caps the main-loop rounds
 // (ImproveOptions::max_rounds) instead of a time limit, so runs at different
 // thread counts do the same passes and their times compare.

@@ -1,4 +1,4 @@
-// Issue-9 benchmark: whole-mesh work at 1 thread vs N threads, with the
+// Whole-mesh work at 1 thread vs N threads, with the
 // outputs compared for equality (same output is part of the target).
 //
 //   remesh_bench_parallel [--mesh PATH | --cells N] [--threads N] [--repeat R]

@@ -8,7 +8,7 @@ if(NOT TARGET elastic_sim)
   list(FILTER REMESH_TEST_SOURCES EXCLUDE REGEX "/sim/test_")
 endif()
 # tests/tools/ tests the command's own pieces (the scripted motions of deform).
-add_executable(remesh_tests main.cpp support/test_support.cpp ${REMESH_TEST_SOURCES}
+add_executable(remesh_tests main.cpp support/test_support.cpp support/parallel_checks.cpp ${REMESH_TEST_SOURCES}
                             ${PROJECT_SOURCE_DIR}/tools/remesh/motion.cpp)
 target_link_libraries(remesh_tests PRIVATE remesh::remesh Catch2::Catch2)
 if(OpenMP_CXX_FOUND)

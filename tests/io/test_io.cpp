@@ -5,7 +5,6 @@
 #include <remesh/error.hpp>
 #include <remesh/mesh_io.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -800,23 +799,4 @@ TEST_CASE("load_mesh prefixes invalid-mesh errors with the file name", "[io]") {
     BuildReport report;
     const TetMesh ok = load_mesh(test::data_path("cube1k.node"), &report);
     CHECK(ok.num_tets() == 1350);
-}
-
-// ---------------------------------------------------------------------------
-// timing (hidden: run with "[.io-bench]")
-
-TEST_CASE("I/O timing on a ~1M-tet mesh", "[.io-bench]") {
-    const MeshData d = test::kuhn_cube(55);
-    TempDir dir;
-    for (const std::string f : {"base", "out.mesh", "out.vtu", "out.vtk"}) {
-        const std::string path = format_path(dir, f);
-        const auto t0 = std::chrono::steady_clock::now();
-        write_mesh(path, d);
-        const auto t1 = std::chrono::steady_clock::now();
-        const MeshData back = read_mesh(path);
-        const auto t2 = std::chrono::steady_clock::now();
-        CHECK(back.tets.size() == d.tets.size());
-        WARN(f << ": " << d.tets.size() << " tets, write " << std::chrono::duration<double>(t1 - t0).count()
-               << " s, read " << std::chrono::duration<double>(t2 - t1).count() << " s");
-    }
 }
