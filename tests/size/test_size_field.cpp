@@ -170,3 +170,25 @@ TEST_CASE("edge length summary", "[size]") {
     CHECK(r.too_long > 0);  // the cube diagonals, √3 > 1.5
     CHECK(r.fraction_in_range == Approx(1.0 - double(r.too_long) / r.edges));
 }
+
+TEST_CASE("size specs (the --size syntax): every form and clear errors", "[size]") {
+    const TetMesh m = TetMesh::from_data(test::kuhn_cube(4));  // the unit cube, edges 0.25 to 0.43
+    const Vec3 mid(0.5, 0.5, 0.5);
+    CHECK(parse_size_field("0.2", m)(mid) == Approx(0.2));
+    CHECK(parse_size_field("2x", m)(mid) == Approx(2 * median_edge_length(m)));
+    // A ramp over the mesh's extent by default, or between given coordinates.
+    const SizeField ramp = parse_size_field("ramp:x:0.1:0.3", m);
+    CHECK(ramp(Vec3(0, 0.5, 0.5)) == Approx(0.1));
+    CHECK(ramp(Vec3(1, 0.5, 0.5)) == Approx(0.3));
+    const SizeField ramp2 = parse_size_field("ramp:z:0.1:0.3:0:2", m);
+    CHECK(ramp2(Vec3(0.5, 0.5, 1)) == Approx(0.2));
+    const SizeField point = parse_size_field("point:0,0,0:0.05:0.4:1", m);
+    CHECK(point(Vec3::Zero()) == Approx(0.05));
+    CHECK(point(Vec3(2, 0, 0)) == Approx(0.4));
+    for (const char* bad : {"", "abc", "-1", "0x", "ramp:w:0.1:0.2", "ramp:x:0.1", "point:1,2:0.1:0.2:0.3",
+                            "point:0,0,0:0.1:0.2", "sphere:1"}) {
+        INFO(bad);
+        CHECK_THROWS_AS(check_size_spec(bad), OptionError);
+        CHECK_THROWS_WITH(parse_size_field(bad, m), Catch::Contains(std::string("size '") + bad + "'"));
+    }
+}

@@ -35,7 +35,8 @@ struct ImproveArgs {
     bool no_flip22 = false, no_boundary_edge_removal = false, quiet = false, check = false;
     bool no_contraction = false, no_insertion = false, no_boundary_insertion = false, no_resize_escape = false;
     // size control
-    std::string size, size_field, size_array, size_ramp, size_point, size_range;
+    std::string size, size_field, size_array, size_ramp, size_point;
+    std::vector<double> size_range;  // s,l
     double size_relax = 0;
     long long seed = 0;
     bool parallel_passes = false;
@@ -48,36 +49,20 @@ struct ImproveArgs {
     int threads = 0;
 };
 
-std::vector<std::string> split(const std::string& s, char sep) {
-    std::vector<std::string> out;
-    std::string cur;
-    for (char c : s) {
-        if (c == sep) {
-            out.push_back(cur);
-            cur.clear();
-        } else {
-            cur += c;
-        }
-    }
-    out.push_back(cur);
-    return out;
+// The library's size spec (parse_size_field) behind one flag: its errors name the flag.
+std::string size_spec(const std::string& flag, const std::string& value) {
+    if (flag == "--size-ramp") return "ramp:" + value;
+    if (flag == "--size-point") return "point:" + value;
+    return value;
 }
 
-double number(const std::string& text, const std::string& option) {
+template <class F>
+auto with_flag(const std::string& flag, F&& f) {
     try {
-        size_t used = 0;
-        const double x = std::stod(text, &used);
-        if (used == text.size() && std::isfinite(x)) return x;
-    } catch (const std::exception&) {
+        return f();
+    } catch (const OptionError& e) {
+        throw OptionError(flag + ": " + e.what());
     }
-    throw OptionError(option + ": '" + text + "' is not a number");
-}
-
-int parse_axis(const std::string& a, const std::string& option) {
-    if (a == "x" || a == "X" || a == "0") return 0;
-    if (a == "y" || a == "Y" || a == "1") return 1;
-    if (a == "z" || a == "Z" || a == "2") return 2;
-    throw OptionError(option + ": axis must be x, y or z, got '" + a + "'");
 }
 
 // The size options, checked for consistency before the mesh is read.
@@ -97,61 +82,15 @@ void check_size_options(const ImproveArgs& a) {
     if (a.no_tensor_sizes && a.tensor.empty()) throw OptionError("--no-tensor-sizes needs --tensor");
     if (a.tensor_stages != 1 && a.tensor.empty()) throw OptionError("--tensor-stages needs --tensor");
     if (!a.size_array.empty() && a.size_field.empty()) throw OptionError("--size-array needs --size-field FILE.vtu");
-    if (!a.size_ramp.empty()) {
-        const auto p = split(a.size_ramp, ':');
-        if (p.size() != 3 && p.size() != 5)
-            throw OptionError("--size-ramp: expected AXIS:L0:L1 or AXIS:L0:L1:C0:C1, got '" + a.size_ramp + "'");
-    }
-    if (!a.size_point.empty() && split(a.size_point, ':').size() != 4)
-        throw OptionError("--size-point: expected X,Y,Z:NEAR:FAR:RADIUS, got '" + a.size_point + "'");
-    if (!a.size_range.empty() && split(a.size_range, ',').size() != 2)
-        throw OptionError("--size-range: expected s,l (e.g. 0.5,1.5), got '" + a.size_range + "'");
+    for (const auto& [flag, value] : {std::pair{"--size", a.size}, {"--size-ramp", a.size_ramp}, {"--size-point", a.size_point}})
+        if (!value.empty()) with_flag(flag, [&] { check_size_spec(size_spec(flag, value)); });
 }
 
 // Builds the size field of the options for `mesh` (empty if none).
 SizeField make_size_field(const ImproveArgs& a, const TetMesh& mesh) {
-    if (!a.size.empty()) {
-        std::string t = a.size;
-        if (!t.empty() && (t.back() == 'x' || t.back() == 'X')) {  // a multiple of the median edge length
-            t.pop_back();
-            const double f = number(t, "--size");
-            if (!(f > 0)) throw OptionError("--size: the factor must be positive, got '" + a.size + "'");
-            const double median = median_edge_length(mesh);
-            SizeField field = SizeField::constant(f * median);
-            std::ostringstream d;
-            d << "constant " << f * median << " (" << f << " x median " << median << ")";
-            field.set_description(d.str());
-            return field;
-        }
-        return SizeField::constant(number(t, "--size"));
-    }
     if (!a.size_field.empty()) return load_size_field(a.size_field, mesh.to_data(), a.size_array);
-    if (!a.size_ramp.empty()) {
-        const auto p = split(a.size_ramp, ':');
-        const int axis = parse_axis(p[0], "--size-ramp");
-        double c0, c1;
-        if (p.size() == 5) {
-            c0 = number(p[3], "--size-ramp");
-            c1 = number(p[4], "--size-ramp");
-        } else {  // the mesh's extent along the axis
-            c0 = std::numeric_limits<double>::infinity();
-            c1 = -c0;
-            for (VertexId v = 0; v < mesh.vertex_capacity(); ++v)
-                if (mesh.vertex_alive(v)) {
-                    c0 = std::min(c0, mesh.point(v)[axis]);
-                    c1 = std::max(c1, mesh.point(v)[axis]);
-                }
-        }
-        return SizeField::linear_ramp(axis, c0, c1, number(p[1], "--size-ramp"), number(p[2], "--size-ramp"));
-    }
-    if (!a.size_point.empty()) {
-        const auto p = split(a.size_point, ':');
-        const auto c = split(p[0], ',');
-        if (c.size() != 3) throw OptionError("--size-point: the center must be X,Y,Z, got '" + p[0] + "'");
-        const Vec3 center(number(c[0], "--size-point"), number(c[1], "--size-point"), number(c[2], "--size-point"));
-        return SizeField::near_point(center, number(p[1], "--size-point"), number(p[2], "--size-point"),
-                                     number(p[3], "--size-point"));
-    }
+    for (const auto& [flag, value] : {std::pair{"--size", a.size}, {"--size-ramp", a.size_ramp}, {"--size-point", a.size_point}})
+        if (!value.empty()) return with_flag(flag, [&] { return parse_size_field(size_spec(flag, value), mesh); });
     return {};
 }
 
@@ -209,7 +148,10 @@ Command register_improve(CLI::App& app) {
     sub->add_option("--size-point", a->size_point,
                     "Size control: X,Y,Z:NEAR:FAR:RADIUS, length NEAR at the point growing to FAR at distance RADIUS");
     sub->add_option("--size-range", a->size_range,
-                    "Acceptable lengths s,l as multiples of the ideal length (default 0.5,1.5; 1.0,2.5 with --keep-sizes)");
+                    "Acceptable lengths s,l as multiples of the ideal length (default 0.5,1.5; 1.0,2.5 with --keep-sizes)")
+        ->delimiter(',')
+        ->expected(2)
+        ->type_name("S,L");
     sub->add_option("--size-relax", a->size_relax,
                     "The desperation pass may create lengths in [s/F, F*l] (default F = 3 with --keep-sizes, 1 otherwise)");
     sub->add_flag("--keep-sizes", a->keep_sizes,
@@ -266,11 +208,11 @@ Command register_improve(CLI::App& app) {
                 o.resize_escape = !a->no_resize_escape;
                 check_size_options(*a);
                 if (!a->size_range.empty()) {
-                    const auto p = split(a->size_range, ',');
-                    o.size_shortest = number(p[0], "--size-range");
-                    o.size_longest = number(p[1], "--size-range");
+                    o.size_shortest = a->size_range[0];
+                    o.size_longest = a->size_range[1];
                     if (!(o.size_shortest > 0 && o.size_shortest <= 1 && o.size_longest >= 1))
-                        throw OptionError("--size-range: need 0 < s <= 1 <= l, got '" + a->size_range + "'");
+                        throw OptionError("--size-range: need 0 < s <= 1 <= l, got " + std::to_string(o.size_shortest) +
+                                          "," + std::to_string(o.size_longest));
                 }
                 o.keep_sizes = a->keep_sizes;
                 o.size_relaxation = a->size_relax;

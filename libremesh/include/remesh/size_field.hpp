@@ -102,6 +102,21 @@ std::vector<double> read_vertex_sizes(const std::string& path, std::size_t verti
 /// @throws IoError as read_vertex_sizes or read_mesh.
 SizeField load_size_field(const std::string& path, const MeshData& mesh, const std::string& array = {});
 
+/// The command-line syntax of a size field (`remesh improve --size`,
+/// `--size-ramp`, `--size-point`; files go through load_size_field):
+///   L                          a constant ideal edge length L > 0
+///   Fx                         F > 0 times the median edge length of `mesh` (e.g. 2x)
+///   ramp:AXIS:L0:L1[:C0:C1]    SizeField::linear_ramp along x|y|z from L0 at
+///                              coordinate C0 to L1 at C1 (default: the mesh's extent)
+///   point:X,Y,Z:NEAR:FAR:R     SizeField::near_point
+/// @throws OptionError naming the spec and the problem.
+SizeField parse_size_field(const std::string& spec, const TetMesh& mesh);
+
+/// What parse_size_field checks without a mesh: the form of the spec and
+/// its numbers (so that a command can reject it before reading a mesh).
+/// @throws OptionError as parse_size_field.
+void check_size_spec(const std::string& spec);
+
 /// Edge lengths of a mesh, optionally normalized by a size field.
 struct EdgeLengthSummary {
     long edges = 0;

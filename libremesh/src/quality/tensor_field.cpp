@@ -5,6 +5,8 @@
 #include <remesh/mesh_io.hpp>
 #include <remesh/tensor_field.hpp>
 
+#include "core/spec_text.hpp"
+
 #include "geometry/tet_locator.hpp"
 #include "io/text_input.hpp"
 #include "io/vtu_point_array.hpp"
@@ -142,36 +144,15 @@ std::vector<Mat3> read_text_tensors(const std::string& path, std::size_t vertice
     return out;
 }
 
-std::vector<std::string> split(const std::string& s, char sep) {
-    std::vector<std::string> out;
-    std::string cur;
-    for (char c : s) {
-        if (c == sep) {
-            out.push_back(cur);
-            cur.clear();
-        } else {
-            cur += c;
-        }
-    }
-    out.push_back(cur);
-    return out;
+using spec::split;
+
+// The tensor spec's error context for the shared spec pieces (core/spec_text.hpp).
+double spec_number(const std::string& text, const std::string& spec_text, const char* what) {
+    return spec::number(text, {"tensor", spec_text}, what);
 }
 
-double spec_number(const std::string& text, const std::string& spec, const char* what) {
-    try {
-        std::size_t used = 0;
-        const double x = std::stod(text, &used);
-        if (used == text.size() && std::isfinite(x)) return x;
-    } catch (const std::exception&) {
-    }
-    throw OptionError("tensor '" + spec + "': " + what + " '" + text + "' is not a number");
-}
-
-Vec3 spec_point(const std::string& text, const std::string& spec) {
-    const auto c = split(text, ',');
-    if (c.size() != 3) throw OptionError("tensor '" + spec + "': the center must be X,Y,Z, got '" + text + "'");
-    return {spec_number(c[0], spec, "coordinate"), spec_number(c[1], spec, "coordinate"),
-            spec_number(c[2], spec, "coordinate")};
+Vec3 spec_point(const std::string& text, const std::string& spec_text) {
+    return spec::point(text, {"tensor", spec_text}, "the center");
 }
 
 const char* kSpecForms =
@@ -335,11 +316,7 @@ TensorField parse_tensor_field(const std::string& spec, const MeshData& mesh) {
     };
     if (kind == "stretch") {
         if (p.size() != 3) throw OptionError("tensor '" + spec + "': expected stretch:AXIS:S, e.g. stretch:x:3");
-        int axis = -1;
-        if (p[1] == "x" || p[1] == "X" || p[1] == "0") axis = 0;
-        if (p[1] == "y" || p[1] == "Y" || p[1] == "1") axis = 1;
-        if (p[1] == "z" || p[1] == "Z" || p[1] == "2") axis = 2;
-        if (axis < 0) throw OptionError("tensor '" + spec + "': axis must be x, y or z, got '" + p[1] + "'");
+        const int axis = spec::axis(p[1], {"tensor", spec});
         const double s = spec_number(p[2], spec, "factor");
         if (!(s > 0)) throw OptionError("tensor '" + spec + "': the factor must be positive, got '" + p[2] + "'");
         return TensorField::stretch(axis, s);
