@@ -171,8 +171,19 @@ struct DynamicMesher::Impl {
         ctx.quality = opt.quality;
         ctx.stats = &stats;
         ctx.logger = &log;
-        // §9.1: tets whose four vertices are fixed (a clamped region) are never touched.
-        ctx.accept = [](const TetMesh& m, const std::vector<TetId>&) { return m.protected_removals() == 0; };
+        // §9.1: tets whose four vertices are fixed (a clamped region) are
+        // never touched — so none may be created outside the bounds either:
+        // no later repair could fix it.
+        ctx.accept = [b = bound](const TetMesh& m, const std::vector<TetId>& created) {
+            if (m.protected_removals() != 0) return false;
+            for (TetId t : created) {
+                if (!m.tet_alive(t)) continue;
+                const TetVertices& v = m.tet(t);
+                const bool frozen = std::all_of(v.begin(), v.end(), [&](VertexId x) { return m.vertex_data(x).fixed; });
+                if (frozen && b.bad(m, t)) return false;
+            }
+            return true;
+        };
         ctx.min_volume_length = opt.min_volume_length;
         ctx.size_limits = size_limits.get();
         if (opt.boundary == BoundaryMode::quadric) ctx.boundary_fold_angle = opt.boundary_flip_angle * kDeg;

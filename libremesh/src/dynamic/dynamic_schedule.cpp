@@ -66,7 +66,10 @@ public:
                 if (good(A)) return true;
             }
             if (m_opt.smoothing) {
-                A = merged(m_mesh, A, m_smoother.run(m_mesh, bad(A), m_ctx).tets);
+                // From the second round on, every vertex of A: a bad tet
+                // whose own vertices cannot move (fixed, or pinned by their
+                // other tets) needs its neighbours smoothed first.
+                A = merged(m_mesh, A, m_smoother.run(m_mesh, round > 0 ? A : bad(A), m_ctx).tets);
                 if (good(A)) return true;
             }
             if (bad(A).empty()) return true;
