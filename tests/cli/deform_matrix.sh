@@ -7,9 +7,10 @@
 # Plus the README's twist example (bar_delaunay, 90 steps and back).
 #
 # The 360° twists of the compact meshes (cube1k, lshape_delaunay, ball2k) in
-# 8 steps hold no inverted tet, but a repair can end a few frames just outside
-# the bounds (9.7°-9.9°): for them the out-of-bounds allowance is OOB_TWIST
-# frames (figures in docs/performance.md, "Dynamic robustness matrix").
+# 8 steps hold no inverted tet, but lshape_delaunay's repair ends 4 of its 16
+# frames just outside the bounds (9.0°-9.9°): for these rows the
+# out-of-bounds allowance is OOB_TWIST frames (figures in docs/performance.md,
+# "Dynamic robustness matrix").
 set -u
 OOB_TWIST=4
 REMESH="$1"; DATA="$2"
