@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "support/test_support.hpp"
+#include "support/transfer_checks.hpp"
 
 #include "dynamic/safe_fraction.hpp"
 #include "dynamic/transfer_maps.hpp"
@@ -37,14 +38,6 @@ long inverted(const MeshData& m) {
     long n = 0;
     for (size_t t = 0; t < m.tets.size(); ++t) n += signed_volume(m, t) <= 0.0;
     return n;
-}
-
-void require_partition_of_unity(const std::vector<std::int32_t>& off, const std::vector<double>& w) {
-    for (size_t r = 0; r + 1 < off.size(); ++r) {
-        double s = 0.0;
-        for (int e = off[r]; e < off[r + 1]; ++e) s += w[e];
-        REQUIRE(s == Approx(1.0).epsilon(1e-12));
-    }
 }
 
 }  // namespace
@@ -150,8 +143,8 @@ TEST_CASE("DynamicMesher: a step that would invert tets goes in safe sub-steps",
     REQUIRE(T.old_tets == static_cast<int>(input.tets.size()));
     REQUIRE(T.vertex_offsets.size() == r.mesh.points.size() + 1);
     REQUIRE(T.tet_offsets.size() == r.mesh.tets.size() + 1);
-    require_partition_of_unity(T.vertex_offsets, T.vertex_weights);
-    require_partition_of_unity(T.tet_offsets, T.tet_weights);
+    test::require_rows_sum_to_one(T.vertex_offsets, T.vertex_weights);
+    test::require_rows_sum_to_one(T.tet_offsets, T.tet_weights);
     const std::vector<Vec3> x = transfer_vertex_field(T, pos);
     for (size_t v = 0; v < x.size(); ++v) REQUIRE((x[v] - r.mesh.points[v]).norm() < 1e-9);
     // Same input, same output.

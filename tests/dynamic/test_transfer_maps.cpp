@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "support/test_support.hpp"
+#include "support/transfer_checks.hpp"
 
 #include "dynamic/remeshed_region.hpp"
 #include "dynamic/transfer_maps.hpp"
@@ -39,14 +40,6 @@ Step mapped_step(Change&& change) {
     s.new_numbering = Numbering::of(s.mesh);
     build_transfer_maps(s.mesh, region, s.old_numbering, s.new_numbering, s.maps);
     return s;
-}
-
-void require_rows_sum_to_one(const std::vector<std::int32_t>& offsets, const std::vector<double>& weights) {
-    for (size_t r = 0; r + 1 < offsets.size(); ++r) {
-        double sum = 0.0;
-        for (int e = offsets[r]; e < offsets[r + 1]; ++e) sum += weights[e];
-        REQUIRE(sum == Approx(1.0).epsilon(1e-12));
-    }
 }
 
 double linear(const Vec3& p) { return 1.5 + 2.0 * p.x() - 0.5 * p.y() + 3.0 * p.z(); }
@@ -99,8 +92,8 @@ TEST_CASE("transfer maps of a moved vertex: linear fields reproduced, volume con
         return false;
     });
     CHECK_FALSE(s.maps.identity);
-    require_rows_sum_to_one(s.maps.vertex_offsets, s.maps.vertex_weights);
-    require_rows_sum_to_one(s.maps.tet_offsets, s.maps.tet_weights);
+    test::require_rows_sum_to_one(s.maps.vertex_offsets, s.maps.vertex_weights);
+    test::require_rows_sum_to_one(s.maps.tet_offsets, s.maps.tet_weights);
     require_linear_fields_reproduced(s);
     // Unmoved vertices map 1:1 (weight 1 on their own old index).
     long one_to_one = 0;
@@ -118,8 +111,8 @@ TEST_CASE("transfer maps of a flip: kept tets 1:1, overlaps conserve volume", "[
                 if (!m.is_boundary_face(t, f) && remove_face(m, t, f, ctx).changed) return true;
         return false;
     });
-    require_rows_sum_to_one(s.maps.tet_offsets, s.maps.tet_weights);
-    require_rows_sum_to_one(s.maps.vertex_offsets, s.maps.vertex_weights);
+    test::require_rows_sum_to_one(s.maps.tet_offsets, s.maps.tet_weights);
+    test::require_rows_sum_to_one(s.maps.vertex_offsets, s.maps.vertex_weights);
     require_linear_fields_reproduced(s);
     // Σ_j w_ji |T'_j| over the new tets = |T_i| for every old tet: overlaps
     // partition the old volume exactly where the domain is kept.
