@@ -124,7 +124,7 @@ TEST_CASE("DynamicMesher: a step that would invert tets goes in safe sub-steps",
         const TetMesh m = TetMesh::from_data(mesher.mesh());
         std::vector<Vec3> d(pos.size());
         for (size_t i = 0; i < pos.size(); ++i) d[i] = pos[i] - rest[i];
-        REQUIRE(first_collapse_fraction(m, d, 0.0, 1) <= 1.0);
+        REQUIRE(first_collapse(m, d, 0.0, 1).fraction <= 1.0);
     }
     const StepResult r = mesher.step(pos);
     INFO("status " << step_status_name(r.status) << ", sub-steps " << r.stats.substeps);

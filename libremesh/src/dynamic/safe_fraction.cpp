@@ -94,8 +94,4 @@ Collapse first_collapse(const TetMesh& mesh, const std::vector<Vec3>& displaceme
     return best;
 }
 
-double first_collapse_fraction(const TetMesh& mesh, const std::vector<Vec3>& displacement, double keep, int threads) {
-    return first_collapse(mesh, displacement, keep, threads).fraction;
-}
-
 }  // namespace remesh

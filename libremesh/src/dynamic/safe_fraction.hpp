@@ -21,20 +21,20 @@ struct VolumeCubic {
 /// value > 1 if it stays above it on (0, 1]. Requires v(0) > level.
 double first_crossing(const VolumeCubic& v, double level);
 
+/// The first collapse of a tet along a straight-line move: the fraction and
+/// the tet (the smallest handle among equal fractions).
+struct Collapse {
+    double fraction = 2.0;  ///< > 1 if no tet collapses on (0, 1]
+    TetId tet = kNone;      ///< kNone if no tet collapses on (0, 1]
+};
+
 /// Over the alive tets of `mesh` (positively oriented at the current
 /// positions), with vertex handle v moving by displacement[v]: the smallest
 /// first crossing of the level where a tet keeps `keep` × its current signed
-/// volume (keep = 0: the first inversion). Returns 2.0 if no tet reaches it
-/// on (0, 1]. Tets already non-positive are skipped (nothing to protect).
-/// Parallel over tets; the result does not depend on the thread count.
-double first_collapse_fraction(const TetMesh& mesh, const std::vector<Vec3>& displacement, double keep, int threads);
-
-/// The fraction and the tet of the first collapse (the smallest handle among
-/// equal fractions); tet is kNone when no tet collapses on (0, 1].
-struct Collapse {
-    double fraction = 2.0;
-    TetId tet = kNone;
-};
+/// volume (keep = 0: the first inversion), and that tet; fraction 2.0 if no
+/// tet reaches it on (0, 1]. Tets already non-positive are skipped (nothing
+/// to protect). Parallel over tets; the result does not depend on the thread
+/// count.
 Collapse first_collapse(const TetMesh& mesh, const std::vector<Vec3>& displacement, double keep, int threads);
 
 }  // namespace remesh
