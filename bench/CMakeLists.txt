@@ -2,8 +2,9 @@
 # figures in docs/performance.md.
 file(GLOB REMESH_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 add_executable(remesh_bench ${REMESH_BENCH_SOURCES} bench_support.cpp)
-target_link_libraries(remesh_bench PRIVATE remesh::remesh benchmark::benchmark benchmark::benchmark_main)
-target_include_directories(remesh_bench PRIVATE ${PROJECT_SOURCE_DIR}/libremesh/src ${CMAKE_CURRENT_SOURCE_DIR})
+# The micro-benchmarks time internal operations: the internal archive.
+target_link_libraries(remesh_bench PRIVATE remesh_internal benchmark::benchmark benchmark::benchmark_main)
+target_include_directories(remesh_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 get_filename_component(REMESH_SHARED_MESHES "${PROJECT_SOURCE_DIR}/../shared/meshes" ABSOLUTE)
 target_compile_definitions(remesh_bench PRIVATE REMESH_SHARED_MESH_DIR="${REMESH_SHARED_MESHES}")
 

@@ -7,7 +7,7 @@
 
 #include "ops/min_norm_point.hpp"
 #include "ops/smoothing.hpp"
-#include "ops/smoothing_pass.hpp"
+#include "passes/smoothing_pass.hpp"
 
 #include <remesh/mesh_io.hpp>
 #include <remesh/tet_mesh.hpp>

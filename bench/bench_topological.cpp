@@ -5,7 +5,7 @@
 
 #include "ops/edge_removal.hpp"
 #include "ops/face_removal.hpp"
-#include "ops/topological_pass.hpp"
+#include "passes/topological_pass.hpp"
 
 #include <remesh/mesh_io.hpp>
 #include <remesh/tet_mesh.hpp>

@@ -62,9 +62,9 @@ int main(int argc, char** argv) {
     }
     remesh::TetMesh mesh = remesh::load_mesh(mesh_path, nullptr, threads);
     remesh::ImproveOptions o;
-    o.quality.threads = threads;
-    o.max_rounds = rounds;
-    o.pass_scheduling = sequential ? remesh::PassScheduling::sequential : remesh::PassScheduling::speculative;
+    o.parallel.threads = threads;
+    o.advanced.max_rounds = rounds;
+    o.parallel.scheduling = sequential ? remesh::PassScheduling::sequential : remesh::PassScheduling::speculative;
     const std::string load_before = load_average();
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = cpu_seconds();

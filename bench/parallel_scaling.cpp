@@ -108,22 +108,19 @@ int main(int argc, char** argv) {
     // Whole-mesh quality evaluation (summary: five measures, histogram, thresholded means).
     const remesh::TetMesh mesh = remesh::TetMesh::from_data(data, nullptr, threads);
     {
-        remesh::QualityOptions q1, qn;
-        q1.threads = 1;
-        qn.threads = threads;
+        const remesh::QualityOptions q;
         std::string s1, sn;
-        const Timing one = time_runs(repeat, [&] { s1 = remesh::summary_to_json(remesh::summarize_quality(mesh, q1)); });
-        const Timing many = time_runs(repeat, [&] { sn = remesh::summary_to_json(remesh::summarize_quality(mesh, qn)); });
+        const Timing one = time_runs(repeat, [&] { s1 = remesh::summary_to_json(remesh::summarize_quality(mesh, q, 1)); });
+        const Timing many =
+            time_runs(repeat, [&] { sn = remesh::summary_to_json(remesh::summarize_quality(mesh, q, threads)); });
         all_same &= s1 == sn;
         report("summarize_quality", ntets, threads, one, many, s1 == sn);
     }
     {
-        remesh::QualityOptions q1, qn;
-        q1.threads = 1;
-        qn.threads = threads;
+        const remesh::QualityOptions q;
         std::vector<double> v1, vn;
-        const Timing one = time_runs(repeat, [&] { v1 = remesh::tet_qualities(mesh, q1); });
-        const Timing many = time_runs(repeat, [&] { vn = remesh::tet_qualities(mesh, qn); });
+        const Timing one = time_runs(repeat, [&] { v1 = remesh::tet_qualities(mesh, q, 1); });
+        const Timing many = time_runs(repeat, [&] { vn = remesh::tet_qualities(mesh, q, threads); });
         const bool same = std::memcmp(v1.data(), vn.data(), v1.size() * sizeof(double)) == 0 && v1.size() == vn.size();
         all_same &= same;
         report("tet_qualities (biased min sine)", ntets, threads, one, many, same);
@@ -140,7 +137,7 @@ int main(int argc, char** argv) {
     }
     {
         remesh::TetMesh m1 = mesh, mn = mesh;
-        remesh::BoundaryOptions b1, bn;
+        remesh::ClassificationOptions b1, bn;
         b1.threads = 1;
         bn.threads = threads;
         const Timing one = time_runs(repeat, [&] { remesh::classify_boundary(m1, b1); });

@@ -209,11 +209,11 @@ std::shared_ptr<RemeshHook> make_remesh_hook(const Scene& scene, const std::stri
         // §9.4: the static comparison runs the static schedule until the bounds hold.
         o.schedule = mode == "static" ? remesh::DynamicSchedule::static_until_bounds : remesh::DynamicSchedule::dynamic;
         const std::string& b = scene.remesh.boundary;
-        o.boundary = b == "fixed" ? remesh::BoundaryMode::fixed
+        o.boundary.mode = b == "fixed" ? remesh::BoundaryMode::fixed
                      : b == "constrained" ? remesh::BoundaryMode::constrained
                                           : remesh::BoundaryMode::quadric;  // a deforming body's faces are not flat
-        o.smoothing = scene.remesh.smoothing;
-        o.boundary_insertion = scene.remesh.boundary_insertion;
+        o.operations.smoothing = scene.remesh.smoothing;
+        o.operations.boundary_insertion = scene.remesh.boundary_insertion;
         return std::make_shared<DynamicRemeshHook>(o);
     }
     throw SceneError(scene.file, "remesh.mode", "'" + mode + "' is not one of: none, static, dynamic");

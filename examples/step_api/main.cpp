@@ -87,7 +87,7 @@ int run(int steps, double twist_deg, double min_dihedral, double max_dihedral) {
     // ridges slide in themselves), so the tet transfer map conserves Σ V f
     // exactly. Under the default quadric smoothing the boundary moves and the
     // map renormalizes its rows, so the integral follows the domain volume.
-    options.boundary = remesh::BoundaryMode::constrained;
+    options.boundary.mode = remesh::BoundaryMode::constrained;
     options.min_dihedral = min_dihedral;
     options.max_dihedral = max_dihedral;
 

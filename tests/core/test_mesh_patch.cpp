@@ -8,7 +8,8 @@
 #include "core/mesh_patch.hpp"
 #include "core/tet_mesh_internals.hpp"
 #include "ops/edge_contraction.hpp"
-#include "ops/vertex_insertion.hpp"
+#include "passes/contraction_pass.hpp"
+#include "passes/vertex_insertion.hpp"
 
 #include <remesh/mesh_check.hpp>
 #include <remesh/mesh_io.hpp>

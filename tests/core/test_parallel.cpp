@@ -103,7 +103,7 @@ TEST_CASE("from_data builds the same mesh and report for any thread count", "[co
     // vertices each, 6 faces of 17x17 facet vertices.
     TetMesh m = TetMesh::from_data(d, nullptr, 2);
     for (int threads : kThreadCounts) {
-        BoundaryOptions o;
+        ClassificationOptions o;
         o.threads = threads;
         const BoundaryClassification c = classify_boundary(m, o);
         CHECK(c.corner_vertices == 8);
@@ -156,13 +156,11 @@ TEST_CASE("quality summary and tet qualities do not depend on QualityOptions::th
     for (Measure measure : {Measure::biased_min_sine, Measure::volume_length, Measure::radius_ratio}) {
         QualityOptions o;
         o.measure = measure;
-        o.threads = 1;
-        const std::string reference = summary_to_json(summarize_quality(mesh, o));
-        const std::vector<double> q1 = tet_qualities(mesh, o);
+        const std::string reference = summary_to_json(summarize_quality(mesh, o, 1));
+        const std::vector<double> q1 = tet_qualities(mesh, o, 1);
         for (int threads : kThreadCounts) {
-            o.threads = threads;
-            CHECK(summary_to_json(summarize_quality(mesh, o)) == reference);
-            CHECK(tet_qualities(mesh, o) == q1);
+            CHECK(summary_to_json(summarize_quality(mesh, o, threads)) == reference);
+            CHECK(tet_qualities(mesh, o, threads) == q1);
         }
     }
 }
@@ -170,10 +168,8 @@ TEST_CASE("quality summary and tet qualities do not depend on QualityOptions::th
 TEST_CASE("a library call leaves OpenMP's settings as they were", "[core][parallel]") {
 #ifdef _OPENMP
     const int before = omp_get_max_threads();
-    QualityOptions o;
-    o.threads = before + 2;
     const TetMesh mesh = TetMesh::from_data(test::kuhn_cube(12), nullptr, before + 2);
-    (void)summarize_quality(mesh, o);
+    (void)summarize_quality(mesh, {}, before + 2);
     CHECK(omp_get_max_threads() == before);
 #else
     SUCCEED("built without OpenMP");
@@ -191,8 +187,5 @@ TEST_CASE("a shared corpus mesh loads identically with 1 and 2 threads", "[core]
     const TetMesh b = load_mesh(path, &r2, 2);
     CHECK(a.bit_identical(b));
     CHECK(r1.reoriented_tets == r2.reoriented_tets);
-    QualityOptions o1, o2;
-    o1.threads = 1;
-    o2.threads = 2;
-    CHECK(summary_to_json(summarize_quality(a, o1)) == summary_to_json(summarize_quality(b, o2)));
+    CHECK(summary_to_json(summarize_quality(a, {}, 1)) == summary_to_json(summarize_quality(b, {}, 2)));
 }

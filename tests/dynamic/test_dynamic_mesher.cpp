@@ -45,7 +45,7 @@ TEST_CASE("DynamicMesher: transfer maps are partitions of unity and conserve int
     DynamicOptions o;
     // Both modes keep the domain exactly (constrained: only flat facets and
     // straight ridges slide): conservation must be exact.
-    o.boundary = GENERATE(BoundaryMode::fixed, BoundaryMode::constrained);
+    o.boundary.mode = GENERATE(BoundaryMode::fixed, BoundaryMode::constrained);
     o.min_dihedral = 15;
     o.max_dihedral = 160;
     o.check_each_step = true;
@@ -227,7 +227,7 @@ TEST_CASE("DynamicMesher: bad calls are rejected with a clear error", "[dynamic]
     o.min_dihedral = 80;
     REQUIRE_THROWS_AS(DynamicMesher(bar(2), o), OptionError);
     o = DynamicOptions{};
-    o.max_rounds = 0;
+    o.advanced.max_rounds = 0;
     REQUIRE_THROWS_AS(DynamicMesher(bar(2), o), OptionError);
     const StepResult same = mesher.improve();
     REQUIRE(same.transfer.identity);

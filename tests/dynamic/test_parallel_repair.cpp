@@ -6,7 +6,7 @@
 #include "support/test_support.hpp"
 
 #include "dynamic/dynamic_schedule.hpp"
-#include "ops/vertex_insertion.hpp"
+#include "passes/vertex_insertion.hpp"
 
 #include <remesh/mesh_check.hpp>
 #include <remesh/mesh_io.hpp>
@@ -21,8 +21,6 @@ TEST_CASE("dynamic repair in speculative rounds: same mesh and counts for 1, 2, 
     DynamicScheduleOptions opt;
     opt.bound.min_angle = 25.0 * M_PI / 180.0;
     opt.bound.max_angle = 145.0 * M_PI / 180.0;
-    opt.insert.smoothing = opt.smooth;
-    opt.contract.smoothing = opt.smooth;
     REQUIRE(static_cast<long>(opt.bound.bad_tets(start, test::alive_tets(start)).size()) >= kInsertionSpeculativeMin);
     long bad_after = -1;
     check_deterministic(start, [&](TetMesh& m, const OpContext& ctx, SpeculativeRounds& spec) {

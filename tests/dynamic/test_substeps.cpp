@@ -170,7 +170,7 @@ TEST_CASE("DynamicMesher: with one sub-step an inverting motion ends inverted_in
     REQUIRE(r.stats.inverted_after > 0);
     REQUIRE(r.stats.inverted_after == inverted(r.mesh));
     // The work cap: the repair does not grow the mesh beyond max_tet_growth.
-    REQUIRE(r.stats.tets <= static_cast<long>(std::ceil(o.max_tet_growth * 1.1 * bar(4).tets.size())) + 64);
+    REQUIRE(r.stats.tets <= static_cast<long>(std::ceil(o.advanced.max_tet_growth * 1.1 * bar(4).tets.size())) + 64);
     // (Generous: this is a bound against spinning, not a timing test.)
     REQUIRE(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 120.0);
 }
@@ -220,17 +220,17 @@ TEST_CASE("DynamicMesher: sub-step options are validated", "[dynamic][substeps]"
     o.max_substeps = 0;
     REQUIRE_THROWS_AS(validate_dynamic_options(o), OptionError);
     o = DynamicOptions{};
-    o.substep_margin = 1.0;
+    o.advanced.substep_margin = 1.0;
     REQUIRE_THROWS_AS(validate_dynamic_options(o), OptionError);
     o = DynamicOptions{};
-    o.max_tet_growth = 0.5;
+    o.advanced.max_tet_growth = 0.5;
     REQUIRE_THROWS_AS(validate_dynamic_options(o), OptionError);
     o = DynamicOptions{};
-    o.boundary_flip_angle = 95;
+    o.boundary.flip_angle = 95;
     REQUIRE_THROWS_AS(validate_dynamic_options(o), OptionError);
     o = DynamicOptions{};
-    o.min_volume_length = -0.1;
+    o.advanced.min_volume_length = -0.1;
     REQUIRE_THROWS_WITH(validate_dynamic_options(o), Catch::Contains("min_volume_length"));
-    o.min_volume_length = 1.0;
+    o.advanced.min_volume_length = 1.0;
     REQUIRE_THROWS_AS(validate_dynamic_options(o), OptionError);
 }

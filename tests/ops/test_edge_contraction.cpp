@@ -3,6 +3,7 @@
 #include "support/test_support.hpp"
 
 #include "ops/edge_contraction.hpp"
+#include "passes/contraction_pass.hpp"
 #include "ops/link_condition.hpp"
 
 #include <remesh/mesh_check.hpp>

@@ -4,7 +4,7 @@
 
 #include "ops/min_norm_point.hpp"
 #include "ops/smoothing.hpp"
-#include "ops/smoothing_pass.hpp"
+#include "passes/smoothing_pass.hpp"
 
 #include <remesh/boundary.hpp>
 #include <remesh/mesh_check.hpp>

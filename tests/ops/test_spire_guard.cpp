@@ -11,7 +11,7 @@
 #include "ops/edge_removal.hpp"
 #include "ops/face_removal.hpp"
 #include "ops/smoothing.hpp"
-#include "ops/vertex_insertion.hpp"
+#include "passes/vertex_insertion.hpp"
 
 #include <remesh/boundary.hpp>
 #include <remesh/mesh_check.hpp>
@@ -46,7 +46,7 @@ TetMesh sheared_grid() {
         return inside ? Vec3(p + Vec3(jitter(rng), jitter(rng), jitter(rng)) / 4.0) : p;
     });
     TetMesh m = TetMesh::from_data(d);
-    classify_boundary(m, BoundaryOptions{});
+    classify_boundary(m, ClassificationOptions{});
     return m;
 }
 

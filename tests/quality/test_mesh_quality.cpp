@@ -263,9 +263,8 @@ TEST_CASE("summary is deterministic across thread counts", "[quality]") {
         if (!mesh.is_boundary_vertex(v)) mesh.move_vertex(v, mesh.point(v) + Vec3(u(rng), u(rng), u(rng)));
     const std::string reference = summary_to_json(summarize_quality(mesh));
     for (int threads : {1, 2, 3}) {
-        QualityOptions o;
-        o.threads = threads;  // a num_threads clause inside; OpenMP's global setting is left alone
-        CHECK(summary_to_json(summarize_quality(mesh, o)) == reference);
+        // A num_threads clause inside; OpenMP's global setting is left alone.
+        CHECK(summary_to_json(summarize_quality(mesh, {}, threads)) == reference);
     }
     CHECK(summary_to_json(summarize_quality(mesh)) == reference);
 }

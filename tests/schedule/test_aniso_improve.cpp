@@ -91,10 +91,10 @@ TEST_CASE("improve with a tensor keeps the mesh valid, its volume and its bounda
         TetMesh m = input;
         ImproveOptions o;
         o.quality.tensor = c.field;
-        o.tensor_size_control = c.sizes;
-        o.tensor_stages = c.sizes ? 2 : 0;
+        o.advanced.tensor_size_control = c.sizes;
+        o.advanced.tensor_stages = c.sizes ? 2 : 0;
         o.check_each_pass = true;
-        o.max_rounds = 3;
+        o.advanced.max_rounds = 3;
         const ImproveResult r = improve_mesh(m, o);
         CHECK(check_mesh(m).ok());
         CHECK(r.after.inverted == 0);
@@ -126,10 +126,10 @@ TEST_CASE("no tensor: improve_mesh gives the isotropic result bit for bit", "[an
     TetMesh a = load_mesh(test::data_path("rand1.node"));
     TetMesh b = a;
     ImproveOptions o;
-    o.max_rounds = 3;
+    o.advanced.max_rounds = 3;
     ImproveOptions e = o;
     e.quality.tensor = TensorField{};
-    e.tensor_size_control = true;  // no effect without a tensor
+    e.advanced.tensor_size_control = true;  // no effect without a tensor
     const ImproveResult ra = improve_mesh(a, o), rb = improve_mesh(b, e);
     CHECK(!rb.size.active);
     CHECK(rb.tensor.empty());

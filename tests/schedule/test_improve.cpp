@@ -55,11 +55,11 @@ TEST_CASE("fixed boundary mode keeps the boundary triangulation exactly", "[sche
     TetMesh m = load_mesh(test::data_path("cube1k.node"));
     const auto before = boundary_point_set(m);
     ImproveOptions o;
-    o.boundary = BoundaryMode::fixed;
-    o.boundary_insertion = false;
-    o.boundary_edge_removal = false;
-    o.flip_22 = false;
-    o.max_rounds = 3;
+    o.boundary.mode = BoundaryMode::fixed;
+    o.operations.boundary_insertion = false;
+    o.operations.boundary_edge_removal = false;
+    o.operations.flip_22 = false;
+    o.advanced.max_rounds = 3;
     improve_mesh(m, o);
     CHECK(boundary_point_set(m) == before);
 }
@@ -76,12 +76,12 @@ TEST_CASE("every --no switch disables its operation", "[schedule][improve]") {
         void (*off)(ImproveOptions&);
     };
     const Case cases[] = {
-        {"smoothing", [](ImproveOptions& o) { o.smoothing = false; }},
-        {"edge_removal", [](ImproveOptions& o) { o.edge_removal = false; }},
-        {"face_removal", [](ImproveOptions& o) { o.face_removal = false; o.multi_face_removal = false; }},
-        {"multi_face_removal", [](ImproveOptions& o) { o.multi_face_removal = false; }},
-        {"contraction", [](ImproveOptions& o) { o.contraction = false; }},
-        {"insertion", [](ImproveOptions& o) { o.insertion = false; }},
+        {"smoothing", [](ImproveOptions& o) { o.operations.smoothing = false; }},
+        {"edge_removal", [](ImproveOptions& o) { o.operations.edge_removal = false; }},
+        {"face_removal", [](ImproveOptions& o) { o.operations.face_removal = false; o.operations.multi_face_removal = false; }},
+        {"multi_face_removal", [](ImproveOptions& o) { o.operations.multi_face_removal = false; }},
+        {"contraction", [](ImproveOptions& o) { o.operations.contraction = false; }},
+        {"insertion", [](ImproveOptions& o) { o.operations.insertion = false; }},
     };
     for (const auto& c : cases) {
         INFO(c.op);
@@ -112,7 +112,7 @@ TEST_CASE("improvement is deterministic", "[schedule][improve]") {
     TetMesh a = load_mesh(test::data_path("rand1.node"));
     TetMesh b = load_mesh(test::data_path("rand1.node"));
     ImproveOptions o;
-    o.max_rounds = 3;
+    o.advanced.max_rounds = 3;
     improve_mesh(a, o);
     improve_mesh(b, o);
     CHECK(a.bit_identical(b));
@@ -123,11 +123,11 @@ TEST_CASE("a seed renumbers the mesh: another path, the same mesh for the same s
     const double vol = test::mesh_volume(input);
     const auto boundary = boundary_point_set(input);
     ImproveOptions o;
-    o.max_rounds = 3;
-    o.boundary = BoundaryMode::fixed;  // the boundary faces must survive as a point set
-    o.boundary_insertion = false;
-    o.boundary_edge_removal = false;
-    o.flip_22 = false;
+    o.advanced.max_rounds = 3;
+    o.boundary.mode = BoundaryMode::fixed;  // the boundary faces must survive as a point set
+    o.operations.boundary_insertion = false;
+    o.operations.boundary_edge_removal = false;
+    o.operations.flip_22 = false;
     TetMesh plain = input;
     improve_mesh(plain, o);
     o.seed = 7;
@@ -143,8 +143,8 @@ TEST_CASE("a seed renumbers the mesh: another path, the same mesh for the same s
     CHECK(test::mesh_volume(a) == Approx(vol).epsilon(1e-10));
     CHECK(boundary_point_set(a) == boundary);
     // The renumbering alone keeps geometry, markers and vertex data.
-    o.max_rounds = 0;
-    o.smoothing = o.edge_removal = o.face_removal = o.contraction = o.insertion = false;
+    o.advanced.max_rounds = 0;
+    o.operations.smoothing = o.operations.edge_removal = o.operations.face_removal = o.operations.contraction = o.operations.insertion = false;
     TetMesh c = input;
     const ImproveResult rc = improve_mesh(c, o);
     CHECK(rc.after.tets == rc.before.tets);
@@ -196,7 +196,7 @@ TEST_CASE("min_relative_gain: a round that only creeps up the means does not res
     auto run = [&](double rho) {
         TetMesh m = base;
         ImproveOptions o;
-        o.min_relative_gain = rho;
+        o.advanced.min_relative_gain = rho;
         ImproveResult r = improve_mesh(m, o);
         CHECK(r.quality_regressions == 0);
         CHECK(check_mesh(m).ok());
@@ -214,9 +214,9 @@ TEST_CASE("min_relative_gain: a round that only creeps up the means does not res
     CHECK(literal.passes.back().thresholded_means == literal.after.thresholded_means);
     TetMesh m = base;
     ImproveOptions o;
-    o.min_relative_gain = 1.0;
+    o.advanced.min_relative_gain = 1.0;
     CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
-    o.min_relative_gain = -0.1;
+    o.advanced.min_relative_gain = -0.1;
     CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
 }
 
@@ -225,7 +225,7 @@ TEST_CASE("the resize escape keeps a restart only if its worst tet is better, el
     auto run = [](const char* name, ImproveOptions o, bool escape, ImproveResult& r) {
         TetMesh m = load_mesh(test::data_path(std::string(name) + ".node"));
         const double vol = test::mesh_volume(m);
-        o.resize_escape = escape;
+        o.advanced.resize_escape = escape;
         r = improve_mesh(m, o);
         CHECK(r.quality_regressions == 0);
         CHECK(check_mesh(m).ok());
@@ -234,7 +234,7 @@ TEST_CASE("the resize escape keeps a restart only if its worst tet is better, el
     };
     SECTION("discarded: the plateau mesh comes back bit for bit") {
         ImproveOptions o;
-        o.insertion = false;  // cube1k stalls at ~36° without insertion; resizing does not help
+        o.operations.insertion = false;  // cube1k stalls at ~36° without insertion; resizing does not help
         ImproveResult with, without;
         const TetMesh a = run("cube1k", o, true, with);
         const TetMesh b = run("cube1k", o, false, without);
@@ -260,8 +260,8 @@ TEST_CASE("the resize escape keeps a restart only if its worst tet is better, el
     }
     SECTION("never with the user's size limits") {
         ImproveOptions o;
-        o.insertion = false;
-        o.keep_sizes = true;
+        o.operations.insertion = false;
+        o.sizes.keep_input = true;
         ImproveResult r;
         run("cube1k", o, true, r);
         REQUIRE(r.after.min_dihedral_deg < 40);  // a plateau the escape would otherwise try

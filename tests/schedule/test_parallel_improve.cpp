@@ -20,10 +20,10 @@ TEST_CASE("improve_mesh: same mesh, passes and counts for 1, 2, 3 threads", "[sc
         INFO("threads " << threads);
         TetMesh m = start;
         ImproveOptions o;
-        o.quality.threads = threads;
-        o.pass_scheduling = PassScheduling::speculative;
+        o.parallel.threads = threads;
+        o.parallel.scheduling = PassScheduling::speculative;
         o.check_each_pass = true;
-        o.max_rounds = 2;
+        o.advanced.max_rounds = 2;
         ImproveResult r = improve_mesh(m, o);
         CHECK(r.quality_regressions == 0);
         meshes.push_back(std::move(m));
@@ -54,10 +54,10 @@ TEST_CASE("improve_mesh: automatic pass scheduling picks the rounds by mesh size
     auto run = [&](PassScheduling mode, long min_tets, int threads) {
         TetMesh m = start;
         ImproveOptions o;
-        o.quality.threads = threads;
-        o.pass_scheduling = mode;
-        o.speculative_min_tets = min_tets;
-        o.max_rounds = 1;
+        o.parallel.threads = threads;
+        o.parallel.scheduling = mode;
+        o.parallel.speculative_min_tets = min_tets;
+        o.advanced.max_rounds = 1;
         const ImproveResult r = improve_mesh(m, o);
         CHECK(r.quality_regressions == 0);
         CHECK(check_mesh(m).ok());
@@ -72,7 +72,7 @@ TEST_CASE("improve_mesh: automatic pass scheduling picks the rounds by mesh size
         CHECK(run(PassScheduling::automatic, start.num_tets() + 1, threads).bit_identical(sequential));
     }
     ImproveOptions bad;
-    bad.speculative_min_tets = -1;
+    bad.parallel.speculative_min_tets = -1;
     TetMesh m = start;
     CHECK_THROWS_AS(improve_mesh(m, bad), OptionError);
 }

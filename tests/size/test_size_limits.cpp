@@ -6,12 +6,13 @@
 #include "support/test_support.hpp"
 
 #include "ops/edge_contraction.hpp"
+#include "passes/contraction_pass.hpp"
 #include "ops/edge_removal.hpp"
 #include "ops/face_removal.hpp"
 #include "ops/smoothing.hpp"
-#include "ops/smoothing_pass.hpp"
-#include "ops/topological_pass.hpp"
-#include "ops/vertex_insertion.hpp"
+#include "passes/smoothing_pass.hpp"
+#include "passes/topological_pass.hpp"
+#include "passes/vertex_insertion.hpp"
 #include "size/size_limits.hpp"
 
 #include <remesh/mesh_check.hpp>

@@ -54,7 +54,7 @@ void check_deterministic(const TetMesh& start, const Pass& pass, bool expect_cha
         INFO("threads " << threads);
         PassRun r{start, {}, {}};
         OpContext ctx;
-        ctx.quality.threads = threads;
+        ctx.threads = threads;
         ctx.stats = &r.stats;
         SpeculativeRounds spec;
         r.result = pass(r.mesh, ctx, spec);

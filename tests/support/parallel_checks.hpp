@@ -3,7 +3,7 @@
 // rounds, src/ops/speculative_rounds.hpp): runs at 1, 2 and 3 threads that
 // must give bit-identical meshes and identical operation counts.
 #include "ops/operation.hpp"
-#include "ops/speculative_rounds.hpp"
+#include "passes/speculative_rounds.hpp"
 
 #include <remesh/tet_mesh.hpp>
 

@@ -33,7 +33,7 @@ struct DeformArgs {
     int steps = 90, every = 1, max_substeps = DynamicOptions{}.max_substeps;
     bool back = false, quiet = false, no_vtu = false, check = false;
     int threads = 0;
-    double min_angle = 10, max_angle = 170, min_volume_length = DynamicOptions{}.min_volume_length;
+    double min_angle = 10, max_angle = 170, min_volume_length = DynamicOptions{}.advanced.min_volume_length;
     double angle = 360, fixed_fraction = 0.25, pinch_depth = 0.5, stretch_factor = 5, bow_amplitude = 0.25;
 };
 
@@ -112,12 +112,12 @@ int run_deform(const DeformArgs& a) {
     opt.min_dihedral = a.min_angle;
     opt.max_dihedral = a.max_angle;
     opt.schedule = parse_schedule(a.schedule);
-    opt.boundary = parse_boundary_mode(a.boundary);
+    opt.boundary.mode = parse_boundary_mode(a.boundary);
     opt.check_each_step = a.check;
-    opt.quality.threads = a.threads;
-    opt.pass_scheduling = pass_scheduling(a.passes);
+    opt.parallel.threads = a.threads;
+    opt.parallel.scheduling = pass_scheduling(a.passes);
     opt.max_substeps = a.max_substeps;
-    opt.min_volume_length = a.min_volume_length;
+    opt.advanced.min_volume_length = a.min_volume_length;
 
     validate_dynamic_options(opt);
     if (a.prepare != "static" && a.prepare != "none")
@@ -130,8 +130,8 @@ int run_deform(const DeformArgs& a) {
         TetMesh m = TetMesh::from_data(input, nullptr, a.threads);
         ImproveOptions io;
         io.time_limit = a.prepare_time;
-        io.quality.threads = a.threads;
-        io.pass_scheduling = opt.pass_scheduling;
+        io.parallel.threads = a.threads;
+        io.parallel.scheduling = opt.parallel.scheduling;
         const ImproveResult ir = improve_mesh(m, io);
         if (!a.quiet)
             std::cout << std::fixed << std::setprecision(2) << "prepared the input with the static schedule: dihedral "

@@ -183,8 +183,8 @@ Command register_improve(CLI::App& app) {
                 ImproveOptions o;
                 o.quality.measure = parse_measure(a->measure);
                 o.quality.obtuse_bias = a->bias;
-                o.quality.threads = a->threads;
-                o.boundary = parse_boundary(a->boundary);
+                o.parallel.threads = a->threads;
+                o.boundary.mode = parse_boundary(a->boundary);
                 check_angle_flags(a->min_angle, a->max_angle);
                 o.min_angle_goal = a->min_angle;
                 o.max_angle_goal = a->max_angle;
@@ -192,41 +192,41 @@ Command register_improve(CLI::App& app) {
                 if (!(a->min_relative_gain >= 0 && a->min_relative_gain < 1))
                     throw OptionError("--min-relative-gain: need a fraction in [0, 1), got " +
                                       std::to_string(a->min_relative_gain));
-                o.min_relative_gain = a->min_relative_gain;
-                o.quadric_offset = a->quadric_offset;
-                o.quadric_scale = a->quadric_scale;
-                o.smoothing = !a->no_smoothing;
-                o.edge_removal = !a->no_edge_removal;
-                o.face_removal = !a->no_face_removal;
-                o.multi_face_removal = !a->no_multiface && !a->no_face_removal;
-                o.flip_22 = !a->no_flip22;
-                o.boundary_edge_removal = !a->no_boundary_edge_removal;
+                o.advanced.min_relative_gain = a->min_relative_gain;
+                o.boundary.quadric_offset = a->quadric_offset;
+                o.boundary.quadric_scale = a->quadric_scale;
+                o.operations.smoothing = !a->no_smoothing;
+                o.operations.edge_removal = !a->no_edge_removal;
+                o.operations.face_removal = !a->no_face_removal;
+                o.operations.multi_face_removal = !a->no_multiface && !a->no_face_removal;
+                o.operations.flip_22 = !a->no_flip22;
+                o.operations.boundary_edge_removal = !a->no_boundary_edge_removal;
                 o.check_each_pass = a->check;
-                o.contraction = !a->no_contraction;
-                o.insertion = !a->no_insertion;
-                o.boundary_insertion = !a->no_boundary_insertion;
-                o.resize_escape = !a->no_resize_escape;
+                o.operations.contraction = !a->no_contraction;
+                o.operations.insertion = !a->no_insertion;
+                o.operations.boundary_insertion = !a->no_boundary_insertion;
+                o.advanced.resize_escape = !a->no_resize_escape;
                 check_size_options(*a);
                 if (!a->size_range.empty()) {
-                    o.size_shortest = a->size_range[0];
-                    o.size_longest = a->size_range[1];
-                    if (!(o.size_shortest > 0 && o.size_shortest <= 1 && o.size_longest >= 1))
-                        throw OptionError("--size-range: need 0 < s <= 1 <= l, got " + std::to_string(o.size_shortest) +
-                                          "," + std::to_string(o.size_longest));
+                    o.sizes.shortest = a->size_range[0];
+                    o.sizes.longest = a->size_range[1];
+                    if (!(o.sizes.shortest > 0 && o.sizes.shortest <= 1 && o.sizes.longest >= 1))
+                        throw OptionError("--size-range: need 0 < s <= 1 <= l, got " + std::to_string(o.sizes.shortest) +
+                                          "," + std::to_string(o.sizes.longest));
                 }
-                o.keep_sizes = a->keep_sizes;
-                o.size_relaxation = a->size_relax;
+                o.sizes.keep_input = a->keep_sizes;
+                o.advanced.size_relaxation = a->size_relax;
                 o.seed = static_cast<std::uint64_t>(a->seed);
                 if (a->parallel_passes && a->passes == "sequential")
                     throw OptionError("--parallel-passes and --passes sequential exclude each other");
-                o.pass_scheduling = a->parallel_passes ? PassScheduling::speculative : pass_scheduling(a->passes);
-                o.size_control_phase = !a->no_size_phase;
+                o.parallel.scheduling = a->parallel_passes ? PassScheduling::speculative : pass_scheduling(a->passes);
+                o.advanced.size_control_phase = !a->no_size_phase;
                 mesh_format(a->output);  // reject a bad output extension before the work
                 TetMesh mesh = load_mesh(a->input, nullptr, a->threads);
-                o.size_field = make_size_field(*a, mesh);
+                o.sizes.field = make_size_field(*a, mesh);
                 if (!a->tensor.empty()) o.quality.tensor = parse_tensor_field(a->tensor, mesh.to_data());
-                o.tensor_size_control = !a->no_tensor_sizes;
-                o.tensor_stages = a->tensor_stages;
+                o.advanced.tensor_size_control = !a->no_tensor_sizes;
+                o.advanced.tensor_stages = a->tensor_stages;
                 const bool tty = !a->quiet && isatty(STDERR_FILENO);
                 ProgressCallback progress = [tty](const std::string&, double, const std::string& status) {
                     if (tty) std::cerr << "\r\033[K" << status << std::flush;

@@ -38,11 +38,10 @@ Command register_quality(CLI::App& app) {
                 QualityOptions q;
                 q.measure = parse_measure(args->measure);
                 q.obtuse_bias = args->bias;
-                q.threads = args->threads;
                 BuildReport report;
                 TetMesh mesh = load_mesh(args->input, &report, args->threads);
                 if (!args->tensor.empty()) q.tensor = parse_tensor_field(args->tensor, mesh.to_data());
-                QualitySummary s = summarize_quality(mesh, q);
+                QualitySummary s = summarize_quality(mesh, q, args->threads);
                 if (args->json) {
                     std::string json = summary_to_json(s);
                     if (q.tensor) {  // angles and measures above are in isotropic space

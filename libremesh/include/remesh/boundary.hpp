@@ -5,6 +5,7 @@
 /// move on; boundary vertices also get their Garland-Heckbert quadric and
 /// home position (§3.2.5).
 
+#include <remesh/export.hpp>
 #include <remesh/tet_mesh.hpp>
 
 namespace remesh {
@@ -16,7 +17,8 @@ enum class BoundaryMode {
     quadric,      ///< every boundary vertex moves, held near its original surface by its quadric (§3.2.5)
 };
 
-struct BoundaryOptions {
+/// How classify_boundary recognizes facets and segments.
+struct ClassificationOptions {
     /// Two boundary faces sharing a vertex are coplanar when they are exactly
     /// coplanar (exact orient3d), or when the angle between their normals is
     /// below this many radians. The default only absorbs floating-point noise
@@ -44,19 +46,19 @@ struct BoundaryClassification {
 /// Classifies every boundary vertex, resetting kind/dir/quadric/home of all
 /// vertices (interior vertices get kind interior). The `fixed` flag and the
 /// point marker are kept.
-BoundaryClassification classify_boundary(TetMesh& mesh, const BoundaryOptions& options = {});
+REMESH_API BoundaryClassification classify_boundary(TetMesh& mesh, const ClassificationOptions& options = {});
 
 /// Kind of one vertex from its current incident boundary faces (used for
 /// vertices created on the boundary); `dir` receives the plane normal or line
 /// direction.
-VertexKind classify_vertex(const TetMesh& mesh, VertexId v, Vec3& dir, const BoundaryOptions& options = {});
+REMESH_API VertexKind classify_vertex(const TetMesh& mesh, VertexId v, Vec3& dir, const ClassificationOptions& options = {});
 
 /// True if boundary faces (t0,f0) and (t1,f1) are coplanar in the sense of
-/// BoundaryOptions (markers not considered).
-bool boundary_faces_coplanar(const TetMesh& mesh, TetId t0, int f0, TetId t1, int f1,
+/// ClassificationOptions (markers not considered).
+REMESH_API bool boundary_faces_coplanar(const TetMesh& mesh, TetId t0, int f0, TetId t1, int f1,
                              double coplanar_tolerance = 1e-9);
 
 /// Quadric (sum of squared distances) of the plane through a triangle (§3.2.5, eq. 3.3).
-Quadric triangle_plane_quadric(const Vec3& a, const Vec3& b, const Vec3& c);
+REMESH_API Quadric triangle_plane_quadric(const Vec3& a, const Vec3& b, const Vec3& c);
 
 }  // namespace remesh

@@ -26,14 +26,13 @@
 ///   }
 /// @endcode
 
-#include <remesh/boundary.hpp>
+#include <remesh/export.hpp>
 #include <remesh/log.hpp>
 #include <remesh/mesh_data.hpp>
-#include <remesh/parallel.hpp>
+#include <remesh/options.hpp>
 #include <remesh/quality.hpp>
 
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -47,32 +46,11 @@ enum class DynamicSchedule {
     none,     ///< only move the vertices and measure (what happens without remeshing)
 };
 
-/// Options of DynamicMesher. The defaults follow the reference's dynamic
-/// experiments (ch. 9): dihedral angles kept within 10-170 degrees, min-sine
-/// objective, quadric boundary smoothing (a deforming body's faces are not flat).
-struct DynamicOptions {
-    double min_dihedral = 10.0;   ///< degrees; tets with a smaller dihedral angle are repaired
-    double max_dihedral = 170.0;  ///< degrees; tets with a larger dihedral angle are repaired
-    /// If > 0, the bound is a quality value instead: tets with quality below
-    /// it (under `quality`) are repaired and the angle bounds are ignored.
-    double min_quality = 0.0;
-    /// Objective the operations maximize; quality.threads also sets the
-    /// threads of whole-mesh work (the mesh build, quality summaries; 0 = all
-    /// cores, parallel.hpp), which never changes a result.
-    QualityOptions quality{Measure::min_sine, 0.7};
-    BoundaryMode boundary = BoundaryMode::quadric;   ///< how boundary vertices may move (§3.2.5)
-    double quadric_offset = 0.8;   ///< α of quadric smoothing
-    double quadric_scale = 500.0;  ///< β of quadric smoothing
-    /// Degrees; with the quadric boundary only. Boundary edge removal and
-    /// 2-2 boundary flips also act on boundary edges whose two faces fold by
-    /// up to this angle (and have the same marker), so that the surface
-    /// triangulation can follow a shearing motion (a twisted bar's faces are
-    /// helicoids: no two of their faces are coplanar, and without such flips
-    /// the surface triangles only stretch). Each such flip moves the surface
-    /// by the tet between the old and the new pair of faces; sharp features
-    /// (faces meeting at more than this angle) are never flipped. 0: exactly
-    /// flat boundary edges only (the domain is kept).
-    double boundary_flip_angle = 20.0;
+/// Tuning knobs of the dynamic repair; the defaults are the measured best
+/// (docs/performance.md).
+struct DynamicTuning {
+    int max_rounds = 10;                   ///< Listing 8.1: rounds of ImproveTet per bad tet, >= 1
+    double topological_mean_gain = 0.005;  ///< §8.2.1: thresholded-mean gain that counts as progress, >= 0
     /// Spire guard (§2.1: spires have good dihedral angles and almost no
     /// volume). No repair operation leaves a tet it creates or reshapes with a
     /// volume-length measure (§2.1.3, 1 for the equilateral tet) below
@@ -81,40 +59,53 @@ struct DynamicOptions {
     /// one inverts it: without the guard, repairs of a strongly sheared mesh
     /// pile them up until every sub-step is cut short by one (cube1k twisted
     /// a full turn in 30 steps and back: hundreds of spires, then inverted
-    /// tets from step 40; with the guard, none). 0: off.
+    /// tets from step 40; with the guard, none). In [0, 1); 0: off.
     double min_volume_length = 0.003;
+    /// In (0, 1): how far toward the first inversion a sub-step goes
+    /// (DynamicOptions::max_substeps).
+    double substep_margin = 0.5;
+    /// Work cap of a step: once the mesh holds max_tet_growth × the tets it
+    /// had when the step started, no further bad tet is attempted in any of
+    /// its sub-steps (the step reports what stays out of bounds instead of
+    /// growing the mesh). Finite, >= 1.
+    double max_tet_growth = 1.5;
+};
+
+/// Options of DynamicMesher. The defaults follow the reference's dynamic
+/// experiments (ch. 9): dihedral angles kept within 10-170 degrees, min-sine
+/// objective, quadric boundary smoothing (a deforming body's faces are not
+/// flat). The parts shared with ImproveOptions are in options.hpp.
+struct DynamicOptions {
+    double min_dihedral = 10.0;   ///< degrees, in [0, 70.5); tets with a smaller dihedral angle are repaired
+    double max_dihedral = 170.0;  ///< degrees, in (70.5, 180]; tets with a larger dihedral angle are repaired
+    /// If > 0, the bound is a quality value instead: tets with quality below
+    /// it (under `quality`) are repaired and the angle bounds are ignored.
+    double min_quality = 0.0;
+    QualityOptions quality{Measure::min_sine, 0.7};  ///< objective the operations maximize
+    /// How boundary vertices may move: quadric, with boundary flips across
+    /// folds of up to 20° (BoundaryOptions::flip_angle).
+    BoundaryOptions boundary{BoundaryMode::quadric, 0.8, 500.0, 20.0};
+    /// Which operations the repair may use (all; the flips of
+    /// operations.set_topological act together in the dynamic repair's
+    /// topological pass).
+    OperationOptions operations{};
+    /// Size limits (§6.2): with sizes.field set or sizes.keep_input on, no
+    /// operation may create an edge, or change one, to a length outside
+    /// [shortest, longest] × ℓ(midpoint) (defaults 0.5, 1.5); an edge the
+    /// motion already pushed out of range may only move toward the range.
+    /// Default: off, so the mesh may coarsen or refine locally while it is repaired.
+    SizeOptions sizes{};
+    /// Threads of whole-mesh work (the mesh build, the per-step scan, quality
+    /// summaries) and of the repair's speculative rounds: by default the
+    /// per-tet ImproveTet calls (Listing 8.1) run in speculative rounds on
+    /// meshes of parallel.speculative_min_tets tets or more (counted at the
+    /// step), in steps with at least 256 bad tets. Never changes a result.
+    ParallelOptions parallel{};
     DynamicSchedule schedule = DynamicSchedule::dynamic;
-    bool topological = true;        ///< edge/face removal passes (§8.1)
-    bool contraction = true;        ///< edge contraction pass
-    bool insertion = true;          ///< vertex insertion pass
-    bool boundary_insertion = true; ///< insertion on boundary faces and edges
-    bool smoothing = true;          ///< smoothing pass (and smoothing inside contraction/insertion)
-    int max_rounds = 10;            ///< Listing 8.1: rounds of ImproveTet per bad tet
-    double topological_mean_gain = 0.005;  ///< §8.2.1: thresholded-mean gain that counts as progress
-    /// Size control (§6.2): if ideal_edge_length > 0, a size field is set or
-    /// keep_input_sizes is on, no operation may create an edge, or change one,
-    /// to a length outside [shortest, longest] × ℓ(midpoint); an edge the
-    /// motion already pushed out of range may only move toward the range
-    /// (size_field.hpp). Default: off, so the mesh may coarsen or refine
-    /// locally while it is repaired.
-    double ideal_edge_length = 0.0;
-    std::function<double(const Vec3&)> size_field;  ///< ℓ(x), overrides ideal_edge_length if set
-    double shortest = 0.5;  ///< s of §6.2
-    double longest = 1.5;   ///< l of §6.2
-    bool keep_input_sizes = false;  ///< ℓ = the input's median edge length (when no ℓ is given)
-    bool transfer_maps = true;      ///< compute the transfer maps (costs time proportional to the remeshed region)
-    bool check_each_step = false;   ///< run the consistency checker after every step (debug; O(mesh))
-    /// The repair's per-tet ImproveTet calls (Listing 8.1) in speculative
-    /// rounds over the step's bad tets (PassScheduling, parallel.hpp): by
-    /// default on meshes of speculative_min_tets tets or more (counted at the
-    /// step), in steps with at least kInsertionSpeculativeMin = 256 bad tets;
-    /// the result is the same for any thread count.
-    PassScheduling pass_scheduling = PassScheduling::automatic;
-    long speculative_min_tets = 100000;  ///< see pass_scheduling
     /// Safe sub-steps. A step moves the vertices along straight lines from
     /// their current to the given positions. If that move would invert a tet
     /// (its signed volume, a cubic in the fraction t of the move, reaches 0
-    /// at some t in (0, 1]), the step goes substep_margin of the way to the
+    /// at some t in (0, 1]), the step goes advanced.substep_margin of the way to the
     /// first such t (confirmed with the exact orientation predicate), repairs
     /// there, and continues toward the targets — the targets of new and
     /// smoothed vertices carried by the sub-step's vertex map — until they
@@ -123,16 +114,14 @@ struct DynamicOptions {
     /// stay inverted. 1 = no sub-steps (the positions are applied at once;
     /// also what DynamicSchedule::none does, having no repair to run).
     int max_substeps = 32;
-    double substep_margin = 0.5;  ///< in (0, 1): how far toward the first inversion a sub-step goes
-    /// Work cap of a step: once the mesh holds max_tet_growth × the tets it
-    /// had when the step started, no further bad tet is attempted in any of its sub-steps (the
-    /// step reports what stays out of bounds instead of growing the mesh).
-    double max_tet_growth = 1.5;
+    bool transfer_maps = true;     ///< compute the transfer maps (costs time proportional to the remeshed region)
+    bool check_each_step = false;  ///< run the consistency checker after every step (debug; O(mesh))
+    DynamicTuning advanced{};      ///< the repair's tuning knobs
 };
 
 /// Checks options without building a mesher.
 /// @throws OptionError naming the bad option.
-void validate_dynamic_options(const DynamicOptions& options);
+REMESH_API void validate_dynamic_options(const DynamicOptions& options);
 
 /// Transfer maps from the previous numbering (old) to the new one, as sparse
 /// matrices in compressed-row form: row r lists (source, weight) pairs in
@@ -172,7 +161,7 @@ enum class StepStatus {
     bounds_not_met,  ///< the best valid mesh found, but some tets are still out of bounds
     inverted_input,  ///< the given positions invert tets; repaired what could be, inverted tets may remain
 };
-const char* step_status_name(StepStatus s);
+REMESH_API const char* step_status_name(StepStatus s);
 
 /// Figures of one step. Volumes are fractions of the current domain volume
 /// (1.0 = 100%).
@@ -206,7 +195,7 @@ struct StepResult {
 };
 
 /// The step-callback mesher. Not thread-safe; one per mesh.
-class DynamicMesher {
+class REMESH_API DynamicMesher {
 public:
     /// Builds the mesher on a valid mesh (TetMesh::from_data rules; tets are
     /// reoriented if listed negatively).
@@ -248,14 +237,14 @@ private:
 /// Applies the per-tet map to a field with `components` values per tet
 /// (1 scalar, 3 vector, 9 for a 3×3 tensor row-major): new_j = Σ w_ji old_i.
 /// @throws OptionError if old_values.size() != old_tets × components.
-std::vector<double> transfer_tet_field(const TransferMaps& maps, const std::vector<double>& old_values,
+REMESH_API std::vector<double> transfer_tet_field(const TransferMaps& maps, const std::vector<double>& old_values,
                                        int components = 1);
 /// Applies the per-vertex map: new_v = Σ w_vu old_u.
-std::vector<double> transfer_vertex_field(const TransferMaps& maps, const std::vector<double>& old_values,
+REMESH_API std::vector<double> transfer_vertex_field(const TransferMaps& maps, const std::vector<double>& old_values,
                                           int components = 1);
-std::vector<Vec3> transfer_tet_field(const TransferMaps& maps, const std::vector<Vec3>& old_values);
-std::vector<Vec3> transfer_vertex_field(const TransferMaps& maps, const std::vector<Vec3>& old_values);
-std::vector<Mat3> transfer_tet_field(const TransferMaps& maps, const std::vector<Mat3>& old_values);
-std::vector<Mat3> transfer_vertex_field(const TransferMaps& maps, const std::vector<Mat3>& old_values);
+REMESH_API std::vector<Vec3> transfer_tet_field(const TransferMaps& maps, const std::vector<Vec3>& old_values);
+REMESH_API std::vector<Vec3> transfer_vertex_field(const TransferMaps& maps, const std::vector<Vec3>& old_values);
+REMESH_API std::vector<Mat3> transfer_tet_field(const TransferMaps& maps, const std::vector<Mat3>& old_values);
+REMESH_API std::vector<Mat3> transfer_vertex_field(const TransferMaps& maps, const std::vector<Mat3>& old_values);
 
 }  // namespace remesh

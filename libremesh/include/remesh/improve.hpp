@@ -4,12 +4,12 @@
 /// (Listing 4.5) over smoothing, topological, contraction and insertion passes. The mesh's quality vector never gets
 /// worse; every pass keeps the mesh valid.
 
+#include <remesh/export.hpp>
 #include <remesh/boundary.hpp>
 #include <remesh/log.hpp>
 #include <remesh/mesh_quality.hpp>
-#include <remesh/parallel.hpp>
+#include <remesh/options.hpp>
 #include <remesh/quality.hpp>
-#include <remesh/size_field.hpp>
 #include <remesh/tet_mesh.hpp>
 
 #include <array>
@@ -19,31 +19,12 @@
 
 namespace remesh {
 
-/// Options of improve_mesh. Defaults follow the reference's best settings:
-/// biased minimum sine, constrained boundary smoothing, every operation on.
-struct ImproveOptions {
-    /// Objective (default biased min sine, bias 0.7). quality.threads sets the
-    /// threads of the schedule's whole-mesh work (quality summaries; 0 = all
-    /// cores, parallel.hpp); the result does not depend on it.
-    QualityOptions quality{};
-    BoundaryMode boundary = BoundaryMode::constrained;  ///< how boundary vertices may move
-    double quadric_offset = 0.8;                        ///< α of quadric smoothing (§3.2.5)
-    double quadric_scale = 500.0;                       ///< β of quadric smoothing (§3.2.5)
-    bool smoothing = true;              ///< optimization-based vertex smoothing (§3.2)
-    bool edge_removal = true;           ///< interior edge removal incl. 3-2 flips (§3.1.1)
-    bool boundary_edge_removal = true;  ///< removal of edges on flat boundary regions
-    bool face_removal = true;           ///< 2-3 flips (§3.1.2)
-    bool multi_face_removal = true;     ///< m-face removal (§3.1.2)
-    bool flip_22 = true;                ///< 2-2 flips on flat boundaries
-    bool contraction = true;            ///< edge contraction (§3.3)
-    bool insertion = true;              ///< vertex insertion with optimal cavities (§3.4)
-    bool boundary_insertion = true;     ///< insertion at boundary-face barycenters and boundary-edge midpoints (§4.2.4)
-    double worst_fraction = 0.035;      ///< contraction/insertion target the worst 3.5% of tets (Listing 4.5)
-    double min_angle_goal = 0.0;        ///< stop once the smallest dihedral angle (degrees) is at least this (0 = no goal)
-    double max_angle_goal = 180.0;      ///< ... and the largest at most this (180 = no goal)
-    double time_limit = 0.0;            ///< seconds; 0 = none (checked between passes)
-    int max_rounds = 1000;              ///< cap on main-loop rounds
-    int max_failed_rounds = 3;          ///< stop after this many rounds without success (§4.3)
+/// Tuning knobs of the schedule: the defaults are the measured best
+/// (docs/performance.md); a user rarely needs to change them.
+struct ImproveTuning {
+    double worst_fraction = 0.035;  ///< contraction/insertion target the worst 3.5% of tets (Listing 4.5), in (0, 1]
+    int max_rounds = 1000;          ///< cap on main-loop rounds, >= 0
+    int max_failed_rounds = 3;      ///< stop after this many rounds without success (§4.3), >= 1
     /// §5.2 (most of the gain comes in the first 10-20 % of the time): a
     /// round counts as progress only if it raises the worst quality by at
     /// least this fraction of the worst's total rise since the input, or the
@@ -60,13 +41,56 @@ struct ImproveOptions {
     /// from the plateau mesh regularized by size control (ideal length = its
     /// median edge, lengths kept in [0.5, 2] of it through the new rounds) and
     /// keep the result only if its worst tet is better — else the plateau mesh
-    /// is restored exactly. Never with size limits of the user's (keep_sizes,
-    /// size_field). rand2: 36.44° → 41°. Off: Listing 4.5 alone.
+    /// is restored exactly. Never with size limits of the user's
+    /// (ImproveOptions::sizes). Off: Listing 4.5 alone.
     bool resize_escape = true;
     /// The escape costs about a second run; meshes with more tets at the
-    /// plateau keep it.
+    /// plateau keep it. >= 0.
     long resize_escape_max_tets = 10000;
-    bool check_each_pass = false;       ///< run the consistency checker after every pass (debug)
+    /// With sizes.field: run the §6.3 size-control phase first (off: limits only).
+    bool size_control_phase = true;
+    int size_max_rounds = 40;  ///< cap on rounds of the size-control phase, >= 0
+    /// Size limits yield to quality in the desperation pass only: its
+    /// contractions and insertions (Listing 4.5, on the tets outside
+    /// 40°-140°) run with the limits widened to [s/F, F·l]. 0 = default:
+    /// F = 3 with sizes.keep_input (s = 1 forbids any edge shorter than the
+    /// median, and the worst tets of a lazy random mesh need ~0.35ℓ to be
+    /// repaired), F = 1 (no relaxation) with sizes.field, whose range is the
+    /// user's requirement. Must be 0 or >= 1.
+    double size_relaxation = 0.0;
+    /// Anisotropy (ch. 7, quality.tensor set) without size limits: run size
+    /// control in isotropic space with ℓ = the median physical input edge
+    /// length (s, l default 0.5, 1.5), so that tets shrink where E stretches
+    /// space (diag(3,1,1): a third as long in x) — the quality measures alone
+    /// are size invariant and cannot refine. Off: quality improvement in
+    /// isotropic space only. With sizes.field or sizes.keep_input the tensor
+    /// applies to their lengths (keep_input's ℓ is then the median
+    /// isotropic-space input edge length).
+    bool tensor_size_control = true;
+    /// With a tensor and size control (not keep_input): approach E in n
+    /// stages E^(k/n), k = 1..n, each a size-control phase plus the schedule
+    /// (intermediate ones stop after one round without progress). 1
+    /// (default) = E at once; 0 = auto: n = ⌈log κ / log tensor_stage_ratio⌉
+    /// (1..8), κ = the largest eigenvalue ratio of E at the input's vertices.
+    /// In [0, 100].
+    int tensor_stages = 1;
+    double tensor_stage_ratio = 1.5;  ///< anisotropy added per automatic stage (> 1)
+};
+
+/// Options of improve_mesh. Defaults follow the reference's best settings:
+/// biased minimum sine, constrained boundary smoothing, every operation on.
+/// The parts shared with DynamicOptions are in options.hpp.
+struct ImproveOptions {
+    QualityOptions quality{};      ///< objective (default biased min sine, bias 0.7) and tensor (ch. 7)
+    BoundaryOptions boundary{};    ///< how boundary vertices may move (default constrained)
+    OperationOptions operations{};  ///< which operations run (all)
+    /// Size limits and the size-control phase (ch. 6); off by default: the
+    /// schedule then coarsens or refines wherever quality gains.
+    SizeOptions sizes{};
+    ParallelOptions parallel{};     ///< threads and pass scheduling; the result does not depend on threads
+    double min_angle_goal = 0.0;    ///< stop once the smallest dihedral angle (degrees) is at least this (0 = no goal)
+    double max_angle_goal = 180.0;  ///< ... and the largest at most this (180 = no goal)
+    double time_limit = 0.0;        ///< seconds; 0 = none (checked between passes)
     /// 0 (default): the handles' order decides the order in which passes try
     /// their candidates. N != 0: the mesh is first renumbered by a
     /// permutation drawn from N (vertices, tets and each tet's vertex order),
@@ -77,67 +101,8 @@ struct ImproveOptions {
     /// the TetMesh is replaced by the renumbered one: earlier handles are
     /// not valid afterwards.
     std::uint64_t seed = 0;
-    /// How the global passes run (docs/parallel.md). `speculative`:
-    /// as speculative rounds — candidates tested in parallel on per-thread
-    /// mesh copies from the round-start state, committed in a fixed order;
-    /// the output is the same for any thread count, but another hill-climbing
-    /// path than the sequential passes'. `sequential`: one candidate after
-    /// another (threads only for the whole-mesh work between passes).
-    /// `automatic` (default): speculative on meshes of at least
-    /// speculative_min_tets tets (counted at the start), sequential below —
-    /// a choice that never depends on the thread count. The rounds cost
-    /// 25-35 % more CPU than the sequential passes at 1 thread (retests of
-    /// deferred candidates, another path) and their path would change the
-    /// corpus figures below 10⁵ tets; on armadillo_large (306k tets) the whole
-    /// schedule ran 1.93× faster at 2 threads than at 1 (docs/performance.md).
-    PassScheduling pass_scheduling = PassScheduling::automatic;
-    long speculative_min_tets = 100000;  ///< see pass_scheduling
-
-    // ---- size control (reference ch. 6) -----------------------------------
-    /// Ideal edge length ℓ(x) (size_field.hpp). If set, the size-control phase
-    /// (§6.3) first contracts edges shorter than s·ℓ and splits edges longer
-    /// than l·ℓ, then the schedule runs with size limits (§6.2): no operation
-    /// may create an edge outside [s·ℓ, l·ℓ] or move an edge further out of
-    /// that range (exact rule: libremesh/src/size/size_limits.hpp).
-    /// `contraction` / `insertion` off also switch off coarsening / refinement.
-    SizeField size_field;
-    /// Size limits only (§6.2), with ℓ = the median input edge length and no
-    /// size-control phase: improvement without coarsening or refining.
-    /// Excludes size_field.
-    bool keep_sizes = false;
-    /// s of eq. 6.1, 0 < s <= 1; 0 = default: 0.5 with size_field, 1.0 with keep_sizes.
-    double size_shortest = 0.0;
-    /// l of eq. 6.1, l >= 1; 0 = default: 1.5 with size_field, 2.5 with keep_sizes.
-    double size_longest = 0.0;
-    bool size_control_phase = true;     ///< with size_field: run the §6.3 phase first (off: limits only)
-    /// Size limits yield to quality in the desperation pass only: its
-    /// contractions and insertions (Listing 4.5, on the tets outside
-    /// 40°-140°) run with the limits widened to [s/F, F·l]. 0 = default:
-    /// F = 3 with keep_sizes (s = 1 forbids any edge shorter than the median,
-    /// and the worst tets of a lazy random mesh need ~0.35ℓ to be repaired:
-    /// rand2 ends at 19.9° with F = 1, 39.2° with F = 3), F = 1 (no
-    /// relaxation) with size_field, whose range is the user's requirement.
-    /// Must be 0 or >= 1.
-    double size_relaxation = 0.0;
-    /// Anisotropy (ch. 7, quality.tensor set) without size_field or
-    /// keep_sizes: run size control in isotropic space with ℓ = the median
-    /// physical input edge length (s, l default 0.5, 1.5), so that tets
-    /// shrink where E stretches space (diag(3,1,1): a third as long in x) —
-    /// the quality measures alone are size invariant and cannot refine.
-    /// Off: quality improvement in isotropic space only. With size_field or
-    /// keep_sizes the tensor applies to their lengths (keep_sizes' ℓ is then
-    /// the median isotropic-space input edge length).
-    bool tensor_size_control = true;
-    /// With a tensor and size control (not keep_sizes): approach E in n
-    /// stages E^(k/n), k = 1..n, each a size-control phase plus the schedule
-    /// (intermediate ones stop after one round without progress). 1
-    /// (default) = E at once; 0 = auto: n = ⌈log κ / log tensor_stage_ratio⌉
-    /// (1..8), κ = the largest eigenvalue ratio of E at the input's vertices.
-    /// On cube1k with diag(3,1,1) one stage reached 39.3°/115.3° and three
-    /// 39.6°/114.4° in twice the time (docs/performance.md).
-    int tensor_stages = 1;
-    double tensor_stage_ratio = 1.5;    ///< anisotropy added per automatic stage (> 1)
-    int size_max_rounds = 40;           ///< cap on rounds of the size-control phase
+    bool check_each_pass = false;  ///< run the consistency checker after every pass (debug)
+    ImproveTuning advanced{};      ///< the schedule's tuning knobs
 };
 
 /// What size control did (all zero when it was off).
@@ -191,28 +156,28 @@ struct ImproveResult {
     std::vector<OperationCount> operations;
     double seconds = 0.0;
     std::string stop_reason;  ///< why the schedule stopped
-    std::string resize_escape;  ///< ImproveOptions::resize_escape: "" (not tried), "kept" or "discarded"
+    std::string resize_escape;  ///< ImproveTuning::resize_escape: "" (not tried), "kept" or "discarded"
     long quality_regressions = 0;  ///< passes after which the worst quality fell (always 0 unless a bug;
                                    ///< the size-control phase may lower quality and is not counted)
     SizeControlReport size;        ///< size control, if requested
     std::string tensor;            ///< description of quality.tensor ("" if isotropic); angles are then isotropic-space
-    int tensor_stages = 0;         ///< stages E^(k/n) run (ImproveOptions::tensor_stages; 0 without a tensor)
+    int tensor_stages = 0;         ///< stages E^(k/n) run (ImproveTuning::tensor_stages; 0 without a tensor)
 };
 
 /// Checks options before any work: every error names the option (the field
 /// of ImproveOptions) and the value it got.
-/// @throws OptionError on impossible options (including keep_sizes together
-///         with a size field, or size_shortest/size_longest outside
+/// @throws OptionError on impossible options (including sizes.keep_input
+///         together with sizes.field, or sizes.shortest/longest outside
 ///         0 < s <= 1 <= l).
-void validate_improve_options(const ImproveOptions& options);
+REMESH_API void validate_improve_options(const ImproveOptions& options);
 
 /// Improves the mesh in place. Progress is reported after every pass; if the
 /// callback returns false the schedule stops (the mesh stays valid).
 /// @throws OptionError as validate_improve_options.
-ImproveResult improve_mesh(TetMesh& mesh, const ImproveOptions& options = {}, const Logger& logger = {},
+REMESH_API ImproveResult improve_mesh(TetMesh& mesh, const ImproveOptions& options = {}, const Logger& logger = {},
                            const ProgressCallback& progress = {});
 
 /// The statistics of a run as one JSON object.
-std::string improve_result_to_json(const ImproveResult& result);
+REMESH_API std::string improve_result_to_json(const ImproveResult& result);
 
 }  // namespace remesh

@@ -3,6 +3,7 @@
 /// @brief Host-replaceable logging and progress reporting. The library never
 /// prints: every message goes through a Logger the host may replace.
 
+#include <remesh/export.hpp>
 #include <functional>
 #include <string>
 
@@ -19,7 +20,7 @@ using LogSink = std::function<void(LogLevel, const std::string&)>;
 using ProgressCallback = std::function<bool(const std::string& stage, double fraction, const std::string& status)>;
 
 /// A small logger passed by reference to algorithms (no global state).
-class Logger {
+class REMESH_API Logger {
 public:
     Logger() = default;
     explicit Logger(LogSink sink, LogLevel min_level = LogLevel::info)

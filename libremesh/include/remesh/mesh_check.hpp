@@ -4,6 +4,7 @@
 /// boundary, vertex-to-tet pointers and free lists. Used by the tests after
 /// every operation and behind the `--check` debug option.
 
+#include <remesh/export.hpp>
 #include <remesh/tet_mesh.hpp>
 
 #include <string>
@@ -20,6 +21,6 @@ struct CheckReport {
 
 /// Checks every invariant of the mesh; O(#T log #T). Stops collecting after
 /// `max_problems` problems.
-CheckReport check_mesh(const TetMesh& mesh, int max_problems = 20);
+REMESH_API CheckReport check_mesh(const TetMesh& mesh, int max_problems = 20);
 
 }  // namespace remesh

@@ -3,6 +3,7 @@
 /// @brief Structured tet meshes: the Kuhn triangulation of a grid, for tests,
 /// benchmarks and simple scenes (a box, a bar, a mapped grid).
 
+#include <remesh/export.hpp>
 #include <remesh/mesh_data.hpp>
 
 #include <array>
@@ -19,11 +20,11 @@ namespace remesh {
 /// @throws OptionError if a cell count is below 1.
 /// @throws InvalidMeshError naming the cell if position() makes a tet
 ///         degenerate (zero volume).
-MeshData kuhn_grid_mesh(const std::array<int, 3>& cells, const std::function<Vec3(int i, int j, int k)>& position);
+REMESH_API MeshData kuhn_grid_mesh(const std::array<int, 3>& cells, const std::function<Vec3(int i, int j, int k)>& position);
 
 /// @brief kuhn_grid_mesh of the box [lo, hi] with evenly spaced grid points
 /// (point (i, j, k) at lo + (hi − lo)·(i, j, k)/cells).
 /// @throws OptionError if a cell count is below 1 or the box is empty.
-MeshData box_mesh(const std::array<int, 3>& cells, const Vec3& lo = Vec3::Zero(), const Vec3& hi = Vec3::Ones());
+REMESH_API MeshData box_mesh(const std::array<int, 3>& cells, const Vec3& lo = Vec3::Zero(), const Vec3& hi = Vec3::Ones());
 
 }  // namespace remesh

@@ -10,6 +10,7 @@
 /// only once everything has been written; on failure the temporaries are
 /// removed and existing outputs are left untouched.
 
+#include <remesh/export.hpp>
 #include <remesh/mesh_data.hpp>
 #include <remesh/tet_mesh.hpp>
 
@@ -37,7 +38,7 @@ struct NamedArray {
 /// @brief Format implied by the extension of `path`: .node/.ele/.face or no
 /// extension -> tetgen (base name), .mesh -> medit, .vtu -> vtu, .vtk -> vtk_legacy.
 /// @throws IoError on any other extension.
-MeshFormat mesh_format(const std::string& path);
+REMESH_API MeshFormat mesh_format(const std::string& path);
 
 /// @brief Reads a mesh; the format follows from the extension (see mesh_format;
 /// a path with an unknown extension is also read as a TetGen base name if
@@ -54,27 +55,27 @@ MeshFormat mesh_format(const std::string& path);
 /// "point_marker"/"marker" -> point_markers; any other cell type is an error.
 /// @throws IoError on a missing, unreadable or malformed file, an empty mesh or
 ///         a tetrahedron with a repeated vertex.
-MeshData read_mesh(const std::string& path);
+REMESH_API MeshData read_mesh(const std::string& path);
 
 /// @brief Writes a mesh atomically; the format follows from the extension (see
 /// mesh_format). TetGen writes base.node + base.ele (+ base.face when faces is
 /// non-empty), 0-based. Doubles are written so that they read back bit-exactly.
 /// @throws IoError if the data are inconsistent (bad index, array size,
 ///         non-finite coordinate, empty mesh) or the files cannot be written.
-void write_mesh(const std::string& path, const MeshData& data);
+REMESH_API void write_mesh(const std::string& path, const MeshData& data);
 
 /// @brief Writes a VTU file (binary appended, uncompressed) with extra cell
 /// and point arrays. Tets come first, then the faces as triangle cells. A
 /// cell array holds components values per tet (face cells get 0) or per cell
 /// (tets then faces); a point array holds components values per point.
 /// @throws IoError as write_mesh, or if an array has the wrong size.
-void write_vtu(const std::string& path, const MeshData& data, const std::vector<NamedArray>& cell_data,
+REMESH_API void write_vtu(const std::string& path, const MeshData& data, const std::vector<NamedArray>& cell_data,
                const std::vector<NamedArray>& point_data);
 
 /// @brief read_mesh followed by TetMesh::from_data (with @p threads, see
 /// parallel.hpp: 0 = OpenMP's default; the mesh does not depend on it).
 /// @throws IoError from read_mesh, or IoError(path, 0, message) when the mesh is
 ///         not a valid tetrahedral mesh (InvalidMeshError).
-TetMesh load_mesh(const std::string& path, BuildReport* report = nullptr, int threads = 0);
+REMESH_API TetMesh load_mesh(const std::string& path, BuildReport* report = nullptr, int threads = 0);
 
 }  // namespace remesh

@@ -5,6 +5,7 @@
 /// means used to judge the success of an improvement pass (reference §2.3,
 /// §4.3, Table 4.1).
 
+#include <remesh/export.hpp>
 #include <remesh/quality.hpp>
 #include <remesh/tet_mesh.hpp>
 
@@ -41,27 +42,27 @@ struct QualitySummary {
 
 /// @brief Summarize the quality of the alive tets of @p mesh in one pass
 /// (OpenMP-parallel when available; the result does not depend on the number
-/// of threads).
-QualitySummary summarize_quality(const TetMesh& mesh, const QualityOptions& opt = {});
+/// of threads; @p threads as in parallel.hpp, 0 = OpenMP's default).
+REMESH_API QualitySummary summarize_quality(const TetMesh& mesh, const QualityOptions& opt = {}, int threads = 0);
 
 /// @brief Quality of every tet under @p opt, indexed by tet handle
-/// (size tet_capacity()); dead slots hold +infinity.
-std::vector<double> tet_qualities(const TetMesh& mesh, const QualityOptions& opt);
+/// (size tet_capacity()); dead slots hold +infinity. @p threads as in parallel.hpp.
+REMESH_API std::vector<double> tet_qualities(const TetMesh& mesh, const QualityOptions& opt, int threads = 0);
 
 /// @brief Thresholded mean m(x, M) of §4.3: the mean of min(q, x) over the
 /// entries of @p qualities. Entries equal to +infinity (dead slots of
 /// tet_qualities()) are skipped. Returns 0 if no entry is left.
-double thresholded_mean(const std::vector<double>& qualities, double threshold);
+REMESH_API double thresholded_mean(const std::vector<double>& qualities, double threshold);
 
 /// @brief One JSON object with keys tets, vertices, min_dihedral, max_dihedral,
 /// inverted, worst_minsine, worst_biasedminsine, worst_vlrms3,
 /// worst_radiusratio, worst_sqrtradiusratio, volume, histogram (90 counts),
 /// thresholds, thresholded_means, measure. Doubles are printed with 17
 /// significant digits (they round-trip); non-finite values print as null.
-std::string summary_to_json(const QualitySummary& s);
+REMESH_API std::string summary_to_json(const QualitySummary& s);
 
 /// @brief Human-readable multi-line report: counts, dihedral angle range,
 /// worst qualities, thresholded means, and the non-empty histogram bins.
-std::string summary_to_text(const QualitySummary& s);
+REMESH_API std::string summary_to_text(const QualitySummary& s);
 
 }  // namespace remesh

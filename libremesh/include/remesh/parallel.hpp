@@ -2,7 +2,7 @@
 /// @file parallel.hpp
 /// @brief Thread control of the library's whole-mesh loops.
 ///
-/// Every option struct with a `threads` field (QualityOptions, BoundaryOptions,
+/// Every option struct with a `threads` field (QualityOptions, ClassificationOptions,
 /// TetMesh::from_data's argument, ...) follows one convention: 0 means
 /// OpenMP's default for the calling thread (all cores, or OMP_NUM_THREADS when
 /// it is set, or whatever the application last passed to
@@ -16,15 +16,17 @@
 /// order (sums of doubles included), so output is bit-identical for 1, 2 or
 /// any number of threads.
 
+#include <remesh/export.hpp>
+
 namespace remesh {
 
 /// @brief Threads a library loop uses when @p requested threads are asked for:
 /// @p requested if > 0, else OpenMP's default (omp_get_max_threads()); always 1
 /// in a build without OpenMP.
-int resolve_threads(int requested);
+REMESH_API int resolve_threads(int requested);
 
 /// @brief True if the library was built with OpenMP.
-bool openmp_enabled();
+REMESH_API bool openmp_enabled();
 
 /// @brief How the local passes of improve_mesh and of the dynamic step visit
 /// their candidates (ImproveOptions / DynamicOptions::pass_scheduling).

@@ -10,6 +10,7 @@
 /// inverted one (§2.1), and is invariant under rotation, translation and
 /// uniform scaling. Larger is better.
 
+#include <remesh/export.hpp>
 #include <remesh/tensor_field.hpp>
 #include <remesh/types.hpp>
 
@@ -29,11 +30,11 @@ enum class Measure {
 
 /// @brief Short command-line name of a measure: "minsine", "biasedminsine",
 /// "vlrms3", "radiusratio" or "sqrtradiusratio".
-const char* measure_name(Measure m);
+REMESH_API const char* measure_name(Measure m);
 
 /// @brief Inverse of measure_name (case-insensitive).
 /// @throws OptionError listing the valid names if @p name is not one of them.
-Measure parse_measure(const std::string& name);
+REMESH_API Measure parse_measure(const std::string& name);
 
 /// @brief Which measure to use, and its parameters.
 struct QualityOptions {
@@ -50,23 +51,17 @@ struct QualityOptions {
     /// (a+b+c+d)/4 (§7.1); size limits measure edges as |E(midpoint)(b−a)|.
     /// Orientation (validity) stays a physical-space exact predicate.
     TensorField tensor{};
-    /// Threads of whole-mesh evaluations with these options (summarize_quality,
-    /// tet_qualities); 0 = OpenMP's default (all cores, OMP_NUM_THREADS
-    /// respected), see parallel.hpp. Never changes a result, and per-tet
-    /// functions ignore it. A tensor callback (tensor_field.hpp) is then called
-    /// from several threads at once and must be thread-safe.
-    int threads = 0;
 };
 
 /// @brief The image of tet abcd in isotropic space (§7.1): E (p − a) for
 /// each vertex p, E = @p tensor at the barycenter (translated so that a maps
 /// to the origin: the measures are translation invariant and this avoids
 /// cancellation). With an empty @p tensor: the vertices translated by −a.
-std::array<Vec3, 4> isotropic_image(const TensorField& tensor, const Vec3& a, const Vec3& b, const Vec3& c,
+REMESH_API std::array<Vec3, 4> isotropic_image(const TensorField& tensor, const Vec3& a, const Vec3& b, const Vec3& c,
                                     const Vec3& d);
 
 /// @brief Signed volume of tet abcd: (b-a)x(c-a).(d-a) / 6 (floating point).
-double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+REMESH_API double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 
 /// @brief The six dihedral angles of tet abcd in radians, in [0, π], in the
 /// order of kEdgeVertex: entry e is the angle at edge (kEdgeVertex[e][0],
@@ -74,16 +69,16 @@ double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
 /// atan2(|n_k x n_l|, -n_k.n_l) from the face normals, so it is accurate near
 /// 0 and π. Inversion does not change the angles (they are those of the
 /// mirror image). Degenerate faces give angle 0 for the edges they touch.
-std::array<double, 6> dihedral_angles(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+REMESH_API std::array<double, 6> dihedral_angles(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 
 /// @brief dihedral_angles of the tet's isotropic-space image when
 /// @p opt.tensor is set (§7.2: angles are reported in isotropic space),
 /// otherwise exactly dihedral_angles(a, b, c, d).
-std::array<double, 6> dihedral_angles(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c,
+REMESH_API std::array<double, 6> dihedral_angles(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c,
                                       const Vec3& d);
 
 /// @brief Quality of tet abcd under @p opt.measure (Table 2.1).
-double tet_quality(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+REMESH_API double tet_quality(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 
 /// @brief Gradient of tet_quality with respect to the fourth vertex @p d
 /// (Tables 2.1, 2.2). For the (biased) minimum sine measure this is the
@@ -93,7 +88,7 @@ double tet_quality(const QualityOptions& opt, const Vec3& a, const Vec3& b, cons
 /// rule: Eᵀ ∇' for the moving image vertex, plus the dependence of E on the
 /// barycenter when E varies (central finite differences of E, step 1e-4
 /// times the tet's longest edge).
-Vec3 tet_quality_gradient(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+REMESH_API Vec3 tet_quality_gradient(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 
 /// @brief The smooth quality functions a tet contributes to nonsmooth
 /// (Freitag-Jones-Plassmann) smoothing of its fourth vertex @p d (§3.2.1).
@@ -105,7 +100,7 @@ Vec3 tet_quality_gradient(const QualityOptions& opt, const Vec3& a, const Vec3& 
 /// @param values receives the function values (at least 6 entries).
 /// @param gradients receives the gradients with respect to d (at least 6 entries).
 /// @return the number of functions written (6 or 1).
-int quality_functions(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+REMESH_API int quality_functions(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
                       double values[6], Vec3 gradients[6]);
 
 /// @brief Everything known about one tet, computed in one go (used by the
@@ -130,18 +125,18 @@ struct TetMeasures {
 /// @param obtuse_bias bias of the biased minimum sine measure (§2.1.2).
 /// @param with_angles compute TetMeasures::dihedral (six atan2 calls, the
 ///        dominant cost); the cosines are computed regardless.
-TetMeasures tet_measures(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, double obtuse_bias = 0.7,
+REMESH_API TetMeasures tet_measures(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, double obtuse_bias = 0.7,
                          bool with_angles = true);
 
 /// @brief As above with @p opt.obtuse_bias; with @p opt.tensor set, the
 /// measures, angles and cosines are those of the isotropic-space image while
 /// TetMeasures::volume stays the physical signed volume.
-TetMeasures tet_measures(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+REMESH_API TetMeasures tet_measures(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
                          bool with_angles = true);
 
 /// @brief The seven thresholds of the thresholded means (Table 4.1):
 /// sin 1°, 5°, 10°, 15°, 25°, 35°, 45° for the sine measures and
 /// 0.1, 0.2, ..., 0.7 for the others.
-std::array<double, 7> thresholded_mean_thresholds(Measure m);
+REMESH_API std::array<double, 7> thresholded_mean_thresholds(Measure m);
 
 }  // namespace remesh

@@ -27,6 +27,7 @@
 /// Copies are cheap (shared immutable state) and evaluation is thread-safe
 /// as long as a user callback is.
 
+#include <remesh/export.hpp>
 #include <remesh/mesh_data.hpp>
 #include <remesh/tensor_field.hpp>
 #include <remesh/tet_mesh.hpp>
@@ -38,7 +39,7 @@
 
 namespace remesh {
 
-class SizeField {
+class REMESH_API SizeField {
 public:
     using Function = std::function<double(const Vec3&)>;
 
@@ -94,13 +95,13 @@ private:
 /// @throws IoError naming the file and line (text) or the array (VTU) when the
 ///         file cannot be read, a line holds no number or more than one, a
 ///         value is not finite and positive, or the count is not `vertices`.
-std::vector<double> read_vertex_sizes(const std::string& path, std::size_t vertices, const std::string& array = {});
+REMESH_API std::vector<double> read_vertex_sizes(const std::string& path, std::size_t vertices, const std::string& array = {});
 
 /// A per-vertex size field from a file. A `.vtu` file is its own background
 /// mesh (its tets and its point array, so it may differ from `mesh`); a text
 /// file lists one value per vertex of `mesh`.
 /// @throws IoError as read_vertex_sizes or read_mesh.
-SizeField load_size_field(const std::string& path, const MeshData& mesh, const std::string& array = {});
+REMESH_API SizeField load_size_field(const std::string& path, const MeshData& mesh, const std::string& array = {});
 
 /// The command-line syntax of a size field (`remesh improve --size`,
 /// `--size-ramp`, `--size-point`; files go through load_size_field):
@@ -110,12 +111,12 @@ SizeField load_size_field(const std::string& path, const MeshData& mesh, const s
 ///                              coordinate C0 to L1 at C1 (default: the mesh's extent)
 ///   point:X,Y,Z:NEAR:FAR:R     SizeField::near_point
 /// @throws OptionError naming the spec and the problem.
-SizeField parse_size_field(const std::string& spec, const TetMesh& mesh);
+REMESH_API SizeField parse_size_field(const std::string& spec, const TetMesh& mesh);
 
 /// What parse_size_field checks without a mesh: the form of the spec and
 /// its numbers (so that a command can reject it before reading a mesh).
 /// @throws OptionError as parse_size_field.
-void check_size_spec(const std::string& spec);
+REMESH_API void check_size_spec(const std::string& spec);
 
 /// Edge lengths of a mesh, optionally normalized by a size field.
 struct EdgeLengthSummary {
@@ -130,12 +131,12 @@ struct EdgeLengthSummary {
 
 /// Median length of the distinct edges of the alive tets (0 for an empty
 /// mesh); in isotropic space (tensor_length) when `tensor` is not empty.
-double median_edge_length(const TetMesh& mesh, const TensorField& tensor = {});
+REMESH_API double median_edge_length(const TetMesh& mesh, const TensorField& tensor = {});
 
 /// Lengths of every distinct edge; ratios and range counts when `field` is
 /// not empty (edges where ℓ is not finite and positive count as in range).
 /// With a `tensor` every length is measured in isotropic space (§7.1).
-EdgeLengthSummary summarize_edge_lengths(const TetMesh& mesh, const SizeField& field = {}, double shortest = 0.5,
+REMESH_API EdgeLengthSummary summarize_edge_lengths(const TetMesh& mesh, const SizeField& field = {}, double shortest = 0.5,
                                          double longest = 1.5, const TensorField& tensor = {});
 
 }  // namespace remesh

@@ -27,6 +27,7 @@
 /// long as a user callback is. The empty field means isotropic (E = I) and
 /// costs nothing: the quality code tests it once per call.
 
+#include <remesh/export.hpp>
 #include <remesh/mesh_data.hpp>
 #include <remesh/types.hpp>
 
@@ -37,7 +38,7 @@
 
 namespace remesh {
 
-class TensorField {
+class REMESH_API TensorField {
 public:
     using Function = std::function<Mat3(const Vec3&)>;
 
@@ -119,7 +120,7 @@ inline double tensor_length(const TensorField& E, const Vec3& a, const Vec3& b) 
 /// Empty string if E is finite, symmetric (1e-12 relative) and positive
 /// definite; otherwise the reason ("not symmetric", "not positive definite
 /// (eigenvalue -1)", ...).
-std::string tensor_problem(const Mat3& E);
+REMESH_API std::string tensor_problem(const Mat3& E);
 
 /// Reads one tensor per vertex. A `.vtu` file: the point array `array` with
 /// 6 or 9 components (if `array` is empty: the one named "tensor", "E" or
@@ -129,12 +130,12 @@ std::string tensor_problem(const Mat3& E);
 /// '#' starts a comment, blank lines are skipped.
 /// @throws IoError naming the file and line (text) or array and vertex (VTU)
 ///         on unreadable files, wrong counts, or a value that is not SPD.
-std::vector<Mat3> read_vertex_tensors(const std::string& path, std::size_t vertices, const std::string& array = {});
+REMESH_API std::vector<Mat3> read_vertex_tensors(const std::string& path, std::size_t vertices, const std::string& array = {});
 
 /// A per-vertex tensor field from a file: a `.vtu` file is its own background
 /// mesh; a text file lists one tensor per vertex of `mesh`.
 /// @throws IoError as read_vertex_tensors or read_mesh.
-TensorField load_tensor_field(const std::string& path, const MeshData& mesh, const std::string& array = {});
+REMESH_API TensorField load_tensor_field(const std::string& path, const MeshData& mesh, const std::string& array = {});
 
 /// The command-line syntax of a field (`remesh improve/quality --tensor`):
 ///   stretch:AXIS:S            diag with S on axis x|y|z (stretch:x:3 = diag(3,1,1))
@@ -147,6 +148,6 @@ TensorField load_tensor_field(const std::string& path, const MeshData& mesh, con
 /// @throws OptionError naming the problem for a malformed built-in spec;
 ///         IoError for an unreadable or malformed file (a spec that is no
 ///         built-in and no existing file is an OptionError listing the forms).
-TensorField parse_tensor_field(const std::string& spec, const MeshData& mesh);
+REMESH_API TensorField parse_tensor_field(const std::string& spec, const MeshData& mesh);
 
 }  // namespace remesh

@@ -6,6 +6,7 @@
 /// journal so that local edits are transactions (check, apply while
 /// journalling, verify, commit or roll back).
 
+#include <remesh/export.hpp>
 #include <remesh/mesh_data.hpp>
 #include <remesh/types.hpp>
 
@@ -79,7 +80,7 @@ struct JournalChanges {
     std::vector<VertexBefore> vertices;  ///< ascending handle, each vertex once
 };
 
-class TetMesh {
+class REMESH_API TetMesh {
 public:
     TetMesh() = default;
 

@@ -54,7 +54,7 @@ bool nearly_collinear(const Vec3& p, const Vec3& v, const Vec3& q, double tol) {
 // coplanar); one region = facet, two meeting along a straight ridge through
 // v = segment, anything else = corner.
 VertexKind kind_from_faces(const TetMesh& mesh, VertexId v, const std::vector<const BFace*>& at_v,
-                           const BoundaryOptions& opt, Vec3& dir) {
+                           const ClassificationOptions& opt, Vec3& dir) {
     if (at_v.empty()) return VertexKind::interior;
     std::vector<int> reps, group_of(at_v.size(), -1);
     for (size_t i = 0; i < at_v.size(); ++i) {
@@ -114,7 +114,7 @@ bool boundary_faces_coplanar(const TetMesh& mesh, TetId t0, int f0, TetId t1, in
     return coplanar_faces(mesh, make(t0, f0), make(t1, f1), tol);
 }
 
-BoundaryClassification classify_boundary(TetMesh& mesh, const BoundaryOptions& opt) {
+BoundaryClassification classify_boundary(TetMesh& mesh, const ClassificationOptions& opt) {
     BoundaryClassification out;
     // Collect boundary faces per vertex (CSR layout).
     std::vector<BFace> faces;
@@ -176,7 +176,7 @@ BoundaryClassification classify_boundary(TetMesh& mesh, const BoundaryOptions& o
     return out;
 }
 
-VertexKind classify_vertex(const TetMesh& mesh, VertexId v, Vec3& dir, const BoundaryOptions& opt) {
+VertexKind classify_vertex(const TetMesh& mesh, VertexId v, Vec3& dir, const ClassificationOptions& opt) {
     std::vector<TetId> star;
     mesh.vertex_star(v, star);
     std::vector<BFace> faces;

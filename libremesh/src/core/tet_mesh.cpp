@@ -172,7 +172,7 @@ TetMesh TetMesh::from_data(const MeshData& data, BuildReport* report, int thread
     }
     for (VertexId v = 0; v < m.vertex_capacity(); ++v)
         if (m.m_vertices[v].tet == kNone) ++rep.isolated_vertices;
-    BoundaryOptions bopt;
+    ClassificationOptions bopt;
     bopt.threads = nt;
     classify_boundary(m, bopt);
     return m;

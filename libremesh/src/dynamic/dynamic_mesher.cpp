@@ -14,7 +14,8 @@
 #include "dynamic/remeshed_region.hpp"
 #include "dynamic/safe_fraction.hpp"
 #include "dynamic/transfer_maps.hpp"
-#include "ops/speculative_rounds.hpp"
+#include "passes/pass_settings.hpp"
+#include "passes/speculative_rounds.hpp"
 #include "size/size_limits.hpp"
 
 #include <remesh/size_field.hpp>
@@ -51,24 +52,21 @@ void validate_dynamic_options(const DynamicOptions& o) {
         if (!(o.max_dihedral > 70.5 && o.max_dihedral <= 180.0))
             throw OptionError("max_dihedral must be in (70.5, 180] degrees, got " + std::to_string(o.max_dihedral));
     }
-    if (!(o.quality.obtuse_bias > 0 && o.quality.obtuse_bias <= 1)) throw OptionError("quality.obtuse_bias must be in (0, 1]");
-    if (o.max_rounds < 1) throw OptionError("max_rounds must be >= 1");
-    if (o.speculative_min_tets < 0) throw OptionError("speculative_min_tets must be >= 0");
-    if (!(o.boundary_flip_angle >= 0.0 && o.boundary_flip_angle < 90.0))
-        throw OptionError("boundary_flip_angle must be in [0, 90) degrees, got " + std::to_string(o.boundary_flip_angle));
-    if (!(o.min_volume_length >= 0.0 && o.min_volume_length < 1.0))
-        throw OptionError("min_volume_length must be in [0, 1), got " + std::to_string(o.min_volume_length));
+    validate_quality_options(o.quality);
+    validate_boundary_options(o.boundary);
+    validate_size_options(o.sizes);
+    validate_parallel_options(o.parallel);
     if (o.max_substeps < 1) throw OptionError("max_substeps must be >= 1, got " + std::to_string(o.max_substeps));
-    if (!(o.substep_margin > 0.0 && o.substep_margin < 1.0))
-        throw OptionError("substep_margin must be in (0, 1), got " + std::to_string(o.substep_margin));
-    if (!(o.max_tet_growth >= 1.0) || !std::isfinite(o.max_tet_growth))
-        throw OptionError("max_tet_growth must be a finite number >= 1, got " + std::to_string(o.max_tet_growth));
-    if (!(o.topological_mean_gain >= 0)) throw OptionError("topological_mean_gain must be >= 0");
-    if (!(o.quadric_scale >= 0) || !std::isfinite(o.quadric_offset)) throw OptionError("quadric_scale must be >= 0 and quadric_offset finite");
-    if (!(o.shortest > 0 && o.shortest <= 1 && o.longest >= 1 && std::isfinite(o.longest)))
-        throw OptionError("shortest and longest must satisfy 0 < shortest <= 1 <= longest");
-    if (!(o.ideal_edge_length >= 0) || !std::isfinite(o.ideal_edge_length))
-        throw OptionError("ideal_edge_length must be >= 0");
+    const DynamicTuning& a = o.advanced;
+    if (a.max_rounds < 1) throw OptionError("advanced.max_rounds must be >= 1, got " + std::to_string(a.max_rounds));
+    if (!(a.min_volume_length >= 0.0 && a.min_volume_length < 1.0))
+        throw OptionError("advanced.min_volume_length must be in [0, 1), got " + std::to_string(a.min_volume_length));
+    if (!(a.substep_margin > 0.0 && a.substep_margin < 1.0))
+        throw OptionError("advanced.substep_margin must be in (0, 1), got " + std::to_string(a.substep_margin));
+    if (!(a.max_tet_growth >= 1.0) || !std::isfinite(a.max_tet_growth))
+        throw OptionError("advanced.max_tet_growth must be a finite number >= 1, got " + std::to_string(a.max_tet_growth));
+    if (!(a.topological_mean_gain >= 0))
+        throw OptionError("advanced.topological_mean_gain must be >= 0, got " + std::to_string(a.topological_mean_gain));
 }
 
 namespace {
@@ -120,7 +118,9 @@ Scan scan(const TetMesh& mesh, const QualityBound& bound, int threads) {
 /// Most sweeps of the repair over the bad tets in one sub-step.
 constexpr int kRepairSweeps = 4;
 
-struct DynamicMesher::Impl {
+// Hidden although nested in an exported class: its members (and their lambdas)
+// are internals.
+struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
     DynamicOptions opt;
     Logger log;
     TetMesh mesh;
@@ -137,20 +137,21 @@ struct DynamicMesher::Impl {
 
     Impl(const MeshData& d, DynamicOptions o, Logger l) : opt(std::move(o)), log(std::move(l)) {
         validate_dynamic_options(opt);
-        mesh = TetMesh::from_data(d, nullptr, opt.quality.threads);
+        mesh = TetMesh::from_data(d, nullptr, opt.parallel.threads);
         bound.quality = opt.quality;
         bound.min_quality = opt.min_quality;
         bound.min_angle = opt.min_dihedral * kDeg;
         bound.max_angle = opt.max_dihedral * kDeg;
-        if (opt.size_field)
-            size_limits = std::make_unique<SizeLimits>(SizeField::from_function(opt.size_field), opt.shortest, opt.longest,
+        if (opt.sizes.active()) {
+            // §6.2 with the dynamic defaults s, l = 0.5, 1.5 (the static
+            // schedule's keep_input range is wider: it has no motion to follow).
+            const SizeField field = opt.sizes.keep_input
+                                        ? SizeField::constant(median_edge_length(mesh, opt.quality.tensor))
+                                        : opt.sizes.field;
+            size_limits = std::make_unique<SizeLimits>(field, opt.sizes.shortest != 0 ? opt.sizes.shortest : 0.5,
+                                                       opt.sizes.longest != 0 ? opt.sizes.longest : 1.5,
                                                        opt.quality.tensor);
-        else if (opt.ideal_edge_length > 0.0)
-            size_limits = std::make_unique<SizeLimits>(SizeField::constant(opt.ideal_edge_length), opt.shortest, opt.longest,
-                                                       opt.quality.tensor);
-        else if (opt.keep_input_sizes)
-            size_limits = std::make_unique<SizeLimits>(SizeField::constant(median_edge_length(mesh, opt.quality.tensor)),
-                                                       opt.shortest, opt.longest, opt.quality.tensor);
+        }
         refresh();
     }
 
@@ -167,8 +168,7 @@ struct DynamicMesher::Impl {
     }
 
     OpContext context(OpStatistics& stats) const {
-        OpContext ctx;
-        ctx.quality = opt.quality;
+        OpContext ctx = operation_context(opt.quality, opt.boundary, opt.parallel.threads);
         ctx.stats = &stats;
         ctx.logger = &log;
         // §9.1: tets whose four vertices are fixed (a clamped region) are
@@ -184,34 +184,21 @@ struct DynamicMesher::Impl {
             }
             return true;
         };
-        ctx.min_volume_length = opt.min_volume_length;
+        ctx.min_volume_length = opt.advanced.min_volume_length;
         ctx.size_limits = size_limits.get();
-        if (opt.boundary == BoundaryMode::quadric) ctx.boundary_fold_angle = opt.boundary_flip_angle * kDeg;
         return ctx;
     }
 
     DynamicScheduleOptions schedule_options() const {
-        DynamicScheduleOptions s;
-        s.bound = bound;
-        s.topological = opt.topological;
-        s.contraction = opt.contraction;
-        s.insertion = opt.insertion;
-        s.smoothing = opt.smoothing;
-        s.max_rounds = opt.max_rounds;
-        s.max_tets = static_cast<long>(std::ceil(opt.max_tet_growth * step_start_tets));
-        s.topological_mean_gain = opt.topological_mean_gain;
-        s.smooth.boundary = opt.boundary;
-        s.smooth.quadric_offset = opt.quadric_offset;
-        s.smooth.quadric_scale = opt.quadric_scale;
-        s.contract.smoothing = s.smooth;
-        s.contract.smooth_merged_vertex = opt.smoothing;
-        s.insert.smoothing = s.smooth;
-        s.insert.topological = s.topo;
-        s.insert.boundary_insertion = opt.boundary_insertion;
-        s.insert.smooth_cavity = opt.smoothing;
         // Cavities may swallow free vertices (left isolated, as in the static
         // schedule); a cavity that would swallow a fixed vertex is refused by
-        // the protection of fixed regions (TetMesh::set_protect_fixed_tets).
+        // the protection of fixed regions (TetMesh internals: protect_fixed_tets).
+        DynamicScheduleOptions s;
+        s.bound = bound;
+        s.passes = pass_settings(opt.boundary, opt.operations);
+        s.max_rounds = opt.advanced.max_rounds;
+        s.max_tets = static_cast<long>(std::ceil(opt.advanced.max_tet_growth * step_start_tets));
+        s.topological_mean_gain = opt.advanced.topological_mean_gain;
         return s;
     }
 
@@ -220,14 +207,8 @@ struct DynamicMesher::Impl {
             ImproveOptions io;
             io.quality = opt.quality;
             io.boundary = opt.boundary;
-            io.quadric_offset = opt.quadric_offset;
-            io.quadric_scale = opt.quadric_scale;
-            io.smoothing = opt.smoothing;
-            io.edge_removal = io.boundary_edge_removal = io.face_removal = io.multi_face_removal = io.flip_22 =
-                opt.topological;
-            io.contraction = opt.contraction;
-            io.insertion = opt.insertion;
-            io.boundary_insertion = opt.boundary_insertion;
+            io.operations = opt.operations;
+            io.parallel = opt.parallel;
             if (opt.min_quality <= 0.0) {
                 io.min_angle_goal = opt.min_dihedral;
                 io.max_angle_goal = opt.max_dihedral;
@@ -238,7 +219,7 @@ struct DynamicMesher::Impl {
             return ops;
         }
         const OpContext ctx = context(stats);
-        const bool speculative = uses_speculative_rounds(opt.pass_scheduling, mesh.num_tets(), opt.speculative_min_tets);
+        const bool speculative = uses_speculative_rounds(opt.parallel.scheduling, mesh.num_tets(), opt.parallel.speculative_min_tets);
         // Listing 8.1 visits each bad tet once; a repair in its
         // neighbourhood can turn a tet it failed on repairable (or make a
         // neighbour bad). Sweep again while the count of bad tets falls.
@@ -252,7 +233,7 @@ struct DynamicMesher::Impl {
         }
         if (r.capped > 0)
             log.warning("dynamic repair stopped at the work cap (" + std::to_string(mesh.num_tets()) +
-                        " tets, max_tet_growth " + std::to_string(opt.max_tet_growth) + "): " +
+                        " tets, max_tet_growth " + std::to_string(opt.advanced.max_tet_growth) + "): " +
                         std::to_string(r.capped) + " bad tets not repaired");
         long ops = 0;
         for (const auto& c : stats.ops) ops += c.successes;
@@ -270,7 +251,7 @@ struct DynamicMesher::Impl {
     /// again (the body of a step or of one of its sub-steps).
     Substep repair_here() {
         Substep s;
-        s.before = scan(mesh, bound, opt.quality.threads);
+        s.before = scan(mesh, bound, opt.parallel.threads);
         const bool act = s.before.bad > 0 && opt.schedule != DynamicSchedule::none;
         if (!act) {
             s.after = s.before;
@@ -278,8 +259,8 @@ struct DynamicMesher::Impl {
         }
         // A deforming body's boundary is re-read at its current shape:
         // facets where it is still flat, quadrics of its current faces (§3.2.5).
-        BoundaryOptions boundary;
-        boundary.threads = opt.quality.threads;
+        ClassificationOptions boundary;
+        boundary.threads = opt.parallel.threads;
         classify_boundary(mesh, boundary);
         TetMeshInternals::set_protect_fixed_tets(mesh, true);
         const Checkpoint cp = mesh.checkpoint();
@@ -307,7 +288,7 @@ struct DynamicMesher::Impl {
             mesh.commit(cp);
         }
         TetMeshInternals::set_protect_fixed_tets(mesh, false);
-        s.after = scan(mesh, bound, opt.quality.threads);
+        s.after = scan(mesh, bound, opt.parallel.threads);
         return s;
     }
 
@@ -321,7 +302,7 @@ struct DynamicMesher::Impl {
     /// the sub-step cap; stopping between its exit and its collapse hands
     /// the repair a tet it must fix.
     double substep_fraction(const Collapse& collapse, const std::vector<Vec3>& displacement) const {
-        const double margin_point = opt.substep_margin * collapse.fraction;
+        const double margin_point = opt.advanced.substep_margin * collapse.fraction;
         const TetVertices& v = mesh.tet(collapse.tet);
         if (bound.bad(mesh, collapse.tet)) return margin_point;  // the repair sees it now
         auto corners_at = [&](double t) {
@@ -335,7 +316,7 @@ struct DynamicMesher::Impl {
             const double mid = 0.5 * (good + bad);
             (bound.bad(corners_at(mid)) ? bad : good) = mid;
         }
-        return std::max(margin_point, bad + opt.substep_margin * (collapse.fraction - bad));
+        return std::max(margin_point, bad + opt.advanced.substep_margin * (collapse.fraction - bad));
     }
 
     /// Moves every vertex toward its target (compact numbering) as far as no
@@ -357,7 +338,7 @@ struct DynamicMesher::Impl {
         }
         std::vector<Vec3> displacement(mesh.vertex_capacity(), Vec3::Zero());
         for (size_t i = 0; i < n; ++i) displacement[vertex_handle[i]] = target[i] - data.points[i];
-        const Collapse collapse = first_collapse(mesh, displacement, 0.0, opt.quality.threads);
+        const Collapse collapse = first_collapse(mesh, displacement, 0.0, opt.parallel.threads);
         if (collapse.fraction > 1.0) {
             move_all(1.0);
             return 1.0;

@@ -1,6 +1,8 @@
 #include "dynamic/dynamic_schedule.hpp"
 
-#include "ops/speculative_rounds.hpp"
+#include "passes/contraction_pass.hpp"
+#include "passes/smoothing_pass.hpp"
+#include "passes/speculative_rounds.hpp"
 
 #include <remesh/mesh_quality.hpp>
 
@@ -43,7 +45,7 @@ std::vector<double> set_means(const TetMesh& mesh, const std::vector<TetId>& tet
 class ImproveTet {
 public:
     ImproveTet(TetMesh& mesh, const DynamicScheduleOptions& opt, const OpContext& ctx)
-        : m_mesh(mesh), m_opt(opt), m_ctx(ctx), m_smoother(opt.smooth) {}
+        : m_mesh(mesh), m_opt(opt), m_ctx(ctx), m_smoother(opt.passes.smooth) {}
 
     bool operator()(TetId t) {
         std::vector<TetId> A{t};
@@ -52,20 +54,20 @@ public:
                 m_capped = true;
                 break;
             }
-            if (m_opt.topological && topological_until_stalled(A)) return true;
+            if (m_opt.passes.topological() && topological_until_stalled(A)) return true;
             // Contraction, insertion and smoothing aim at the bad tets of A;
             // the good ones stay in A (§8.2.2) and keep their neighbourhood
             // available to the topological pass, but attacking them would only
             // remesh more volume.
-            if (m_opt.contraction) {
-                A = merged(m_mesh, A, edge_contraction_pass(m_mesh, bad(A), m_opt.contract, m_ctx));
+            if (m_opt.passes.operations.contraction) {
+                A = merged(m_mesh, A, edge_contraction_pass(m_mesh, bad(A), m_opt.passes.contract, m_ctx));
                 if (good(A)) return true;
             }
-            if (m_opt.insertion) {
-                A = merged(m_mesh, A, insertion_pass(m_mesh, bad(A), m_opt.insert, m_ctx));
+            if (m_opt.passes.operations.insertion) {
+                A = merged(m_mesh, A, insertion_pass(m_mesh, bad(A), m_opt.passes.insert, m_ctx));
                 if (good(A)) return true;
             }
-            if (m_opt.smoothing) {
+            if (m_opt.passes.operations.smoothing) {
                 // From the second round on, every vertex of A: a bad tet
                 // whose own vertices cannot move (fixed, or pinned by their
                 // other tets) needs its neighbours smoothed first.
@@ -91,7 +93,7 @@ private:
             const double w0 = worst_quality(m_mesh, A, m_ctx.quality);
             const std::vector<double> means0 = set_means(m_mesh, A, m_ctx.quality);
             const Checkpoint cp = m_mesh.checkpoint();
-            std::vector<TetId> K = alive_unique(m_mesh, topological_pass(m_mesh, A, m_ctx, m_opt.topo));
+            std::vector<TetId> K = alive_unique(m_mesh, topological_pass(m_mesh, A, m_ctx, m_opt.passes.topo));
             const double w1 = worst_quality(m_mesh, K, m_ctx.quality);
             if (w1 < w0) {
                 m_mesh.rollback(cp);

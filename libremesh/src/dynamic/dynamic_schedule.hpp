@@ -3,11 +3,8 @@
 // bad tet with passes of increasing disruptiveness over a growing set A,
 // changing as little of the mesh as possible.
 #include "dynamic/quality_bound.hpp"
-#include "ops/edge_contraction.hpp"
 #include "ops/operation.hpp"
-#include "ops/smoothing_pass.hpp"
-#include "ops/topological_pass.hpp"
-#include "ops/vertex_insertion.hpp"
+#include "passes/pass_settings.hpp"
 
 #include <vector>
 
@@ -15,14 +12,10 @@ namespace remesh {
 
 struct DynamicScheduleOptions {
     QualityBound bound;
-    bool topological = true, contraction = true, insertion = true, smoothing = true;
     int max_rounds = 10;                   ///< Listing 8.1: iterations of ImproveTet
     long max_tets = 0;                     ///< work cap: no ImproveTet (or round of one) starts above this many tets (0 = none)
     double topological_mean_gain = 0.005;  ///< §8.2.1
-    TopologicalPassOptions topo{};
-    ContractionOptions contract{};
-    InsertionOptions insert{};
-    SmoothingOptions smooth{};
+    PassSettings passes{};  ///< which passes run, and their options (passes/pass_settings.hpp)
 };
 
 struct DynamicScheduleResult {

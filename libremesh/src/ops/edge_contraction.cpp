@@ -1,9 +1,7 @@
-// Edge contraction, §3.3; EdgeContractPass, Listing 4.3.
+// Edge contraction, §3.3.
 #include "ops/edge_contraction.hpp"
 
-#include "core/parallel_util.hpp"
 #include "ops/link_condition.hpp"
-#include "ops/speculative_rounds.hpp"
 #include "size/size_limits.hpp"
 
 #include <remesh/predicates.hpp>
@@ -152,38 +150,6 @@ OpOutcome contract_edge_onto(TetMesh& mesh, VertexId keep, VertexId remove, cons
         c.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
     return out;
-}
-
-std::vector<TetId> edge_contraction_pass(TetMesh& mesh, const std::vector<TetId>& K, const ContractionOptions& opt,
-                                         const OpContext& ctx, SpeculativeRounds* spec) {
-    std::vector<std::pair<VertexId, VertexId>> edges;
-    for (TetId t : K) {
-        if (!mesh.tet_alive(t)) continue;
-        const auto& v = mesh.tet(t);
-        for (const auto& e : kEdgeVertex) edges.emplace_back(std::min(v[e[0]], v[e[1]]), std::max(v[e[0]], v[e[1]]));
-    }
-    // Pairs of ints: par::sort gives std::sort's result on all threads.
-    const int nt = resolve_threads(ctx.quality.threads);
-    par::sort(edges, std::less<>(), nt);
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    std::vector<TetId> result(K.begin(), K.end());
-    auto op = [&](TetMesh& m, long i, const OpContext& c) {
-        const auto [a, b] = edges[static_cast<std::size_t>(i)];
-        if (!m.vertex_alive(a) || !m.vertex_alive(b)) return OpOutcome{};
-        return contract_edge(m, a, b, opt, c);
-    };
-    auto region = [&](const TetMesh&, long i, std::vector<VertexId>& r) {
-        r.push_back(edges[static_cast<std::size_t>(i)].first);
-        r.push_back(edges[static_cast<std::size_t>(i)].second);
-    };
-    run_operations(mesh, static_cast<long>(edges.size()), ctx, spec, op, region,
-                   [&](const OpOutcome& o) { result.insert(result.end(), o.created.begin(), o.created.end()); });
-    // K': surviving tets (handles may have been reused by created ones; dedupe).
-    par::sort(result, std::less<>(), nt);
-    result.erase(std::unique(result.begin(), result.end()), result.end());
-    result.erase(std::remove_if(result.begin(), result.end(), [&](TetId t) { return !mesh.tet_alive(t); }),
-                 result.end());
-    return result;
 }
 
 }  // namespace remesh

@@ -1,13 +1,11 @@
 #pragma once
-// Edge contraction (reference §3.3) and EdgeContractPass (Listing 4.3).
+// Edge contraction (reference §3.3); the pass over a tet set is passes/contraction_pass.hpp.
 #include "ops/operation.hpp"
 #include "ops/smoothing.hpp"
 
 #include <vector>
 
 namespace remesh {
-
-class SpeculativeRounds;  // ops/speculative_rounds.hpp
 
 struct ContractionOptions {
     SmoothingOptions smoothing{};  ///< smoothing of the merged vertex; its boundary mode also sets the boundary rules
@@ -36,13 +34,5 @@ OpOutcome contract_edge(TetMesh& mesh, VertexId a, VertexId b, const Contraction
 /// direction breaks the boundary rules). Counted as a contraction attempt.
 OpOutcome contract_edge_onto(TetMesh& mesh, VertexId keep, VertexId remove, const ContractionOptions& opt,
                              const OpContext& ctx);
-
-/// EdgeContractPass (Listing 4.3): attempts each distinct edge of K once;
-/// returns K' (surviving tets of K plus every created or changed tet).
-/// With `spec` and at least kSpeculativeMinCandidates edges, the edges are
-/// attempted in speculative rounds on ctx.quality.threads threads
-/// (speculative_rounds.hpp): same result for every thread count.
-std::vector<TetId> edge_contraction_pass(TetMesh& mesh, const std::vector<TetId>& K, const ContractionOptions& opt,
-                                         const OpContext& ctx, SpeculativeRounds* spec = nullptr);
 
 }  // namespace remesh

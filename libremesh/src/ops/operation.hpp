@@ -61,6 +61,9 @@ struct OpOutcome {
 /// Everything an operation needs besides the mesh.
 struct OpContext {
     QualityOptions quality{};
+    /// Threads of the passes' speculative rounds and whole-mesh work
+    /// (ParallelOptions::threads; 0 = OpenMP's default). Never changes a result.
+    int threads = 0;
     /// If true (default), an operation is performed only if the worst new tet
     /// is better than the worst deleted tet. Size control may switch this off;
     /// the validity check (no inverted or degenerate tet) is never switched off.

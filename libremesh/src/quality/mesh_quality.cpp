@@ -93,14 +93,14 @@ void write_double(std::ostringstream& os, double x) {
 
 }  // namespace
 
-QualitySummary summarize_quality(const TetMesh& mesh, const QualityOptions& opt) {
+QualitySummary summarize_quality(const TetMesh& mesh, const QualityOptions& opt, int requested_threads) {
     const int capacity = mesh.tet_capacity();
     const int nchunks = (capacity + kChunk - 1) / kChunk;
     const std::array<double, 7> thresholds = thresholded_mean_thresholds(opt.measure);
     std::vector<Partial> partials(static_cast<std::size_t>(nchunks));
     std::vector<unsigned char> used(static_cast<std::size_t>(mesh.vertex_capacity()), 0);
     const HistogramBins bins;
-    const int threads = resolve_threads(opt.threads);
+    const int threads = resolve_threads(requested_threads);
 
 #ifdef _OPENMP
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (threads > 1 && nchunks >= par::kMinParallelChunks)
@@ -216,11 +216,11 @@ QualitySummary summarize_quality(const TetMesh& mesh, const QualityOptions& opt)
     return s;
 }
 
-std::vector<double> tet_qualities(const TetMesh& mesh, const QualityOptions& opt) {
+std::vector<double> tet_qualities(const TetMesh& mesh, const QualityOptions& opt, int threads) {
     const int capacity = mesh.tet_capacity();
     std::vector<double> q(static_cast<std::size_t>(capacity), kInf);
     // Each slot is written by one chunk: the result cannot depend on the threads.
-    par::for_chunks(capacity, resolve_threads(opt.threads), [&](long begin, long end, long) {
+    par::for_chunks(capacity, resolve_threads(threads), [&](long begin, long end, long) {
         for (long i = begin; i < end; ++i) {
             const auto t = static_cast<TetId>(i);
             if (!mesh.tet_alive(t)) continue;

@@ -27,6 +27,12 @@ double tet_min_sine(const Vec3&, const Vec3&, const Vec3&, const Vec3&, bool, do
 
 namespace {
 
+// One AVX2 and one default clone, chosen at load time. The clones have
+// internal linkage behind plain functions: GCC exports the ifunc symbol of an
+// external target_clones function whatever the visibility, and these are
+// internals of the library.
+#define REMESH_CLONES static __attribute__((target_clones("avx2", "default")))
+
 typedef double vd __attribute__((vector_size(8 * kStarLanes)));
 
 #define REMESH_LANES inline __attribute__((always_inline))
@@ -202,8 +208,8 @@ void StarFaces::assign(const std::vector<OppositeFace>& faces) {
 // normals n_k = P_k × Q_k with P = (e12, e03, e01, e02), Q = (e13, e02, e03,
 // e01), their norms, the six lengths and the six sines, each lane with the
 // scalar code's operations.
-__attribute__((target_clones("avx2", "default")))
-double tet_min_sine(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, bool biased, double bias) {
+REMESH_CLONES
+double tet_min_sine_clones(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, bool biased, double bias) {
     const V3 p = V3{lanes(c.x(), d.x(), b.x(), c.x()), lanes(c.y(), d.y(), b.y(), c.y()), lanes(c.z(), d.z(), b.z(), c.z())} -
                  V3{lanes(b.x(), a.x(), a.x(), a.x()), lanes(b.y(), a.y(), a.y(), a.y()), lanes(b.z(), a.z(), a.z(), a.z())};
     const V3 q = V3{lanes(d.x(), c.x(), d.x(), b.x()), lanes(d.y(), c.y(), d.y(), b.y()), lanes(d.z(), c.z(), d.z(), b.z())} -
@@ -240,8 +246,8 @@ bool star_kernel_applies(const QualityOptions& opt) {
     return !opt.tensor && sine_measure(opt.measure);
 }
 
-__attribute__((target_clones("avx2", "default")))
-void star_sine_functions(const QualityOptions& opt, const StarFaces& star, const Vec3& d, double* values,
+REMESH_CLONES
+void star_sine_functions_clones(const QualityOptions& opt, const StarFaces& star, const Vec3& d, double* values,
                          Vec3* gradients) {
     const bool biased = opt.measure == Measure::biased_min_sine;
     for (int t = 0; t < star.size(); t += kStarLanes) {
@@ -255,8 +261,8 @@ void star_sine_functions(const QualityOptions& opt, const StarFaces& star, const
     }
 }
 
-__attribute__((target_clones("avx2", "default")))
-int star_sine_trial(const QualityOptions& opt, const StarFaces& star, const Vec3& d, double floor, double& quality,
+REMESH_CLONES
+int star_sine_trial_clones(const QualityOptions& opt, const StarFaces& star, const Vec3& d, double floor, double& quality,
                     double* values, Vec3* gradients) {
     const bool biased = opt.measure == Measure::biased_min_sine;
     double worst = INFINITY;
@@ -278,6 +284,20 @@ int star_sine_trial(const QualityOptions& opt, const StarFaces& star, const Vec3
     }
     quality = worst;
     return -1;
+}
+
+double tet_min_sine(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, bool biased, double bias) {
+    return tet_min_sine_clones(a, b, c, d, biased, bias);
+}
+
+void star_sine_functions(const QualityOptions& opt, const StarFaces& star, const Vec3& d, double* values,
+                         Vec3* gradients) {
+    star_sine_functions_clones(opt, star, d, values, gradients);
+}
+
+int star_sine_trial(const QualityOptions& opt, const StarFaces& star, const Vec3& d, double floor, double& quality,
+                    double* values, Vec3* gradients) {
+    return star_sine_trial_clones(opt, star, d, floor, quality, values, gradients);
 }
 
 #endif

@@ -9,13 +9,14 @@
 #include <remesh/parallel.hpp>
 
 #include "core/parallel_util.hpp"
-#include "ops/edge_contraction.hpp"
 #include "ops/operation.hpp"
-#include "ops/smoothing_pass.hpp"
-#include "ops/speculative_rounds.hpp"
-#include "ops/topological_pass.hpp"
-#include "ops/vertex_insertion.hpp"
-#include "size/size_control.hpp"
+#include "passes/contraction_pass.hpp"
+#include "passes/pass_settings.hpp"
+#include "passes/size_control.hpp"
+#include "passes/smoothing_pass.hpp"
+#include "passes/speculative_rounds.hpp"
+#include "passes/topological_pass.hpp"
+#include "passes/vertex_insertion.hpp"
 #include "schedule/seeded_renumbering.hpp"
 #include "size/size_limits.hpp"
 
@@ -96,7 +97,7 @@ bool pass_succeeded(const Progress& before, const Progress& after) {
 }
 
 // The size limits widened to [s/F, F·l] for one scope (the desperation
-// pass, ImproveOptions::size_relaxation), restored on leaving it. Null or
+// pass, ImproveTuning::size_relaxation), restored on leaving it. Null or
 // F = 1: nothing.
 class RelaxedLimits {
 public:
@@ -124,42 +125,29 @@ class Schedule {
 public:
     Schedule(TetMesh& mesh, const ImproveOptions& o, const Logger& log, const ProgressCallback& progress)
         : m_mesh(mesh), m_opt(o), m_log(log), m_progress(progress), m_start(Clock::now()) {
-        m_speculative = uses_speculative_rounds(o.pass_scheduling, mesh.num_tets(), o.speculative_min_tets);
+        m_speculative = uses_speculative_rounds(o.parallel.scheduling, mesh.num_tets(), o.parallel.speculative_min_tets);
         if (m_speculative)
             m_log.info("global passes as speculative rounds (" + std::to_string(mesh.num_tets()) +
                        " tets; same output for any thread count)");
-        m_ctx.quality = o.quality;
+        m_ctx = operation_context(o.quality, o.boundary, o.parallel.threads);
         m_ctx.stats = &m_stats;
         m_ctx.logger = &m_log;
-        m_smooth.boundary = o.boundary;
-        m_smooth.quadric_offset = o.quadric_offset;
-        m_smooth.quadric_scale = o.quadric_scale;
-        m_smooth.min_accepted_gain = 1e-7;  // far below the §4.3 success thresholds
-        m_topo.edge_removal = o.edge_removal;
-        m_topo.boundary_edge_removal = o.boundary_edge_removal;
-        m_topo.face_removal = o.face_removal;
-        m_topo.multi_face_removal = o.multi_face_removal;
-        m_topo.flip_22 = o.flip_22;
-        m_smoother = SmoothingPass(m_smooth);
+        m_passes = pass_settings(o.boundary, o.operations);
+        m_passes.smooth.min_accepted_gain = 1e-7;  // far below the §4.3 success thresholds
+        m_passes.contract.smoothing = m_passes.insert.smoothing = m_passes.smooth;
+        m_smoother = SmoothingPass(m_passes.smooth);
         m_smoother.remember_converged(true);
-        m_contract.smoothing = m_smooth;
-        m_insert.smoothing = m_smooth;
-        m_insert.topological = m_topo;
-        m_insert.boundary_insertion = o.boundary_insertion;
-        m_abandon_ratio = m_insert.abandon_ratio;
-        m_attempts = m_insert.improve_attempts;
-        // Switching smoothing off switches it off inside contraction and insertion too.
-        m_contract.smooth_merged_vertex = o.smoothing;
-        m_insert.smooth_cavity = o.smoothing;
+        m_abandon_ratio = m_passes.insert.abandon_ratio;
+        m_attempts = m_passes.insert.improve_attempts;
         // Size control (ch. 6): ℓ, s, l; the limits apply to every operation.
         // Anisotropy (ch. 7): edge lengths are measured in isotropic space;
         // with a tensor and no size target, size control runs with ℓ = the
         // median physical input edge length (Fig. 7.1 passes its meshes
         // through size control and quality improvement).
-        m_tensor_sizes = o.quality.tensor && o.tensor_size_control && !o.keep_sizes && !o.size_field;
-        if (o.keep_sizes || o.size_field || m_tensor_sizes) {
-            SizeField field = o.size_field;
-            if (o.keep_sizes) {
+        m_tensor_sizes = o.quality.tensor && o.advanced.tensor_size_control && !o.sizes.active();
+        if (o.sizes.active() || m_tensor_sizes) {
+            SizeField field = o.sizes.field;
+            if (o.sizes.keep_input) {
                 const double median = median_edge_length(mesh, o.quality.tensor);
                 if (!(median > 0)) throw OptionError("keep-sizes: the mesh has no edge of positive length");
                 field = SizeField::constant(median);
@@ -172,17 +160,17 @@ public:
                 field.set_description("median physical input edge length " + std::to_string(median) +
                                       " (isotropic space, tensor " + o.quality.tensor.description() + ")");
             }
-            const double s = o.size_shortest != 0 ? o.size_shortest : o.keep_sizes ? 1.0 : 0.5;
-            const double l = o.size_longest != 0 ? o.size_longest : o.keep_sizes ? 2.5 : 1.5;
+            const double s = o.sizes.shortest != 0 ? o.sizes.shortest : o.sizes.keep_input ? 1.0 : 0.5;
+            const double l = o.sizes.longest != 0 ? o.sizes.longest : o.sizes.keep_input ? 2.5 : 1.5;
             m_limits.emplace(field, s, l, o.quality.tensor);
             m_ctx.size_limits = &*m_limits;
-            m_relaxation = o.size_relaxation != 0 ? o.size_relaxation : o.keep_sizes ? 3.0 : 1.0;
+            m_relaxation = o.advanced.size_relaxation != 0 ? o.advanced.size_relaxation : o.sizes.keep_input ? 3.0 : 1.0;
         }
     }
 
     ImproveResult run() {
         ImproveResult r;
-        r.before = summarize_quality(m_mesh, m_opt.quality);
+        r.before = summarize_quality(m_mesh, m_opt.quality, m_opt.parallel.threads);
         m_current = r.before;
         m_best = progress_of(r.before);
         m_origin = m_best;
@@ -193,7 +181,7 @@ public:
             r.size.longest = m_limits->longest;
             r.size.before = summarize_edge_lengths(m_mesh, m_limits->field, m_limits->shortest, m_limits->longest, m_limits->tensor);
             r.size.after_phase = r.size.before;
-            if ((m_opt.size_field || m_tensor_sizes) && m_opt.size_control_phase) run_size_phase(r);
+            if ((m_opt.sizes.field || m_tensor_sizes) && m_opt.advanced.size_control_phase) run_size_phase(r);
         }
         if (goal_met(m_opt, m_current)) return finish(r, r.size.phase_ran ? "goal met" : "goal met by the input");
         std::string why = main_loop(r);
@@ -212,7 +200,7 @@ private:
         run_pass(r, Pass::topological, std::nullopt);
         run_pass(r, Pass::contraction, std::nullopt);
         int failed = 0, smoothing_chain = 0;
-        for (int round = 0; round < m_opt.max_rounds && failed < m_opt.max_failed_rounds; ++round) {
+        for (int round = 0; round < m_opt.advanced.max_rounds && failed < m_opt.advanced.max_failed_rounds; ++round) {
             if (auto why = stop_reason(); !why.empty()) return why;
             // Progress is measured against the best value each indicator has
             // reached so far, not against the start of the round: thresholded
@@ -256,16 +244,16 @@ private:
             failed = productive() ? 0 : failed + 1;
         }
         if (auto why = stop_reason(); !why.empty()) return why;
-        m_plateau_reason = failed >= m_opt.max_failed_rounds ? "no progress in " + std::to_string(failed) + " rounds"
+        m_plateau_reason = failed >= m_opt.advanced.max_failed_rounds ? "no progress in " + std::to_string(failed) + " rounds"
                                                              : std::string("round limit reached");
         return {};
     }
 
-    // The resize escape (ImproveOptions::resize_escape) applies: the rounds
+    // The resize escape (ImproveTuning::resize_escape) applies: the rounds
     // stalled with a tet outside Listing 4.5's 40°-140° on a small mesh whose
     // worst tet the boundary does not pin, and no size limits of the user's.
     bool escape_wanted() const {
-        if (!m_opt.resize_escape || m_limits || m_current.tets > m_opt.resize_escape_max_tets) return false;
+        if (!m_opt.advanced.resize_escape || m_limits || m_current.tets > m_opt.advanced.resize_escape_max_tets) return false;
         if (m_current.min_dihedral_deg >= 40.0 && m_current.max_dihedral_deg <= 140.0) return false;
         return worst_of(m_current, m_opt.quality.measure) >= thresholded_mean_thresholds(m_opt.quality.measure)[4];
     }
@@ -327,21 +315,14 @@ private:
     void run_size_phase(ImproveResult& r) {
         const auto t0 = Clock::now();
         SizeControlSettings st;
-        st.smoothing = m_smooth;
-        st.topological = m_topo;
-        st.contraction = m_contract;
-        st.insertion = m_insert;
-        st.smoothing_enabled = enabled(Pass::smoothing);
-        st.topological_enabled = enabled(Pass::topological);
-        st.contraction_enabled = m_opt.contraction;
-        st.insertion_enabled = m_opt.insertion;
-        st.max_rounds = m_opt.size_max_rounds;
+        st.passes = m_passes;
+        st.max_rounds = m_opt.advanced.size_max_rounds;
         st.stop = [this] {
             return m_cancelled || (m_opt.time_limit > 0 && elapsed() >= m_opt.time_limit);
         };
         st.after_pass = [this, &r](const std::string& name, long successes) {
             check_after(name);
-            m_current = summarize_quality(m_mesh, m_opt.quality);
+            m_current = summarize_quality(m_mesh, m_opt.quality, m_opt.parallel.threads);
             report_pass(r, name, successes > 0, std::to_string(successes) + " changes, ");
         };
         const SizeControlResult res = run_size_control(m_mesh, *m_limits, st, m_ctx);
@@ -355,7 +336,7 @@ private:
         r.size.after_phase = summarize_edge_lengths(m_mesh, m_limits->field, m_limits->shortest, m_limits->longest, m_limits->tensor);
         m_resized = res.contractions + res.insertions + res.equalized > 0;
         // The schedule judges progress from here on.
-        m_current = summarize_quality(m_mesh, m_opt.quality);
+        m_current = summarize_quality(m_mesh, m_opt.quality, m_opt.parallel.threads);
         m_best = progress();
         m_origin = m_best;
         m_phase_end = m_current;
@@ -374,11 +355,11 @@ private:
 
     bool enabled(Pass p) const {
         switch (p) {
-            case Pass::smoothing: return m_opt.smoothing;
+            case Pass::smoothing: return m_opt.operations.smoothing;
             case Pass::topological:
-                return m_opt.edge_removal || m_opt.face_removal || m_opt.boundary_edge_removal || m_opt.flip_22;
-            case Pass::contraction: return m_opt.contraction;
-            default: return m_opt.insertion;
+                return m_opt.operations.any_topological();
+            case Pass::contraction: return m_opt.operations.contraction;
+            default: return m_opt.operations.insertion;
         }
     }
 
@@ -392,7 +373,7 @@ private:
     // sorted by (quality, handle), a strict total order: the same list for
     // any thread count (outputs must not depend on it).
     std::vector<TetId> target_tets(bool desperate) const {
-        const std::vector<double> quality = tet_qualities(m_mesh, m_opt.quality);
+        const std::vector<double> quality = tet_qualities(m_mesh, m_opt.quality, m_opt.parallel.threads);
         std::vector<std::pair<double, TetId>> q;
         q.reserve(m_mesh.num_tets());
         const double lo = 40.0 * M_PI / 180.0, hi = 140.0 * M_PI / 180.0;
@@ -410,9 +391,9 @@ private:
             }
             q.emplace_back(qt, t);
         }
-        par::sort(q, std::less<>(), resolve_threads(m_opt.quality.threads));
+        par::sort(q, std::less<>(), resolve_threads(m_opt.parallel.threads));
         size_t n = q.size();
-        if (!desperate) n = std::max<size_t>(1, static_cast<size_t>(std::ceil(m_opt.worst_fraction * m_mesh.num_tets())));
+        if (!desperate) n = std::max<size_t>(1, static_cast<size_t>(std::ceil(m_opt.advanced.worst_fraction * m_mesh.num_tets())));
         n = std::min(n, q.size());
         std::vector<TetId> k(n);
         for (size_t i = 0; i < n; ++i) k[i] = q[i].second;
@@ -444,7 +425,7 @@ private:
     // main saving over visiting every tet each pass, as Listing 4.5 does.
     std::vector<TetId> improvable_tets() const {
         const double cap = thresholded_mean_thresholds(m_opt.quality.measure).back();
-        const std::vector<double> quality = tet_qualities(m_mesh, m_opt.quality);  // whole mesh, in parallel
+        const std::vector<double> quality = tet_qualities(m_mesh, m_opt.quality, m_opt.parallel.threads);  // whole mesh, in parallel
         std::vector<TetId> k;
         for (TetId t = 0; t < m_mesh.tet_capacity(); ++t)
             if (m_mesh.tet_alive(t) && quality[static_cast<std::size_t>(t)] < cap) k.push_back(t);
@@ -454,7 +435,7 @@ private:
     Progress progress() const { return progress_of(m_current); }
 
     // Listing 4.5's success test, with §5.2's relative floor on the means
-    // (ImproveOptions::min_relative_gain): the worst quality rising always
+    // (ImproveTuning::min_relative_gain): the worst quality rising always
     // counts; otherwise the means must rise by the absolute 1e-4 of Table
     // 4.1 and, summed, by min_relative_gain of their total rise since the input.
     bool productive_since(const Progress& start) const {
@@ -463,7 +444,7 @@ private:
         // Like the other speed deviations, only on meshes of kFastScheduleMinTets
         // or more: small ones are fast anyway, and their late rounds still
         // find degrees (octopus: 9.88° at the relative floor, 11.36° without).
-        const double rho = m_current.tets >= kFastScheduleMinTets ? m_opt.min_relative_gain : 0.0;
+        const double rho = m_current.tets >= kFastScheduleMinTets ? m_opt.advanced.min_relative_gain : 0.0;
         if (now.worst >= start.worst + std::max(kWorstGain, rho * (start.worst - m_origin.worst))) return true;
         double gain = 0.0, total = 0.0;
         for (size_t i = 0; i < now.means.size(); ++i) {
@@ -523,7 +504,7 @@ private:
             todo.push_back(t);
             tried.emplace_back(t, sig);
         }
-        insertion_pass(m_mesh, todo, m_insert, m_ctx, spec());
+        insertion_pass(m_mesh, todo, m_passes.insert, m_ctx, spec());
         for (const auto& [t, sig] : tried)
             if (m_mesh.tet_alive(t) && neighbourhood_signature(t) == sig) m_failed_insertions.insert(sig);
     }
@@ -535,18 +516,18 @@ private:
         if (K.empty()) return false;
         switch (pass) {
             case Pass::smoothing: m_smoother.run(m_mesh, K, m_ctx, spec()); break;
-            case Pass::topological: topological_pass(m_mesh, K, m_ctx, m_topo, spec()); break;
-            case Pass::contraction: edge_contraction_pass(m_mesh, K, m_contract, m_ctx, spec()); break;
+            case Pass::topological: topological_pass(m_mesh, K, m_ctx, m_passes.topo, spec()); break;
+            case Pass::contraction: edge_contraction_pass(m_mesh, K, m_passes.contract, m_ctx, spec()); break;
             case Pass::insertion:
-                m_insert.abandon_ratio = m_current.tets >= kFastScheduleMinTets ? m_abandon_ratio : 0.0;
-                m_insert.improve_attempts = m_current.tets >= kLargeMeshTets ? kLargeMeshCavityAttempts : m_attempts;
+                m_passes.insert.abandon_ratio = m_current.tets >= kFastScheduleMinTets ? m_abandon_ratio : 0.0;
+                m_passes.insert.improve_attempts = m_current.tets >= kLargeMeshTets ? kLargeMeshCavityAttempts : m_attempts;
                 run_insertion(K);
                 break;
         }
         const std::string n = pass_name(pass);
         check_after(n);
         const QualitySummary before = m_current;
-        m_current = summarize_quality(m_mesh, m_opt.quality);
+        m_current = summarize_quality(m_mesh, m_opt.quality, m_opt.parallel.threads);
         record_best();
         if (worst_of(m_current, m_opt.quality.measure) < worst_of(before, m_opt.quality.measure)) {
             ++r.quality_regressions;  // never expected: every operation only accepts improvements
@@ -621,23 +602,20 @@ private:
     Clock::time_point m_start;
     OpStatistics m_stats;
     OpContext m_ctx;
-    SmoothingOptions m_smooth;
-    TopologicalPassOptions m_topo;
+    PassSettings m_passes;  // the passes' options (pass_settings)
     SmoothingPass m_smoother;
     SpeculativeRounds m_spec;  // per-thread mesh copies of the parallel passes
-    // ImproveOptions::pass_scheduling, decided once from the starting mesh:
+    // ParallelOptions::scheduling, decided once from the starting mesh:
     // never from the thread count, so the output is the same for any.
     bool m_speculative = false;
     // The rounds for the global passes, or null (the sequential passes).
     SpeculativeRounds* spec() { return m_speculative ? &m_spec : nullptr; }
-    ContractionOptions m_contract;
-    InsertionOptions m_insert;
     QualitySummary m_current;
     Progress m_best;  // best progress indicators reached so far
     Progress m_origin;  // progress indicators at the start (after the size phase): min_relative_gain's baseline
     std::optional<QualitySummary> m_phase_end;  // quality right after the size-control phase
     std::optional<SizeLimits> m_limits;          // size control, if requested
-    double m_relaxation = 1.0;                   // ImproveOptions::size_relaxation, resolved
+    double m_relaxation = 1.0;                   // ImproveTuning::size_relaxation, resolved
     bool m_resized = false;                      // the size-control phase changed the mesh
     bool m_tensor_sizes = false;                 // size control implied by the tensor field
     bool m_cancelled = false;
@@ -651,36 +629,34 @@ private:
 }  // namespace
 
 void validate_improve_options(const ImproveOptions& o) {
-    if (!(o.quality.obtuse_bias > 0 && o.quality.obtuse_bias <= 1))
-        throw OptionError("quality.obtuse_bias must be in (0, 1], got " + std::to_string(o.quality.obtuse_bias));
+    validate_quality_options(o.quality);
+    validate_boundary_options(o.boundary);
+    validate_size_options(o.sizes, o.quality.tensor && o.advanced.tensor_size_control);
+    validate_parallel_options(o.parallel);
     if (!(o.min_angle_goal >= 0 && o.min_angle_goal < 70.5))
         throw OptionError("min_angle_goal must be in [0, 70.5) degrees, got " + std::to_string(o.min_angle_goal));
     if (!(o.max_angle_goal > 70.5 && o.max_angle_goal <= 180))
         throw OptionError("max_angle_goal must be in (70.5, 180] degrees, got " + std::to_string(o.max_angle_goal));
-    if (!(o.time_limit >= 0) || !std::isfinite(o.time_limit)) throw OptionError("time_limit must be >= 0 seconds");
-    if (o.quadric_scale < 0 || !std::isfinite(o.quadric_offset)) throw OptionError("quadric_scale must be >= 0 and quadric_offset finite");
-    if (o.max_rounds < 0 || o.max_failed_rounds < 1) throw OptionError("max_rounds must be >= 0 and max_failed_rounds >= 1");
-    if (o.resize_escape_max_tets < 0) throw OptionError("resize_escape_max_tets must be >= 0");
-    if (o.speculative_min_tets < 0) throw OptionError("speculative_min_tets must be >= 0");
-    if (!(o.min_relative_gain >= 0 && o.min_relative_gain < 1))
-        throw OptionError("min_relative_gain must be in [0, 1), got " + std::to_string(o.min_relative_gain));
-    if (!(o.worst_fraction > 0 && o.worst_fraction <= 1)) throw OptionError("worst_fraction must be in (0, 1]");
-    if (o.keep_sizes && o.size_field)
-        throw OptionError("keep_sizes (ideal length = the input's median edge) and a size field exclude each other");
-    const bool sized = o.keep_sizes || o.size_field || (o.quality.tensor && o.tensor_size_control);
-    if (!sized && (o.size_shortest != 0 || o.size_longest != 0))
-        throw OptionError("a size range (size_shortest, size_longest) needs a size field or keep_sizes");
-    if (o.size_shortest != 0 && !(o.size_shortest > 0 && o.size_shortest <= 1))
-        throw OptionError("size_shortest must be in (0, 1], got " + std::to_string(o.size_shortest));
-    if (o.size_longest != 0 && !(o.size_longest >= 1 && std::isfinite(o.size_longest)))
-        throw OptionError("size_longest must be a finite number >= 1, got " + std::to_string(o.size_longest));
-    if (o.size_max_rounds < 0) throw OptionError("size_max_rounds must be >= 0");
-    if (!(o.size_relaxation == 0 || (std::isfinite(o.size_relaxation) && o.size_relaxation >= 1)))
-        throw OptionError("size_relaxation must be 0 (default) or a finite number >= 1, got " +
-                          std::to_string(o.size_relaxation));
-    if (o.tensor_stages < 0 || o.tensor_stages > 100) throw OptionError("tensor_stages must be in 0..100 (0 = auto)");
-    if (!(o.tensor_stage_ratio > 1) || !std::isfinite(o.tensor_stage_ratio))
-        throw OptionError("tensor_stage_ratio must be a finite number > 1");
+    if (!(o.time_limit >= 0) || !std::isfinite(o.time_limit))
+        throw OptionError("time_limit must be a finite number of seconds >= 0, got " + std::to_string(o.time_limit));
+    const ImproveTuning& a = o.advanced;
+    if (a.max_rounds < 0) throw OptionError("advanced.max_rounds must be >= 0, got " + std::to_string(a.max_rounds));
+    if (a.max_failed_rounds < 1)
+        throw OptionError("advanced.max_failed_rounds must be >= 1, got " + std::to_string(a.max_failed_rounds));
+    if (a.resize_escape_max_tets < 0)
+        throw OptionError("advanced.resize_escape_max_tets must be >= 0, got " + std::to_string(a.resize_escape_max_tets));
+    if (!(a.min_relative_gain >= 0 && a.min_relative_gain < 1))
+        throw OptionError("advanced.min_relative_gain must be in [0, 1), got " + std::to_string(a.min_relative_gain));
+    if (!(a.worst_fraction > 0 && a.worst_fraction <= 1))
+        throw OptionError("advanced.worst_fraction must be in (0, 1], got " + std::to_string(a.worst_fraction));
+    if (a.size_max_rounds < 0) throw OptionError("advanced.size_max_rounds must be >= 0, got " + std::to_string(a.size_max_rounds));
+    if (!(a.size_relaxation == 0 || (std::isfinite(a.size_relaxation) && a.size_relaxation >= 1)))
+        throw OptionError("advanced.size_relaxation must be 0 (default) or a finite number >= 1, got " +
+                          std::to_string(a.size_relaxation));
+    if (a.tensor_stages < 0 || a.tensor_stages > 100)
+        throw OptionError("advanced.tensor_stages must be in 0..100 (0 = auto), got " + std::to_string(a.tensor_stages));
+    if (!(a.tensor_stage_ratio > 1) || !std::isfinite(a.tensor_stage_ratio))
+        throw OptionError("advanced.tensor_stage_ratio must be a finite number > 1, got " + std::to_string(a.tensor_stage_ratio));
 }
 
 namespace {
@@ -721,21 +697,21 @@ double max_anisotropy(const TetMesh& mesh, const TensorField& e) {
 ImproveResult improve_mesh(TetMesh& mesh, const ImproveOptions& options, const Logger& logger,
                            const ProgressCallback& progress) {
     validate_improve_options(options);
-    if (options.seed != 0) mesh = seeded_renumbering(mesh, options.seed, options.quality.threads);
+    if (options.seed != 0) mesh = seeded_renumbering(mesh, options.seed, options.parallel.threads);
     // Anisotropy with size control (ch. 7), optionally in stages: approach E
     // through E^(k/n), k = 1..n, each with size control and the schedule
     // (the last one in full), so that each stage is only mildly anisotropic
     // relative to the previous mesh. Not needed for diag(3,1,1) on cube1k
     // (one stage is as good, in half the time), hence off by default.
-    const bool sized = options.quality.tensor && !options.keep_sizes &&
-                       (options.size_field || options.tensor_size_control) && options.size_control_phase;
+    const bool sized = options.quality.tensor && !options.sizes.keep_input &&
+                       (options.sizes.field || options.advanced.tensor_size_control) && options.advanced.size_control_phase;
     int stages = 1;
     if (sized) {
-        if (options.tensor_stages > 0) {
-            stages = options.tensor_stages;
+        if (options.advanced.tensor_stages > 0) {
+            stages = options.advanced.tensor_stages;
         } else {
             const double k = max_anisotropy(mesh, options.quality.tensor);
-            stages = std::clamp(static_cast<int>(std::ceil(std::log(k) / std::log(options.tensor_stage_ratio) - 1e-9)),
+            stages = std::clamp(static_cast<int>(std::ceil(std::log(k) / std::log(options.advanced.tensor_stage_ratio) - 1e-9)),
                                 1, 8);
         }
     }
@@ -748,17 +724,17 @@ ImproveResult improve_mesh(TetMesh& mesh, const ImproveOptions& options, const L
     const auto t0 = Clock::now();
     auto since = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
     ImproveOptions base = options;
-    if (!base.size_field) {  // the ideal length is fixed once, from the input
+    if (!base.sizes.field) {  // the ideal length is fixed once, from the input
         const double median = median_edge_length(mesh);
         if (!(median > 0)) throw OptionError("tensor size control: the mesh has no edge of positive length");
-        base.size_field = SizeField::constant(median);
-        base.size_field.set_description("median physical input edge length " + std::to_string(median) +
+        base.sizes.field = SizeField::constant(median);
+        base.sizes.field.set_description("median physical input edge length " + std::to_string(median) +
                                         " (isotropic space, tensor " + options.quality.tensor.description() + ")");
     }
-    const double s = base.size_shortest != 0 ? base.size_shortest : 0.5;
-    const double l = base.size_longest != 0 ? base.size_longest : 1.5;
-    const QualitySummary before = summarize_quality(mesh, options.quality);
-    const EdgeLengthSummary edges_before = summarize_edge_lengths(mesh, base.size_field, s, l, options.quality.tensor);
+    const double s = base.sizes.shortest != 0 ? base.sizes.shortest : 0.5;
+    const double l = base.sizes.longest != 0 ? base.sizes.longest : 1.5;
+    const QualitySummary before = summarize_quality(mesh, options.quality, options.parallel.threads);
+    const EdgeLengthSummary edges_before = summarize_edge_lengths(mesh, base.sizes.field, s, l, options.quality.tensor);
     std::vector<PassRecord> passes;
     std::vector<OperationCount> ops;
     auto merge = [&](const ImproveResult& r, const std::string& prefix, double offset) {
@@ -784,7 +760,7 @@ ImproveResult improve_mesh(TetMesh& mesh, const ImproveOptions& options, const L
         o.quality.tensor = tensor_power(options.quality.tensor, static_cast<double>(k) / stages);
         o.min_angle_goal = 0.0;  // the goals are for the final mesh
         o.max_angle_goal = 180.0;
-        o.max_failed_rounds = 1;  // an intermediate stage need not converge
+        o.advanced.max_failed_rounds = 1;  // an intermediate stage need not converge
         if (options.time_limit > 0) {
             o.time_limit = options.time_limit - since();
             if (o.time_limit <= 0) break;

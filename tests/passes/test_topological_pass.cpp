@@ -5,7 +5,7 @@
 #include "ops/edge_removal.hpp"
 #include "ops/face_removal.hpp"
 #include "ops/topo_checks.hpp"
-#include "ops/topological_pass.hpp"
+#include "passes/topological_pass.hpp"
 #include "support/test_support.hpp"
 
 #include <remesh/mesh_check.hpp>

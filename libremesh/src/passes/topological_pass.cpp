@@ -1,10 +1,10 @@
 // TopologicalPass (§4.2.2, Listing 4.2).
-#include "ops/topological_pass.hpp"
+#include "passes/topological_pass.hpp"
 
 #include "core/parallel_util.hpp"
 #include "ops/edge_removal.hpp"
 #include "ops/face_removal.hpp"
-#include "ops/speculative_rounds.hpp"
+#include "passes/speculative_rounds.hpp"
 
 #include <algorithm>
 #include <array>
@@ -154,7 +154,7 @@ std::vector<TetId> topological_pass(TetMesh& mesh, const std::vector<TetId>& K, 
     for (TetId t : K)
         if (t >= 0 && t < mesh.tet_capacity() && mesh.tet_alive(t)) set.insert(t);
     const std::vector<TetId> alive = set.members(mesh);
-    const int nt = spec ? resolve_threads(ctx.quality.threads) : 0;
+    const int nt = spec ? resolve_threads(ctx.threads) : 0;
     const std::vector<EdgeItem> edges = collect_edges(mesh, alive, nt);  // Listing 4.2, line 1
     const std::vector<FaceItem> faces = collect_faces(mesh, alive, nt);  // line 2
 

@@ -1,9 +1,9 @@
 // Vertex insertion, §3.4 and §4.2.4.
-#include "ops/vertex_insertion.hpp"
+#include "passes/vertex_insertion.hpp"
 
 #include "ops/edge_removal.hpp"
-#include "ops/smoothing_pass.hpp"
-#include "ops/speculative_rounds.hpp"
+#include "passes/smoothing_pass.hpp"
+#include "passes/speculative_rounds.hpp"
 #include "size/size_limits.hpp"
 
 #include <remesh/predicates.hpp>
@@ -26,7 +26,7 @@ void keep_alive(const TetMesh& m, std::vector<TetId>& k) {
 
 // §4.2.4: a new boundary vertex gets its kind from its new boundary faces and
 // a quadric built from those faces with every vertex at its home position.
-void setup_boundary_vertex(TetMesh& m, VertexId v, const Vec3& home, const BoundaryOptions& bo) {
+void setup_boundary_vertex(TetMesh& m, VertexId v, const Vec3& home, const ClassificationOptions& bo) {
     VertexData d;
     d.kind = classify_vertex(m, v, d.dir, bo);
     d.home = home;

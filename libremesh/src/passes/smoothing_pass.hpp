@@ -49,7 +49,7 @@ public:
     /// return K'. Counters and time go to ctx.stats[OpKind::smoothing] per
     /// vertex (see smooth_vertex) and to the result.
     /// With `spec` and at least 1024 vertices
-    /// the vertices are smoothed in speculative rounds on ctx.quality.threads
+    /// the vertices are smoothed in speculative rounds on ctx.threads
     /// threads (speculative_rounds.hpp), in a hashed order that spreads a
     /// round over the mesh; the result is then the same for every thread
     /// count, but differs from the sequential order's.

@@ -27,11 +27,8 @@
 // Every operation keeps every tet positively oriented (exact orient3d), so
 // the mesh is valid after every pass; the domain is preserved by the usual
 // boundary rules of contraction and insertion.
-#include "ops/edge_contraction.hpp"
 #include "ops/operation.hpp"
-#include "ops/smoothing.hpp"
-#include "ops/topological_pass.hpp"
-#include "ops/vertex_insertion.hpp"
+#include "passes/pass_settings.hpp"
 #include "size/size_limits.hpp"
 
 #include <remesh/size_field.hpp>
@@ -42,14 +39,9 @@
 namespace remesh {
 
 struct SizeControlSettings {
-    SmoothingOptions smoothing{};
-    TopologicalPassOptions topological{};
-    ContractionOptions contraction{};
-    InsertionOptions insertion{};
-    bool smoothing_enabled = true;
-    bool topological_enabled = true;
-    bool contraction_enabled = true;  ///< coarsening (off: too-short edges stay)
-    bool insertion_enabled = true;    ///< refinement (off: too-long edges stay)
+    /// The passes' options; passes.operations.contraction off: no coarsening
+    /// (too-short edges stay), insertion off: no refinement (too-long edges stay).
+    PassSettings passes{};
     /// Equalization (a deviation from Listing 6.3, measured in
     /// docs/performance.md): once the range holds, contract edges with
     /// ρ < equalize_below, shortest first, creating edges only within [s, l]

@@ -1,8 +1,8 @@
 // The size-control phase, §6.3 (Listings 6.1-6.3); see size_control.hpp.
-#include "size/size_control.hpp"
+#include "passes/size_control.hpp"
 
 #include "ops/edge_removal.hpp"
-#include "ops/smoothing_pass.hpp"
+#include "passes/smoothing_pass.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -92,11 +92,11 @@ namespace {
 template <class Report, class Stop>
 void equalize(TetMesh& mesh, const SizeLimits& limits, const SizeControlSettings& st, const OpContext& base,
               SizeControlResult& res, Report& report, Stop& stop) {
-    if (!(st.equalize_below > limits.shortest) || !st.contraction_enabled) return;
+    if (!(st.equalize_below > limits.shortest) || !st.passes.operations.contraction) return;
     OpContext ctx = base;
     ctx.require_improvement = false;
     ctx.size_limits = &limits;
-    ContractionOptions co = st.contraction;
+    ContractionOptions co = st.passes.contract;
     co.insensitive_floor = st.equalize_quality_floor;
     const SizeLimits below(limits.field, st.equalize_below, std::numeric_limits<double>::infinity(), limits.tensor);
     for (int sweep = 0; sweep < 3 && !stop(); ++sweep) {
@@ -143,17 +143,17 @@ SizeControlResult run_size_control(TetMesh& mesh, const SizeLimits& limits, cons
     OpContext insert_ctx = base;  // Listing 6.2
     insert_ctx.require_improvement = false;
     insert_ctx.size_limits = &lower;
-    InsertionOptions insertion = st.insertion;
+    InsertionOptions insertion = st.passes.insert;
     insertion.cavity.keep_vertices = true;
 
     auto global_passes = [&](const OpContext& ctx) {
-        if (st.smoothing_enabled && !stop()) {
-            SmoothingPass pass(st.smoothing);
+        if (st.passes.operations.smoothing && !stop()) {
+            SmoothingPass pass(st.passes.smooth);
             report("size smoothing", pass.run_all(mesh, ctx).moved);
         }
-        if (st.topological_enabled && !stop()) {
+        if (st.passes.topological() && !stop()) {
             const long before = mesh.num_tets();
-            topological_pass(mesh, all_tets(mesh), ctx, st.topological);
+            topological_pass(mesh, all_tets(mesh), ctx, st.passes.topo);
             report("size topological", std::abs(mesh.num_tets() - before));
         }
     };
@@ -177,18 +177,18 @@ SizeControlResult run_size_control(TetMesh& mesh, const SizeLimits& limits, cons
             return res;
         }
         ++res.rounds;
-        if (st.contraction_enabled && !c.short_edges.empty()) {
+        if (st.passes.operations.contraction && !c.short_edges.empty()) {
             long ok = 0;
             for (const RatedEdge& e : c.short_edges) {
                 const double r = current_ratio(mesh, limits, e.a, e.b);
                 if (!(r < limits.shortest)) continue;  // gone, or no longer short
-                if (edge_contract_size(mesh, e.a, e.b, st.contraction, contract_ctx)) ++ok;
+                if (edge_contract_size(mesh, e.a, e.b, st.passes.contract, contract_ctx)) ++ok;
                 else ++res.contraction_failures;
             }
             res.contractions += ok;
             report("size contraction", ok);
         }
-        if (st.insertion_enabled && !stop()) {
+        if (st.passes.operations.insertion && !stop()) {
             const Census now = census(mesh, limits);
             long ok = 0;
             for (const RatedEdge& e : now.long_edges) {

@@ -1,5 +1,5 @@
 // Speculative rounds (speculative_rounds.hpp; docs/parallel.md).
-#include "ops/speculative_rounds.hpp"
+#include "passes/speculative_rounds.hpp"
 #include "core/tet_mesh_internals.hpp"
 
 #include "core/parallel_util.hpp"
@@ -21,7 +21,7 @@ constexpr int kHelperSpinMicroseconds = 300;
 }  // namespace
 
 void SpeculativeRounds::begin(TetMesh& mesh, const OpContext& ctx) {
-    m_threads = std::max(1, resolve_threads(ctx.quality.threads));
+    m_threads = std::max(1, resolve_threads(ctx.threads));
     while (static_cast<int>(m_copies.size()) < m_threads - 1) m_copies.push_back(std::make_unique<TetMesh>());
     m_thread.resize(static_cast<std::size_t>(m_threads));
     for (ThreadState& t : m_thread) {

@@ -8,9 +8,10 @@
 #include "support/test_support.hpp"
 
 #include "ops/edge_contraction.hpp"
-#include "ops/smoothing_pass.hpp"
-#include "ops/topological_pass.hpp"
-#include "ops/vertex_insertion.hpp"
+#include "passes/contraction_pass.hpp"
+#include "passes/smoothing_pass.hpp"
+#include "passes/topological_pass.hpp"
+#include "passes/vertex_insertion.hpp"
 
 #include <remesh/mesh_io.hpp>
 

@@ -1,8 +1,8 @@
 // SmoothingPass, reference §4.2.1 / Listing 4.1.
-#include "ops/smoothing_pass.hpp"
+#include "passes/smoothing_pass.hpp"
 
 #include "core/parallel_util.hpp"
-#include "ops/speculative_rounds.hpp"
+#include "passes/speculative_rounds.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -147,7 +147,7 @@ SmoothingPassResult SmoothingPass::run(TetMesh& mesh, const std::vector<TetId>& 
     }
     // Whole-mesh lists of ints: par::sort gives std::sort's result (equal
     // elements are identical) on all threads (docs/parallel.md, rules).
-    const int nt = resolve_threads(ctx.quality.threads);
+    const int nt = resolve_threads(ctx.threads);
     par::sort(m_vertices, std::less<>(), nt);
     m_vertices.erase(std::unique(m_vertices.begin(), m_vertices.end()), m_vertices.end());
     res.vertices = static_cast<long>(m_vertices.size());

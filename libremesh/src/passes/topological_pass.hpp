@@ -27,7 +27,7 @@ struct TopologicalPassOptions {
 /// ctx.stats (if set). Every operation follows the acceptance rules of
 /// operation.hpp, so the mesh stays valid and its domain unchanged.
 /// With `spec`, a phase over at least kSpeculativeMinCandidates edges (faces)
-/// runs in speculative rounds on ctx.quality.threads threads
+/// runs in speculative rounds on ctx.threads threads
 /// (speculative_rounds.hpp): same result for every thread count.
 std::vector<TetId> topological_pass(TetMesh& mesh, const std::vector<TetId>& K, const OpContext& ctx,
                                     const TopologicalPassOptions& opt = {}, SpeculativeRounds* spec = nullptr);

@@ -82,7 +82,7 @@ public:
     SpeculativeRounds(const SpeculativeRounds&) = delete;
     SpeculativeRounds& operator=(const SpeculativeRounds&) = delete;
 
-    /// Starts a pass on `mesh`: resolves ctx.quality.threads, brings the
+    /// Starts a pass on `mesh`: resolves ctx.threads, brings the
     /// copies to mesh's state, resets the counters.
     void begin(TetMesh& mesh, const OpContext& ctx);
     /// Ends the pass: adds the counters to ctx.stats (see the header comment)

@@ -5,7 +5,7 @@
 
 #include "support/test_support.hpp"
 
-#include "size/size_control.hpp"
+#include "passes/size_control.hpp"
 
 #include <remesh/error.hpp>
 #include <remesh/improve.hpp>
@@ -43,7 +43,7 @@ TEST_CASE("size control coarsens cube1k to twice its median edge length", "[size
     const double vol = test::mesh_volume(m);
     const double median = median_edge_length(m);
     ImproveOptions o;
-    o.size_field = SizeField::constant(2.0 * median);
+    o.sizes.field = SizeField::constant(2.0 * median);
     o.check_each_pass = true;  // throws if any pass (size passes included) leaves an invalid mesh
     const ImproveResult r = improve_mesh(m, o);
     REQUIRE(r.size.active);
@@ -98,7 +98,7 @@ TEST_CASE("a graded field makes edges shorter where the ideal length is smaller"
     }
     ImproveOptions o;
     // Long edges on the left, short on the right (Fig. 6.3b).
-    o.size_field = SizeField::linear_ramp(0, lo.x(), hi.x(), 1.6 * median, 0.5 * median);
+    o.sizes.field = SizeField::linear_ramp(0, lo.x(), hi.x(), 1.6 * median, 0.5 * median);
     o.check_each_pass = true;
     o.time_limit = 60;
     const ImproveResult r = improve_mesh(m, o);
@@ -120,7 +120,7 @@ TEST_CASE("a graded field makes edges shorter where the ideal length is smaller"
     CHECK(check_mesh(m).ok());
     // And the opposite ramp gives the opposite correlation.
     TetMesh m2 = load_mesh(test::data_path("cube1k.node"));
-    o.size_field = SizeField::linear_ramp(0, lo.x(), hi.x(), 0.5 * median, 1.6 * median);
+    o.sizes.field = SizeField::linear_ramp(0, lo.x(), hi.x(), 0.5 * median, 1.6 * median);
     improve_mesh(m2, o);
     x.clear();
     len.clear();
@@ -166,7 +166,7 @@ TEST_CASE("keep_sizes keeps the median edge length while improving", "[size]") {
     ImproveOptions o;
     o.time_limit = 60;
     const ImproveResult free_run = improve_mesh(free_mesh, o);
-    o.keep_sizes = true;
+    o.sizes.keep_input = true;
     o.check_each_pass = true;
     const ImproveResult kept_run = improve_mesh(kept, o);
     REQUIRE(kept_run.size.active);
@@ -191,10 +191,10 @@ TEST_CASE("keep_sizes' desperation relaxation repairs more and stays within s/F 
     const double median = median_edge_length(input);
     TetMesh strict = input, relaxed = input;
     ImproveOptions o;
-    o.keep_sizes = true;
-    o.size_relaxation = 1.0;
+    o.sizes.keep_input = true;
+    o.advanced.size_relaxation = 1.0;
     const ImproveResult strict_run = improve_mesh(strict, o);
-    o.size_relaxation = 0.0;  // default: 3 with keep_sizes
+    o.advanced.size_relaxation = 0.0;  // default: 3 with keep_sizes
     o.check_each_pass = true;
     const ImproveResult relaxed_run = improve_mesh(relaxed, o);
     INFO("min dihedral strict " << strict_run.after.min_dihedral_deg << ", relaxed " << relaxed_run.after.min_dihedral_deg
@@ -215,8 +215,8 @@ TEST_CASE("the relaxed limits bound every edge the run creates", "[size]") {
     for (double F : {1.0, 3.0}) {
         TetMesh m = input;
         ImproveOptions o;
-        o.keep_sizes = true;
-        o.size_relaxation = F;
+        o.sizes.keep_input = true;
+        o.advanced.size_relaxation = F;
         const ImproveResult run = improve_mesh(m, o);
         const EdgeLengthSummary e = summarize_edge_lengths(m, field, 1.0, 2.5);
         INFO("F " << F << ": rho " << e0.min_ratio << ".." << e0.max_ratio << " -> " << e.min_ratio << ".." << e.max_ratio);
@@ -229,21 +229,21 @@ TEST_CASE("the relaxed limits bound every edge the run creates", "[size]") {
 TEST_CASE("impossible size options are rejected", "[size]") {
     TetMesh m = load_mesh(test::data_path("rand1.node"));
     ImproveOptions o;
-    o.keep_sizes = true;
-    o.size_field = SizeField::constant(0.1);
+    o.sizes.keep_input = true;
+    o.sizes.field = SizeField::constant(0.1);
     CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
     o = ImproveOptions{};
-    o.size_shortest = 0.5;  // no field
+    o.sizes.shortest = 0.5;  // no field
     CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
-    o.size_field = SizeField::constant(0.1);
-    o.size_shortest = 1.5;
+    o.sizes.field = SizeField::constant(0.1);
+    o.sizes.shortest = 1.5;
     CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
-    o.size_shortest = 0.5;
-    o.size_longest = 0.9;
+    o.sizes.shortest = 0.5;
+    o.sizes.longest = 0.9;
     CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
-    o.size_longest = 1.5;
-    o.size_relaxation = 0.5;
+    o.sizes.longest = 1.5;
+    o.advanced.size_relaxation = 0.5;
     CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
-    o.size_relaxation = std::nan("");
+    o.advanced.size_relaxation = std::nan("");
     CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
 }

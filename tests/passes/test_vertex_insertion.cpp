@@ -3,7 +3,7 @@
 #include "support/test_support.hpp"
 
 #include "ops/optimal_cavity.hpp"
-#include "ops/vertex_insertion.hpp"
+#include "passes/vertex_insertion.hpp"
 
 #include <remesh/mesh_check.hpp>
 #include <remesh/mesh_io.hpp>

@@ -4,7 +4,7 @@
 #include "ops/operation.hpp"
 #include "ops/optimal_cavity.hpp"
 #include "ops/smoothing.hpp"
-#include "ops/topological_pass.hpp"
+#include "passes/topological_pass.hpp"
 
 #include <remesh/boundary.hpp>
 
@@ -30,7 +30,7 @@ struct InsertionOptions {
     /// fraction of the worst deleted tet's; 0 never skips. Only consulted
     /// when the insertion must improve quality and no size limits are set.
     double abandon_ratio = 0.75;
-    BoundaryOptions classification{};     ///< for classifying new boundary vertices
+    ClassificationOptions classification{};     ///< for classifying new boundary vertices
 };
 
 /// AttemptInsert (Listing 3.3): insert a vertex at p, whose containing tets
@@ -57,7 +57,7 @@ OpOutcome split_edge(TetMesh& mesh, VertexId a, VertexId b, const InsertionOptio
 /// boundary-face barycenters, then its barycenter, then its boundary-edge
 /// midpoints, stopping at the first success. Returns K'.
 /// With `spec` and at least kInsertionSpeculativeMin tets, the tets are
-/// attempted in speculative rounds on ctx.quality.threads threads
+/// attempted in speculative rounds on ctx.threads threads
 /// (speculative_rounds.hpp): same result for every thread count.
 std::vector<TetId> insertion_pass(TetMesh& mesh, const std::vector<TetId>& K, const InsertionOptions& opt,
                                   const OpContext& ctx, SpeculativeRounds* spec = nullptr);
