@@ -78,5 +78,10 @@ target_compile_features(remesh_internal PUBLIC cxx_std_17)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(remesh_internal PUBLIC OpenMP::OpenMP_CXX)
 endif()
+if(REMESH_IPO)
+  # The fat objects' regular code: without -fno-lto GCC's linker plugin would
+  # run link-time optimization of the whole library at every test link.
+  target_link_options(remesh_internal INTERFACE -fno-lto)
+endif()
 
 remesh_install_package()  # cmake/RemeshInstall.cmake

@@ -67,6 +67,9 @@ if(REMESH_SHARED)
   set_tests_properties(package.exported_symbols PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
+# The source folders form a stack (docs/architecture.md).
+add_test(NAME package.layering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/layering.sh ${PROJECT_SOURCE_DIR}/libremesh/src)
+
 # The installed package: cmake --install this tree to a temporary prefix, then
 # build and run examples/ against it with find_package(remesh).
 add_test(NAME package.install_package

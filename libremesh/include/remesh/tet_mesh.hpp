@@ -237,6 +237,10 @@ private:
     TetId allocate_tet();
     void free_tet(TetId t);
     void set_adj(TetId t, int f, std::int32_t code);
+    // replace_tets' steps: the journal's note of removed frozen tets, and each
+    // touched vertex's incident tet re-pointed to a live one.
+    void note_protected_removals(const std::vector<TetId>& old_tets, const std::vector<TetVertices>& new_tets);
+    void repoint_vertices(std::vector<VertexId>& touched, const std::vector<TetId>& created);
     void build_adjacency(int threads);  // used by from_data; threads already resolved
 
     std::vector<TetRecord> m_tets;

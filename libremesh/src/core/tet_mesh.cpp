@@ -751,26 +751,48 @@ void TetMesh::set_adj(TetId t, int f, std::int32_t code) {
     m_tets[t].adj[f] = code;
 }
 
-void TetMesh::replace_tets(const std::vector<TetId>& old_tets, const std::vector<TetVertices>& new_tets,
-                           std::vector<TetId>* created) {
-    // Faces of the cavity: outer faces of old tets (glued to the outside or the
-    // boundary) and all faces of the new tets; matching them by vertex set
-    // tells which new faces are glued to what.
-    struct CavityFace {
-        FaceKey key;
-        std::int32_t code;  // old: outside neighbour code (-1 boundary); new: index*4+f
-        std::int32_t marker;
-        bool is_new;
-    };
-    auto in_old = [&](TetId t) { return std::find(old_tets.begin(), old_tets.end(), t) != old_tets.end(); };
+namespace {
+
+/// A face of a cavity: an outer face of an old tet (glued to the outside or
+/// on the boundary) or any face of a new tet. Matching them by vertex set
+/// tells which new faces are glued to what.
+struct CavityFace {
+    FaceKey key;
+    std::int32_t code;  // old: outside neighbour code (-1 boundary); new: index*4+f
+    std::int32_t marker;
+    bool is_new;
+};
+
+/// How one face of a new tet is glued.
+struct Glue {
+    std::int32_t new_code;
+    std::int32_t other;   // outside neighbour code, other new code, or -1 (boundary)
+    bool other_is_new;
+    std::int32_t marker;  // for boundary faces
+    bool fresh_boundary;  // boundary face that did not exist before
+};
+
+struct CavityMatch {
+    std::vector<Glue> glue;
+    std::vector<const CavityFace*> vanished_boundary;  // old boundary faces no new tet keeps
+};
+
+bool in_cavity(const std::vector<TetId>& old_tets, TetId t) {
+    return std::find(old_tets.begin(), old_tets.end(), t) != old_tets.end();
+}
+
+/// The cavity's faces, sorted by key, old before new.
+std::vector<CavityFace> cavity_faces(const TetMesh& m, const std::vector<TetId>& old_tets,
+                                     const std::vector<TetVertices>& new_tets) {
     std::vector<CavityFace> faces;
     faces.reserve(old_tets.size() * 2 + new_tets.size() * 4);
     for (TetId t : old_tets)
         for (int f = 0; f < 4; ++f) {
-            const std::int32_t code = m_tets[t].adj[f];
-            if (code >= 0 && in_old(code >> 2)) continue;
-            auto fv = face_vertices(t, f);
-            faces.push_back({sorted_key(fv[0], fv[1], fv[2]), code, m_tets[t].marker[f], false});
+            const TetId n = m.neighbor(t, f);
+            if (n != kNone && in_cavity(old_tets, n)) continue;
+            const std::int32_t code = n == kNone ? -1 : n * 4 + m.neighbor_face(t, f);
+            const auto fv = m.face_vertices(t, f);
+            faces.push_back({sorted_key(fv[0], fv[1], fv[2]), code, m.face_marker(t, f), false});
         }
     for (size_t i = 0; i < new_tets.size(); ++i)
         for (int f = 0; f < 4; ++f) {
@@ -778,58 +800,43 @@ void TetMesh::replace_tets(const std::vector<TetId>& old_tets, const std::vector
             faces.push_back({sorted_key(tv[kFaceVertex[f][0]], tv[kFaceVertex[f][1]], tv[kFaceVertex[f][2]]),
                              static_cast<std::int32_t>(i * 4 + f), 0, true});
         }
-    if (m_protect_fixed && journaling())
-        for (TetId t : old_tets) {
-            const auto& v = m_tets[t].v;
-            const bool frozen = std::all_of(v.begin(), v.end(), [&](VertexId x) { return m_vertices[x].data.fixed; });
-            // A fixed vertex that no new tet keeps would leave the mesh.
-            bool drops_fixed = false;
-            for (VertexId x : v)
-                if (m_vertices[x].data.fixed &&
-                    std::none_of(new_tets.begin(), new_tets.end(), [&](const TetVertices& n) {
-                        return std::find(n.begin(), n.end(), x) != n.end();
-                    }))
-                    drops_fixed = true;
-            if (frozen || drops_fixed) {
-                m_log.push_back({Op::protected_removed, t, 0});
-                ++m_protected_removals;
-            }
-        }
     std::sort(faces.begin(), faces.end(), [](const CavityFace& a, const CavityFace& b) {
         return a.key < b.key || (a.key == b.key && a.is_new < b.is_new);
     });
+    return faces;
+}
 
-    // A face the new tets create (inside the cavity or on a new boundary)
-    // must not already be a face of a tet outside the cavity: replace_tets
-    // would otherwise glue only by the cavity's faces and leave that face
-    // shared by three tets. Geometrically valid operations never do this;
-    // on a mesh whose surface a motion folded through itself they can.
-    std::vector<TetId> star_scratch;
-    auto face_outside_cavity = [&](const FaceKey& k) {
-        const VertexId a = k.v[0];
-        if (a < 0 || a >= vertex_capacity() || m_vertices[a].tet == kNone) return false;
-        vertex_star(a, star_scratch);
-        for (TetId t : star_scratch) {
-            if (in_old(t)) continue;
-            const auto& v = m_tets[t].v;
-            int hits = 0;
-            for (VertexId x : v) hits += (x == k.v[1] || x == k.v[2]);
-            if (hits == 2) return true;
-        }
-        return false;
-    };
+/// A face the new tets create (inside the cavity or on a new boundary) must
+/// not already be a face of a tet outside the cavity: gluing only by the
+/// cavity's faces would leave that face shared by three tets. Geometrically
+/// valid operations never do this; on a mesh whose surface a motion folded
+/// through itself they can.
+bool face_outside_cavity(const TetMesh& m, const FaceKey& k, const std::vector<TetId>& old_tets,
+                         std::vector<TetId>& scratch) {
+    const VertexId a = k.v[0];
+    if (a < 0 || a >= m.vertex_capacity() || m.vertex_tet(a) == kNone) return false;
+    m.vertex_star(a, scratch);
+    for (TetId t : scratch) {
+        if (in_cavity(old_tets, t)) continue;
+        int hits = 0;
+        for (VertexId x : m.tet(t)) hits += (x == k.v[1] || x == k.v[2]);
+        if (hits == 2) return true;
+    }
+    return false;
+}
 
-    // Validate the matching before touching the mesh.
-    struct Glue {
-        std::int32_t new_code;
-        std::int32_t other;   // outside neighbour code, other new code, or -1 (boundary)
-        bool other_is_new;
-        std::int32_t marker;  // for boundary faces
-        bool fresh_boundary;  // boundary face that did not exist before
+/// Matches the sorted cavity faces: every old outer face covered once, every
+/// new face glued to an outer face, another new face or the boundary.
+/// @throws std::logic_error (mesh untouched) when the new tets do not fill
+///         the cavity exactly.
+CavityMatch match_cavity(const TetMesh& m, const std::vector<CavityFace>& faces, const std::vector<TetId>& old_tets) {
+    CavityMatch match;
+    match.glue.reserve(faces.size());
+    std::vector<TetId> scratch;
+    auto check_fresh = [&](const FaceKey& k) {
+        if (face_outside_cavity(m, k, old_tets, scratch))
+            throw std::logic_error("replace_tets: a new face already exists outside the cavity");
     };
-    std::vector<Glue> glue;
-    glue.reserve(new_tets.size() * 4);
-    std::vector<const CavityFace*> vanished_boundary;
     for (size_t i = 0; i < faces.size();) {
         size_t j = i + 1;
         while (j < faces.size() && faces[j].key == faces[i].key) ++j;
@@ -837,21 +844,77 @@ void TetMesh::replace_tets(const std::vector<TetId>& old_tets, const std::vector
         const CavityFace& x = faces[i];
         if (n == 1 && !x.is_new) {
             if (x.code >= 0) throw std::logic_error("replace_tets: new tets leave a cavity face uncovered");
-            vanished_boundary.push_back(&x);
+            match.vanished_boundary.push_back(&x);
         } else if (n == 1) {
-            if (face_outside_cavity(x.key)) throw std::logic_error("replace_tets: a new face already exists outside the cavity");
-            glue.push_back({x.code, -1, false, 0, true});
+            check_fresh(x.key);
+            match.glue.push_back({x.code, -1, false, 0, true});
         } else if (n == 2 && !x.is_new && faces[i + 1].is_new) {
-            glue.push_back({faces[i + 1].code, x.code, false, x.marker, false});
+            match.glue.push_back({faces[i + 1].code, x.code, false, x.marker, false});
         } else if (n == 2 && x.is_new && faces[i + 1].is_new) {
-            if (face_outside_cavity(x.key)) throw std::logic_error("replace_tets: a new face already exists outside the cavity");
-            glue.push_back({x.code, faces[i + 1].code, true, 0, false});
-            glue.push_back({faces[i + 1].code, x.code, true, 0, false});
+            check_fresh(x.key);
+            match.glue.push_back({x.code, faces[i + 1].code, true, 0, false});
+            match.glue.push_back({faces[i + 1].code, x.code, true, 0, false});
         } else {
             throw std::logic_error("replace_tets: a face is covered more than twice");
         }
         i = j;
     }
+    return match;
+}
+
+/// The marker of a new boundary face (2-2 flip, boundary edge removal): that
+/// of a vanished boundary face sharing an edge with it, else 0.
+std::int32_t inherited_marker(const std::array<VertexId, 3>& fv, const std::vector<const CavityFace*>& vanished) {
+    for (const CavityFace* vb : vanished) {
+        int shared = 0;
+        for (VertexId a : fv) shared += std::count(vb->key.v.begin(), vb->key.v.end(), a) > 0;
+        if (shared >= 2) return vb->marker;
+    }
+    return 0;
+}
+
+}  // namespace
+
+void TetMesh::note_protected_removals(const std::vector<TetId>& old_tets, const std::vector<TetVertices>& new_tets) {
+    if (!m_protect_fixed || !journaling()) return;
+    auto kept = [&](VertexId x) {
+        return std::any_of(new_tets.begin(), new_tets.end(),
+                           [&](const TetVertices& n) { return std::find(n.begin(), n.end(), x) != n.end(); });
+    };
+    for (TetId t : old_tets) {
+        const auto& v = m_tets[t].v;
+        const bool frozen = std::all_of(v.begin(), v.end(), [&](VertexId x) { return m_vertices[x].data.fixed; });
+        // A fixed vertex that no new tet keeps would leave the mesh.
+        const bool drops_fixed = std::any_of(v.begin(), v.end(), [&](VertexId x) { return m_vertices[x].data.fixed && !kept(x); });
+        if (frozen || drops_fixed) {
+            m_log.push_back({Op::protected_removed, t, 0});
+            ++m_protected_removals;
+        }
+    }
+}
+
+void TetMesh::repoint_vertices(std::vector<VertexId>& touched, const std::vector<TetId>& created) {
+    std::sort(touched.begin(), touched.end());
+    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    for (VertexId v : touched) {
+        const TetId cur = m_vertices[v].tet;
+        if (cur != kNone && m_tets[cur].alive && local_index(cur, v) >= 0) continue;
+        TetId found = kNone;
+        for (TetId t : created)
+            if (local_index(t, v) >= 0) {
+                found = t;
+                break;
+            }
+        save_vertex(v);
+        m_vertices[v].tet = found;
+    }
+}
+
+void TetMesh::replace_tets(const std::vector<TetId>& old_tets, const std::vector<TetVertices>& new_tets,
+                           std::vector<TetId>* created) {
+    const std::vector<CavityFace> faces = cavity_faces(*this, old_tets, new_tets);
+    note_protected_removals(old_tets, new_tets);
+    const CavityMatch match = match_cavity(*this, faces, old_tets);  // validated before the mesh changes
 
     const std::int32_t label = old_tets.empty() ? 0 : m_tets[old_tets.front()].label;
     std::vector<VertexId> touched;
@@ -869,7 +932,7 @@ void TetMesh::replace_tets(const std::vector<TetId>& old_tets, const std::vector
         r.alive = true;
         for (VertexId v : r.v) touched.push_back(v);
     }
-    for (const Glue& g : glue) {
+    for (const Glue& g : match.glue) {
         const TetId t = ids[g.new_code >> 2];
         const int f = g.new_code & 3;
         if (g.other_is_new) {
@@ -877,37 +940,11 @@ void TetMesh::replace_tets(const std::vector<TetId>& old_tets, const std::vector
         } else if (g.other >= 0) {
             m_tets[t].adj[f] = g.other;
             set_adj(g.other >> 2, g.other & 3, t * 4 + f);
-        } else if (!g.fresh_boundary) {
-            m_tets[t].marker[f] = g.marker;
         } else {
-            // A new boundary face (2-2 flip, boundary edge removal): inherit the
-            // marker of a vanished boundary face sharing an edge with it.
-            auto fv = face_vertices(t, f);
-            for (const CavityFace* vb : vanished_boundary) {
-                int shared = 0;
-                for (VertexId a : fv)
-                    shared += std::count(vb->key.v.begin(), vb->key.v.end(), a) > 0;
-                if (shared >= 2) {
-                    m_tets[t].marker[f] = vb->marker;
-                    break;
-                }
-            }
+            m_tets[t].marker[f] = g.fresh_boundary ? inherited_marker(face_vertices(t, f), match.vanished_boundary) : g.marker;
         }
     }
-    std::sort(touched.begin(), touched.end());
-    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
-    for (VertexId v : touched) {
-        const TetId cur = m_vertices[v].tet;
-        if (cur != kNone && m_tets[cur].alive && local_index(cur, v) >= 0) continue;
-        TetId found = kNone;
-        for (TetId t : ids)
-            if (local_index(t, v) >= 0) {
-                found = t;
-                break;
-            }
-        save_vertex(v);
-        m_vertices[v].tet = found;
-    }
+    repoint_vertices(touched, ids);
     if (created) *created = std::move(ids);
 }
 

@@ -397,39 +397,11 @@ double quadric_vertex_quality(const TetMesh& mesh, VertexId v, const Vec3& x, co
     return quadric_quality(s, x);
 }
 
-bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const OpContext& ctx,
-                   SmoothingWorkspace& ws) {
-    ws.moved = false;
-    ws.iterations = 0;
-    ws.objective_before = ws.objective_after = 0.0;
-    ws.worst_tet_before = ws.worst_tet_after = 0.0;
-    const bool star_known = ws.star_of == v;
-    ws.star_of = kNone;
-    if (!vertex_movable(mesh, v, opt.boundary)) {
-        ws.star.clear();
-        return false;
-    }
+namespace {
 
-    const auto t_start = std::chrono::steady_clock::now();
-    OpCounter* counter = ctx.stats ? &(*ctx.stats)[OpKind::smoothing] : nullptr;
-    if (counter) ++counter->attempts;
-    auto finish = [&](bool moved) {
-        if (counter) {
-            if (moved) ++counter->successes;
-            counter->seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-        }
-        ws.moved = moved;
-        return moved;
-    };
-
-    if (!star_known) mesh.vertex_star(v, ws.star);
-    if (ws.star.empty()) return finish(false);
-    gather_star(mesh, v, ws);
-    if (star_kernel_applies(ctx.quality)) ws.faces.assign(ws.opposite);
-    Setup s;
-    if (!setup_vertex(mesh, v, opt, ws, s)) return finish(false);
-
-    const QualityOptions& qo = ctx.quality;
+/// Sizes the workspace's per-function arrays for a star of `opposite` faces
+/// (six dihedral functions per tet, plus the vertex's own quadric quality).
+void size_function_arrays(SmoothingWorkspace& ws) {
     const std::size_t max_functions = 6 * ws.opposite.size() + 1;
     if (ws.values.capacity() < max_functions) {
         ws.values.reserve(max_functions);
@@ -445,118 +417,77 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
     ws.gradients.resize(max_functions);
     ws.trial_values.resize(max_functions);
     ws.trial_gradients.resize(max_functions);
+}
 
-    const Vec3 x0 = s.x0;
-    double worst_tet = 0.0;  // worst tet quality at x while worst_tet_at_x
-    bool worst_tet_at_x = true;
-    const double f0 = evaluate_functions(qo, s, x0, ws, worst_tet);
-    ws.objective_before = ws.objective_after = f0;
-    ws.worst_tet_before = ws.worst_tet_after = worst_tet;
+/// One smoothing of one vertex: the search from x0 (§3.2.1-3.2.2, or the
+/// Laplacian comparison), then the checks of the result (validity, size
+/// limits, spire guard, the caller's acceptance test) and the move.
+class VertexSmoother {
+public:
+    VertexSmoother(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const OpContext& ctx,
+                   SmoothingWorkspace& ws, const Setup& s)
+        : m_mesh(mesh), m_v(v), m_opt(opt), m_ctx(ctx), m_qo(ctx.quality), m_ws(ws), m_s(s), m_x(s.x0) {
+        m_f0 = evaluate_functions(m_qo, m_s, m_s.x0, m_ws, m_worst_tet);
+        m_f = m_f0;
+        m_ws.objective_before = m_ws.objective_after = m_f0;
+        m_ws.worst_tet_before = m_ws.worst_tet_after = m_worst_tet;
+    }
 
-    Vec3 x = x0;
-    double f = f0;
-    int hint = -1;
-    Candidate candidates[kToleranceLevels];
+    /// Searches, checks and moves the vertex; true if it moved.
+    bool run() {
+        if (m_opt.laplacian) laplacian_step();
+        else hill_climb();
+        if (!(m_f - m_f0 > accepted_gain()) || m_x == m_s.x0) return false;
+        if (!star_valid(m_x, m_ws)) return false;  // exact check: nothing inverts or degenerates
+        if (m_ctx.size_limits && !within_size_limits()) return false;
+        return move();
+    }
 
-    if (opt.laplacian) {
-        // Comparison only (§3.2, Figure 3.4): the neighbour average.
-        ws.neighbors.clear();
-        for (TetId t : ws.star)
-            for (VertexId w : mesh.tet(t))
-                if (w != v) ws.neighbors.push_back(w);
-        std::sort(ws.neighbors.begin(), ws.neighbors.end());
-        ws.neighbors.erase(std::unique(ws.neighbors.begin(), ws.neighbors.end()), ws.neighbors.end());
+private:
+    double accepted_gain() const { return std::max(kMinAcceptedGain, m_opt.min_accepted_gain); }
+
+    // Comparison only (§3.2, Figure 3.4): the neighbour average.
+    void laplacian_step() {
+        m_ws.neighbors.clear();
+        for (TetId t : m_ws.star)
+            for (VertexId w : m_mesh.tet(t))
+                if (w != m_v) m_ws.neighbors.push_back(w);
+        std::sort(m_ws.neighbors.begin(), m_ws.neighbors.end());
+        m_ws.neighbors.erase(std::unique(m_ws.neighbors.begin(), m_ws.neighbors.end()), m_ws.neighbors.end());
         Vec3 avg = Vec3::Zero();
-        for (VertexId w : ws.neighbors) avg += mesh.point(w);
-        avg /= static_cast<double>(ws.neighbors.size());
-        const Vec3 xn = project_point(s, avg);
-        const double fn = evaluate_objective(qo, s, xn, ws, f0, hint);
-        if (fn > f0) {
-            x = xn;
-            f = fn;
-            worst_tet_at_x = false;
-            ws.iterations = 1;
+        for (VertexId w : m_ws.neighbors) avg += m_mesh.point(w);
+        avg /= static_cast<double>(m_ws.neighbors.size());
+        const Vec3 xn = project_point(m_s, avg);
+        const double fn = evaluate_objective(m_qo, m_s, xn, m_ws, m_f0, m_hint);
+        if (fn > m_f0) {
+            m_x = xn;
+            m_f = fn;
+            m_worst_tet_at_x = false;
+            m_ws.iterations = 1;
         }
-    } else {
-        const double min_step = 1e-12 * s.length;
+    }
+
+    // §3.2.1-3.2.2: iterate search direction + line search while the
+    // objective (the worst function of the star) rises.
+    void hill_climb() {
         // Trust radius of the linear models (§3.2.2): how far a step may go.
         // It shrinks to the accepted step when the line search had to halve
         // and grows when a full step was accepted.
-        double trust = 0.25 * s.length;
+        m_trust = 0.25 * m_s.length;
         int small_gains = 0;
-        for (int iter = 0; iter < opt.max_iterations; ++iter) {
-            const int n = static_cast<int>(ws.values.size());
-            ws.slopes.resize(n);
-            ws.live.resize(n);
-            lowest_values(ws.values.data(), n, ws.lowest);
-            const EnvelopeLines lines{ws.values.data(), ws.gradients.data(), n, ws.lowest, ws.slopes.data(),
-                                      ws.live.data()};
-            // §3.2.1: candidate search directions, one per active-set
-            // tolerance (3%, 0.3%, ...): the min-norm point of the hull of
-            // the (projected, §3.2.4) active gradients. Each is rated by the
-            // gain the linearized functions predict (§3.2.2).
-            int num_candidates = 0;
-            double tol = opt.active_set_tolerance;
-            int previous = -1;
-            // The widest active set, once; narrower ones are subsets of it.
-            ws.near.clear();
-            {
-                const double threshold = f + tol * std::abs(f);
-                for (int i = 0; i < n; ++i)
-                    if (ws.values[i] <= threshold) ws.near.push_back(i);
-            }
-            for (int level = 0; level < kToleranceLevels; ++level, tol *= 0.1) {
-                const double threshold = level + 1 == kToleranceLevels ? f : f + tol * std::abs(f);
-                ws.active.clear();
-                for (int i : ws.near)
-                    if (ws.values[i] <= threshold) ws.active.push_back(project_vector(s, ws.gradients[i]));
-                const int na = static_cast<int>(ws.active.size());
-                if (na == previous) continue;  // the sets are nested: same size = same set
-                previous = na;
-                const Vec3 d = min_norm_point(ws.active.data(), na);
-                if (d.squaredNorm() > 0.0) {
-                    Candidate& c = candidates[num_candidates++];
-                    c.d = d;
-                    c.alpha = envelope_step(lines, d, trust / d.norm(), c.gain);
-                    c.gain -= f;
-                }
-                if (na == 1) break;  // smaller tolerances give the same set
-            }
+        for (int iter = 0; iter < m_opt.max_iterations; ++iter) {
+            const int num_candidates = search_directions();
             if (num_candidates == 0) break;  // every active hull contains the origin: optimal
-            for (int i = 1; i < num_candidates; ++i)  // best predicted gain first (insertion sort, n <= 10)
-                for (int j = i; j > 0 && candidates[j].gain > candidates[j - 1].gain; --j)
-                    std::swap(candidates[j], candidates[j - 1]);
-
-            // §3.2.2: step to where the linearized minimum stops improving,
-            // halving until the true minimum strictly improves.
-            bool improved = false;
             Vec3 xn;
-            double fn = f;
-            for (int c = 0; c < num_candidates && !improved; ++c) {
-                const Vec3& d = candidates[c].d;
-                const double dn = d.norm();
-                double alpha = candidates[c].alpha;
-                for (int h = 0; h <= opt.max_halvings; ++h) {
-                    xn = project_point(s, x + alpha * d);
-                    fn = evaluate_trial(qo, s, xn, ws, f, hint);
-                    if (fn > f) {
-                        improved = true;
-                        const double step = alpha * dn;
-                        trust = h == 0 ? std::min(std::max(trust, 2.0 * step), s.length) : step;
-                        break;
-                    }
-                    alpha *= 0.5;
-                    if (alpha * dn < min_step) break;
-                }
-            }
-            if (!improved) break;
-            ++ws.iterations;
-            const double gain = fn - f;
-            x = xn;
-            f = adopt_trial(s, x, ws, worst_tet);  // evaluate_trial stored the functions at x
+            double fn = m_f;
+            if (!line_search(num_candidates, xn, fn)) break;
+            ++m_ws.iterations;
+            const double gain = fn - m_f;
+            m_x = xn;
+            m_f = adopt_trial(m_s, m_x, m_ws, m_worst_tet);  // evaluate_trial stored the functions at x
             // Stop after two consecutive iterations with a small relative
             // gain (one may just be a poorly predicted step).
-            if (gain < opt.min_improvement * std::abs(fn)) {
+            if (gain < m_opt.min_improvement * std::abs(fn)) {
                 if (++small_gains == 2) break;
             } else {
                 small_gains = 0;
@@ -564,49 +495,164 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
         }
     }
 
-    if (!(f - f0 > std::max(kMinAcceptedGain, opt.min_accepted_gain)) || x == x0) return finish(false);
-    if (!star_valid(x, ws)) return finish(false);  // exact check: nothing inverts or degenerates
-    if (ctx.size_limits) {
-        // Size limits (§6.2): the edges at v change. If the optimum violates
-        // them, back off toward the start (halving the step) while the
-        // objective still gains; at the start every edge trivially passes.
-        mesh.vertex_neighbors(v, ws.neighbors);
-        if (!move_within_limits(mesh, *ctx.size_limits, v, x, ws.neighbors)) {
-            const double floor = f0 + std::max(kMinAcceptedGain, opt.min_accepted_gain);
-            Vec3 step = x - x0;
-            bool found = false;
-            for (int k = 0; k < 12 && !found; ++k) {
-                step *= 0.5;
-                const Vec3 xk = project_point(s, x0 + step);
-                if (xk == x0) break;
-                if (!move_within_limits(mesh, *ctx.size_limits, v, xk, ws.neighbors)) continue;
-                const double fk = evaluate_objective(qo, s, xk, ws, floor, hint);
-                if (!(fk > floor)) break;
-                if (!star_valid(xk, ws)) continue;
-                x = xk;
-                f = fk;
-                worst_tet_at_x = false;
-                found = true;
+    // §3.2.1: candidate search directions, one per active-set tolerance (3%,
+    // 0.3%, ...): the min-norm point of the hull of the (projected, §3.2.4)
+    // active gradients, each rated by the gain the linearized functions
+    // predict (§3.2.2). Returns how many, best predicted gain first.
+    int search_directions() {
+        SmoothingWorkspace& ws = m_ws;
+        const int n = static_cast<int>(ws.values.size());
+        ws.slopes.resize(n);
+        ws.live.resize(n);
+        lowest_values(ws.values.data(), n, ws.lowest);
+        const EnvelopeLines lines{ws.values.data(), ws.gradients.data(), n, ws.lowest, ws.slopes.data(), ws.live.data()};
+        int num_candidates = 0;
+        double tol = m_opt.active_set_tolerance;
+        int previous = -1;
+        // The widest active set, once; narrower ones are subsets of it.
+        ws.near.clear();
+        const double widest = m_f + tol * std::abs(m_f);
+        for (int i = 0; i < n; ++i)
+            if (ws.values[i] <= widest) ws.near.push_back(i);
+        for (int level = 0; level < kToleranceLevels; ++level, tol *= 0.1) {
+            const double threshold = level + 1 == kToleranceLevels ? m_f : m_f + tol * std::abs(m_f);
+            ws.active.clear();
+            for (int i : ws.near)
+                if (ws.values[i] <= threshold) ws.active.push_back(project_vector(m_s, ws.gradients[i]));
+            const int na = static_cast<int>(ws.active.size());
+            if (na == previous) continue;  // the sets are nested: same size = same set
+            previous = na;
+            const Vec3 d = min_norm_point(ws.active.data(), na);
+            if (d.squaredNorm() > 0.0) {
+                Candidate& c = m_candidates[num_candidates++];
+                c.d = d;
+                c.alpha = envelope_step(lines, d, m_trust / d.norm(), c.gain);
+                c.gain -= m_f;
             }
-            if (!found) {
-                ctx.size_limits->count_rejection();
-                return finish(false);
-            }
+            if (na == 1) break;  // smaller tolerances give the same set
         }
+        for (int i = 1; i < num_candidates; ++i)  // best predicted gain first (insertion sort, n <= 10)
+            for (int j = i; j > 0 && m_candidates[j].gain > m_candidates[j - 1].gain; --j)
+                std::swap(m_candidates[j], m_candidates[j - 1]);
+        return num_candidates;
     }
 
-    const double spire_ref = spire_reference(mesh, ws.star, ctx);
-    const Checkpoint cp = mesh.checkpoint();
-    mesh.move_vertex(v, x);
-    if (!spire_guard_holds(mesh, ws.star, spire_ref, ctx) || (ctx.accept && !ctx.accept(mesh, ws.star))) {
-        mesh.rollback(cp);
-        return finish(false);
+    // §3.2.2: step to where the linearized minimum stops improving, halving
+    // until the true minimum strictly improves; candidates in order.
+    bool line_search(int num_candidates, Vec3& xn, double& fn) {
+        const double min_step = 1e-12 * m_s.length;
+        for (int c = 0; c < num_candidates; ++c) {
+            const Vec3& d = m_candidates[c].d;
+            const double dn = d.norm();
+            double alpha = m_candidates[c].alpha;
+            for (int h = 0; h <= m_opt.max_halvings; ++h) {
+                xn = project_point(m_s, m_x + alpha * d);
+                fn = evaluate_trial(m_qo, m_s, xn, m_ws, m_f, m_hint);
+                if (fn > m_f) {
+                    const double step = alpha * dn;
+                    m_trust = h == 0 ? std::min(std::max(m_trust, 2.0 * step), m_s.length) : step;
+                    return true;
+                }
+                alpha *= 0.5;
+                if (alpha * dn < min_step) break;
+            }
+        }
+        return false;
     }
-    mesh.commit(cp);
-    ws.objective_after = f;
-    // evaluate_functions found the same minimum at x as tet_quality would.
-    ws.worst_tet_after = worst_tet_at_x ? worst_tet : worst_tet_quality(qo, x, ws);
-    return finish(true);
+
+    // Size limits (§6.2): the edges at v change. If the optimum violates
+    // them, back off toward the start (halving the step) while the objective
+    // still gains; at the start every edge trivially passes.
+    bool within_size_limits() {
+        const SizeLimits& limits = *m_ctx.size_limits;
+        m_mesh.vertex_neighbors(m_v, m_ws.neighbors);
+        if (move_within_limits(m_mesh, limits, m_v, m_x, m_ws.neighbors)) return true;
+        const double floor = m_f0 + accepted_gain();
+        Vec3 step = m_x - m_s.x0;
+        for (int k = 0; k < 12; ++k) {
+            step *= 0.5;
+            const Vec3 xk = project_point(m_s, m_s.x0 + step);
+            if (xk == m_s.x0) break;
+            if (!move_within_limits(m_mesh, limits, m_v, xk, m_ws.neighbors)) continue;
+            const double fk = evaluate_objective(m_qo, m_s, xk, m_ws, floor, m_hint);
+            if (!(fk > floor)) break;
+            if (!star_valid(xk, m_ws)) continue;
+            m_x = xk;
+            m_f = fk;
+            m_worst_tet_at_x = false;
+            return true;
+        }
+        limits.count_rejection();
+        return false;
+    }
+
+    // The move as a transaction: the spire guard and the caller's test see
+    // the moved star; either fails → rolled back.
+    bool move() {
+        const double spire_ref = spire_reference(m_mesh, m_ws.star, m_ctx);
+        const Checkpoint cp = m_mesh.checkpoint();
+        m_mesh.move_vertex(m_v, m_x);
+        if (!spire_guard_holds(m_mesh, m_ws.star, spire_ref, m_ctx) || (m_ctx.accept && !m_ctx.accept(m_mesh, m_ws.star))) {
+            m_mesh.rollback(cp);
+            return false;
+        }
+        m_mesh.commit(cp);
+        m_ws.objective_after = m_f;
+        // evaluate_functions found the same minimum at x as tet_quality would.
+        m_ws.worst_tet_after = m_worst_tet_at_x ? m_worst_tet : worst_tet_quality(m_qo, m_x, m_ws);
+        return true;
+    }
+
+    TetMesh& m_mesh;
+    const VertexId m_v;
+    const SmoothingOptions& m_opt;
+    const OpContext& m_ctx;
+    const QualityOptions& m_qo;
+    SmoothingWorkspace& m_ws;
+    const Setup& m_s;
+    Vec3 m_x;              // the current point
+    double m_f0 = 0.0;     // objective at x0
+    double m_f = 0.0;      // objective at m_x
+    double m_worst_tet = 0.0;     // worst tet quality at m_x while m_worst_tet_at_x
+    bool m_worst_tet_at_x = true;
+    double m_trust = 0.0;  // trust radius of the linear models
+    int m_hint = -1;       // the function that decided the last evaluation (a shortcut for the next)
+    Candidate m_candidates[kToleranceLevels];
+};
+
+}  // namespace
+
+bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const OpContext& ctx,
+                   SmoothingWorkspace& ws) {
+    ws.moved = false;
+    ws.iterations = 0;
+    ws.objective_before = ws.objective_after = 0.0;
+    ws.worst_tet_before = ws.worst_tet_after = 0.0;
+    const bool star_known = ws.star_of == v;
+    ws.star_of = kNone;
+    if (!vertex_movable(mesh, v, opt.boundary)) {
+        ws.star.clear();
+        return false;
+    }
+    const auto t_start = std::chrono::steady_clock::now();
+    OpCounter* counter = ctx.stats ? &(*ctx.stats)[OpKind::smoothing] : nullptr;
+    if (counter) ++counter->attempts;
+    auto finish = [&](bool moved) {
+        if (counter) {
+            if (moved) ++counter->successes;
+            counter->seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+        }
+        ws.moved = moved;
+        return moved;
+    };
+    if (!star_known) mesh.vertex_star(v, ws.star);
+    if (ws.star.empty()) return finish(false);
+    gather_star(mesh, v, ws);
+    if (star_kernel_applies(ctx.quality)) ws.faces.assign(ws.opposite);
+    Setup s;
+    if (!setup_vertex(mesh, v, opt, ws, s)) return finish(false);
+    size_function_arrays(ws);
+    return finish(VertexSmoother(mesh, v, opt, ctx, ws, s).run());
 }
 
 OpOutcome smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const OpContext& ctx) {

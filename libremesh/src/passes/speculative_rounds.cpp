@@ -16,7 +16,7 @@
 namespace remesh {
 
 namespace {
-// How long a helper spins for the next phase before it blocks (run_impl).
+// How long a helper spins for the next phase before it blocks (TeamSync::next).
 constexpr int kHelperSpinMicroseconds = 300;
 }  // namespace
 
@@ -149,19 +149,187 @@ bool SpeculativeRounds::commit_round(TetMesh& mesh, const CommitFn& commit, std:
     return true;
 }
 
-// The rounds. With several threads, one OpenMP region spans the whole pass:
-// thread 0 (the calling thread) runs the loop and the commit phases, the
-// others test, syncing their copies first when the previous round committed
-// something. They wait on a condition variable, not in OpenMP barriers:
-// libgomp's barriers spin (~300k iterations) before sleeping, and a thread
-// spinning through every commit phase took the CPU share of the working
-// thread on this shared machine (sched_autogroup): lshape_delaunay ran 4x
-// slower at 2 threads than at 1. The calling thread's own waits (for the
-// helpers' sync, then for their last tests) are short, so it spins for a few
-// microseconds before blocking: one sleep and wake-up per round and helper
-// (the helper's, across the commit phase) instead of four.
-void SpeculativeRounds::run_impl(TetMesh& mesh, long n, long round, const TestFn& test, const CommitFn& commit) {
+namespace {
+
+enum class Phase { test, finish };
+
+// The hand-off between the calling thread (the lead: the loop and the commit
+// phases) and the helper threads (tests). They wait on a condition
+// variable, not in OpenMP barriers: libgomp's barriers spin (~300k
+// iterations) before sleeping, and a thread spinning through every commit
+// phase took the CPU share of the working thread on this shared machine
+// (sched_autogroup): lshape_delaunay ran 4x slower at 2 threads than at 1.
+// The lead's own waits (for the helpers' sync, then for their last tests)
+// are short, so it spins for a few microseconds before blocking: one sleep
+// and wake-up per round and helper (the helper's, across the commit phase)
+// instead of four.
+class TeamSync {
+public:
+    // Lead: starts phase p for the team's helpers; `sync`: they first bring
+    // their copies up to date with the journal since the lead's checkpoint.
+    void start(int team, Phase p, bool sync) {
+        if (team <= 1) return;
+        {
+            std::lock_guard<std::mutex> lk(m_mu);
+            m_phase = p;
+            m_sync_first = sync;
+            m_to_sync.store(sync ? team - 1 : 0, std::memory_order_relaxed);
+            m_to_test.store(p == Phase::test ? team - 1 : 0, std::memory_order_relaxed);
+            m_generation.fetch_add(1, std::memory_order_release);
+        }
+        m_work_cv.notify_all();
+    }
+    // Helper: the phase after `seen` (updated), and whether to sync first.
+    Phase next(long& seen, bool& sync) {
+        // The commit phase between two test phases is short now that commits
+        // replay recorded changes (~0.2 ms per round on armadillo_large):
+        // spin that long before blocking, so that the lead rarely waits for
+        // this thread's wake-up.
+        const auto spin_end = Clock::now() + std::chrono::microseconds(kHelperSpinMicroseconds);
+        while (m_generation.load(std::memory_order_acquire) == seen && Clock::now() < spin_end) pause();
+        std::unique_lock<std::mutex> lk(m_mu);
+        m_work_cv.wait(lk, [&] { return m_generation.load(std::memory_order_relaxed) != seen; });
+        seen = m_generation.load(std::memory_order_relaxed);
+        sync = m_sync_first;
+        return m_phase;
+    }
+    void synced() { arrive(m_to_sync); }
+    void tested() { arrive(m_to_test); }
+    void await_synced() { await(m_to_sync); }
+    void await_tested() { await(m_to_test); }
+
+private:
     using Clock = std::chrono::steady_clock;
+    static void pause() {
+#if defined(__x86_64__) || defined(__i386__)
+        __builtin_ia32_pause();
+#endif
+    }
+    // Helper side: the last one of a counter wakes the lead.
+    void arrive(std::atomic<int>& counter) {
+        if (counter.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+            std::lock_guard<std::mutex> lk(m_mu);
+            m_done_cv.notify_one();
+        }
+    }
+    // Lead side: spin briefly, then block.
+    void await(std::atomic<int>& counter) {
+        const auto spin_end = Clock::now() + std::chrono::microseconds(20);
+        do {
+            if (counter.load(std::memory_order_acquire) == 0) return;
+            pause();
+        } while (Clock::now() < spin_end);
+        std::unique_lock<std::mutex> lk(m_mu);
+        m_done_cv.wait(lk, [&] { return counter.load(std::memory_order_acquire) == 0; });
+    }
+
+    std::mutex m_mu;
+    std::condition_variable m_work_cv, m_done_cv;
+    Phase m_phase = Phase::test;
+    bool m_sync_first = false;
+    std::atomic<long> m_generation{0};
+    std::atomic<int> m_to_sync{0}, m_to_test{0};  // helpers still syncing / testing
+};
+
+}  // namespace
+
+// What one pass's lead and helpers share.
+struct SpeculativeRounds::PassRun {
+    TetMesh& mesh;
+    const TestFn& test;
+    const CommitFn& commit;
+    long round;                      // candidates per round
+    TeamSync sync;
+    std::atomic<long> next_slot{0};  // the round's next untested slot
+    std::atomic<long> helper_tests{0};
+    long count = 0;                  // candidates in the current round
+    std::size_t pos = 0;             // the current round's first queue position
+    Checkpoint cp;                   // the commit phase's journal, read by the helpers' sync
+    std::exception_ptr error;
+
+    PassRun(TetMesh& m, const TestFn& t, const CommitFn& c, long r) : mesh(m), test(t), commit(c), round(r) {}
+};
+
+// Tests slots of the current round until none is left.
+void SpeculativeRounds::test_round(PassRun& run, int thread) {
+    TetMesh& m = test_mesh(run.mesh, thread);
+    long tested = 0;
+    for (long s; (s = run.next_slot.fetch_add(1, std::memory_order_relaxed)) < run.count; ++tested)
+        test_slot(m, run.test, thread, run.pos, s);
+    if (thread > 0) run.helper_tests.fetch_add(tested, std::memory_order_relaxed);
+}
+
+// A helper thread: sync its copy when asked, test, until the pass finishes.
+void SpeculativeRounds::help(PassRun& run, int thread) {
+    long seen = 0;
+    for (;;) {
+        bool sync = false;
+        const Phase p = run.sync.next(seen, sync);
+        if (sync) {
+            TetMeshInternals::assign_changes(*m_copies[static_cast<std::size_t>(thread - 1)], run.mesh, run.cp);
+            run.sync.synced();
+        }
+        if (p == Phase::finish) return;
+        test_round(run, thread);
+        run.sync.tested();
+    }
+}
+
+// Ends the commit phase's checkpoint once the helpers have read it.
+void SpeculativeRounds::close_commits(PassRun& run) {
+    if (run.cp.depth == 0) return;
+    run.sync.await_synced();  // the copies read the journal since cp
+    run.mesh.commit(run.cp);
+    run.cp = Checkpoint{};
+}
+
+// The calling thread: each round's tests (with the helpers), then its
+// commits in queue order; an exception stops the pass at the round start.
+void SpeculativeRounds::lead(PassRun& run, int team) {
+    using Clock = std::chrono::steady_clock;
+    try {
+        for (run.pos = 0; run.pos < m_queue.size(); run.pos += static_cast<std::size_t>(run.round)) {
+            const auto t0 = Clock::now();
+            ++m_timing.rounds;
+            run.count = std::min<long>(run.round, static_cast<long>(m_queue.size() - run.pos));
+            m_error.assign(static_cast<std::size_t>(run.count), nullptr);
+            run.next_slot.store(0, std::memory_order_relaxed);
+            run.sync.start(team, Phase::test, run.cp.depth > 0);
+            close_commits(run);
+            const auto t1 = Clock::now();
+            test_round(run, 0);
+            if (team > 1) run.sync.await_tested();
+            const auto t2 = Clock::now();
+            m_timing.test_seconds += std::chrono::duration<double>(t2 - t1).count();
+            // Commit phase, journalled for the sync of the copies.
+            if (team > 1) run.cp = run.mesh.checkpoint();
+            if (!commit_round(run.mesh, run.commit, run.pos, run.count)) {
+                for (const std::exception_ptr& e : m_error)
+                    if (e) std::rethrow_exception(e);
+            }
+            m_timing.serial_seconds += std::chrono::duration<double>(Clock::now() - t2).count() +
+                                       std::chrono::duration<double>(t1 - t0).count();
+        }
+        const auto t3 = Clock::now();
+        run.sync.start(team, Phase::finish, run.cp.depth > 0);  // the last sync
+        close_commits(run);
+        m_timing.serial_seconds += std::chrono::duration<double>(Clock::now() - t3).count();
+    } catch (...) {
+        run.error = std::current_exception();
+        // Helpers still testing or syncing must finish first (they read the mesh).
+        if (team > 1) {
+            run.sync.await_tested();
+            run.sync.await_synced();
+        }
+        if (run.cp.depth > 0) run.mesh.rollback_nested(run.cp);
+        run.cp = Checkpoint{};
+        run.sync.start(team, Phase::finish, false);
+    }
+}
+
+// The rounds. With several threads, one OpenMP region spans the whole pass:
+// thread 0 (the calling thread) leads, the others help (TeamSync).
+void SpeculativeRounds::run_impl(TetMesh& mesh, long n, long round, const TestFn& test, const CommitFn& commit) {
     m_timing.candidates += n;
     // Rounds of at most 1/64 of the candidates: on small meshes a round of
     // `round` candidates would cover so much of the mesh that most of them
@@ -170,140 +338,9 @@ void SpeculativeRounds::run_impl(TetMesh& mesh, long n, long round, const TestFn
     initial_queue(n);
     m_ok.resize(static_cast<std::size_t>(round));
     m_region.resize(static_cast<std::size_t>(round));
-
-    enum class Phase { test, finish };
-    std::mutex mu;
-    std::condition_variable work_cv, done_cv;
-    Phase phase = Phase::test;
-    bool sync_first = false;  // the helpers bring their copies up to date before testing
-    std::atomic<long> generation{0};
-    std::atomic<int> to_sync{0}, to_test{0};  // helpers still syncing / testing
-    std::atomic<long> next_slot{0}, helper_tests{0};
-    long count = 0;
-    std::size_t pos = 0;
-    Checkpoint cp;
-    std::exception_ptr error;
-
-    auto run_tests = [&](int thread) {
-        TetMesh& m = test_mesh(mesh, thread);
-        long tested = 0;
-        for (long s; (s = next_slot.fetch_add(1, std::memory_order_relaxed)) < count; ++tested)
-            test_slot(m, test, thread, pos, s);
-        if (thread > 0) helper_tests.fetch_add(tested, std::memory_order_relaxed);
-    };
-    // Helper side: the last one of a counter wakes the calling thread.
-    auto arrive = [&](std::atomic<int>& counter) {
-        if (counter.fetch_sub(1, std::memory_order_acq_rel) == 1) {
-            std::lock_guard<std::mutex> lk(mu);
-            done_cv.notify_one();
-        }
-    };
-    // Calling-thread side: spin briefly, then block.
-    auto await = [&](std::atomic<int>& counter) {
-        const auto spin_end = Clock::now() + std::chrono::microseconds(20);
-        do {
-            if (counter.load(std::memory_order_acquire) == 0) return;
-#if defined(__x86_64__) || defined(__i386__)
-            __builtin_ia32_pause();
-#endif
-        } while (Clock::now() < spin_end);
-        std::unique_lock<std::mutex> lk(mu);
-        done_cv.wait(lk, [&] { return counter.load(std::memory_order_acquire) == 0; });
-    };
-    auto start_phase = [&](int team, Phase p, bool sync) {
-        if (team <= 1) return;
-        {
-            std::lock_guard<std::mutex> lk(mu);
-            phase = p;
-            sync_first = sync;
-            to_sync.store(sync ? team - 1 : 0, std::memory_order_relaxed);
-            to_test.store(p == Phase::test ? team - 1 : 0, std::memory_order_relaxed);
-            generation.fetch_add(1, std::memory_order_release);
-        }
-        work_cv.notify_all();
-    };
-    auto worker = [&](int thread) {
-        long seen = 0;
-        for (;;) {
-            // The commit phase between two test phases is short now that
-            // commits replay recorded changes (~0.2 ms per round on
-            // armadillo_large): spin that long before blocking, so that the
-            // calling thread rarely waits for this thread's wake-up.
-            const auto spin_end = Clock::now() + std::chrono::microseconds(kHelperSpinMicroseconds);
-            while (generation.load(std::memory_order_acquire) == seen && Clock::now() < spin_end) {
-#if defined(__x86_64__) || defined(__i386__)
-                __builtin_ia32_pause();
-#endif
-            }
-            Phase p;
-            bool sync;
-            {
-                std::unique_lock<std::mutex> lk(mu);
-                work_cv.wait(lk, [&] { return generation.load(std::memory_order_relaxed) != seen; });
-                seen = generation.load(std::memory_order_relaxed);
-                p = phase;
-                sync = sync_first;
-            }
-            if (sync) {
-                TetMeshInternals::assign_changes(*m_copies[static_cast<std::size_t>(thread - 1)], mesh, cp);
-                arrive(to_sync);
-            }
-            if (p == Phase::finish) return;
-            run_tests(thread);
-            arrive(to_test);
-        }
-    };
-    // Ends the commit phase's checkpoint once the helpers have read it.
-    auto close_commits = [&](int team) {
-        if (cp.depth == 0) return;
-        await(to_sync);  // the copies read the journal since cp
-        mesh.commit(cp);
-        cp = Checkpoint{};
-    };
-    auto rounds = [&](int team) {
-        try {
-            for (pos = 0; pos < m_queue.size(); pos += static_cast<std::size_t>(round)) {
-                const auto t0 = Clock::now();
-                ++m_timing.rounds;
-                count = std::min<long>(round, static_cast<long>(m_queue.size() - pos));
-                m_error.assign(static_cast<std::size_t>(count), nullptr);
-                next_slot.store(0, std::memory_order_relaxed);
-                start_phase(team, Phase::test, cp.depth > 0);
-                close_commits(team);
-                const auto t1 = Clock::now();
-                run_tests(0);
-                if (team > 1) await(to_test);
-                const auto t2 = Clock::now();
-                m_timing.test_seconds += std::chrono::duration<double>(t2 - t1).count();
-                // Commit phase, journalled for the sync of the copies.
-                if (team > 1) cp = mesh.checkpoint();
-                if (!commit_round(mesh, commit, pos, count)) {
-                    for (const std::exception_ptr& e : m_error)
-                        if (e) std::rethrow_exception(e);
-                }
-                m_timing.serial_seconds += std::chrono::duration<double>(Clock::now() - t2).count() +
-                                           std::chrono::duration<double>(t1 - t0).count();
-            }
-            const auto t3 = Clock::now();
-            start_phase(team, Phase::finish, cp.depth > 0);  // the last sync
-            close_commits(team);
-            m_timing.serial_seconds += std::chrono::duration<double>(Clock::now() - t3).count();
-        } catch (...) {
-            error = std::current_exception();
-            // The pass stops at the round start. Helpers still testing or
-            // syncing must finish first (they read the mesh).
-            if (team > 1) {
-                await(to_test);
-                await(to_sync);
-            }
-            if (cp.depth > 0) mesh.rollback_nested(cp);
-            cp = Checkpoint{};
-            start_phase(team, Phase::finish, false);
-        }
-    };
-
+    PassRun run(mesh, test, commit, round);
     if (m_threads <= 1) {
-        rounds(1);
+        lead(run, 1);
     } else {
 #ifdef _OPENMP
 #pragma omp parallel num_threads(m_threads)
@@ -311,15 +348,15 @@ void SpeculativeRounds::run_impl(TetMesh& mesh, long n, long round, const TestFn
             // The runtime may give fewer threads (e.g. a nested region): the
             // team tests on the meshes it has; the result is the same.
             const int team = omp_get_num_threads();
-            if (omp_get_thread_num() == 0) rounds(team);
-            else worker(omp_get_thread_num());
+            if (omp_get_thread_num() == 0) lead(run, team);
+            else help(run, omp_get_thread_num());
         }
 #else
-        rounds(1);
+        lead(run, 1);
 #endif
     }
-    m_timing.helper_tests += helper_tests.load();
-    if (error) std::rethrow_exception(error);
+    m_timing.helper_tests += run.helper_tests.load();
+    if (run.error) std::rethrow_exception(run.error);
 }
 
 bool apply_speculative_test(TetMesh& mesh, SpeculativeRounds& spec, SpeculativeTest& t, bool stale, OpOutcome& out) {

@@ -141,7 +141,12 @@ public:
 private:
     using TestFn = std::function<bool(TetMesh&, const OpContext&, int, long, long, std::vector<VertexId>&)>;
     using CommitFn = std::function<bool(long, long, bool, bool, std::vector<VertexId>&)>;
+    struct PassRun;  // the state a pass's lead and helpers share (speculative_rounds.cpp)
     void run_impl(TetMesh& mesh, long n, long round, const TestFn& test, const CommitFn& commit);
+    void lead(PassRun& run, int team);
+    void help(PassRun& run, int thread);
+    void test_round(PassRun& run, int thread);
+    void close_commits(PassRun& run);
     void test_slot(TetMesh& mesh, const TestFn& test, int thread, std::size_t pos, long slot);
     bool commit_round(TetMesh& mesh, const CommitFn& commit, std::size_t pos, long count);
 
