@@ -194,8 +194,9 @@ void write_body(TextWriter& out, const MeshData& data) {
 
 }  // namespace
 
-MeshData read_medit(const std::string& path) {
-    const FileText text = read_file(path);
+MeshData read_medit(const std::string& path) { return read_medit_text(path, read_file(path)); }
+
+MeshData read_medit_text(const std::string& path, std::string_view text) {
     Tokenizer tk(path, text, true);
     MeshData data;
     while (tk.skip_space()) {

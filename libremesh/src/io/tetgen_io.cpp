@@ -4,6 +4,7 @@
 #include "io/text_output.hpp"
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace remesh::io {
@@ -56,8 +57,7 @@ VertexId read_vertex_ref(Tokenizer& tk, int first, long nv) {
 }
 
 /// Reads base.node into data.points / point_markers; returns the first index.
-int read_node(const std::string& path, MeshData& data) {
-    const FileText text = read_file(path);
+int read_node(const std::string& path, std::string_view text, MeshData& data) {
     Tokenizer tk(path, text, true);
     const Header h = read_header(tk, "vertices", 4, {3, 0, 0}, 3);
     const int attributes = h.fields[1];
@@ -105,8 +105,7 @@ void check_distinct(Tokenizer& tk, const VertexId* v, int n, long line, const ch
             if (v[a] == v[b]) tk.fail(line, std::string(what) + " " + std::to_string(index) + " has a repeated vertex");
 }
 
-void read_ele(const std::string& path, int first, MeshData& data) {
-    const FileText text = read_file(path);
+void read_ele(const std::string& path, std::string_view text, int first, MeshData& data) {
     Tokenizer tk(path, text, true);
     const Header h = read_header(tk, "tetrahedra", 5, {4, 0, 0}, 2);
     const int nodes = h.fields[0];
@@ -140,8 +139,7 @@ void read_ele(const std::string& path, int first, MeshData& data) {
     expect_end(tk, h.count, "tetrahedra");
 }
 
-void read_face(const std::string& path, int first, MeshData& data) {
-    const FileText text = read_file(path);
+void read_face(const std::string& path, std::string_view text, int first, MeshData& data) {
     Tokenizer tk(path, text, true);
     const Header h = read_header(tk, "faces", 4, {0, 0, 0}, 1);
     const bool markers = h.fields[0] != 0;
@@ -213,12 +211,23 @@ void write_face(TextWriter& out, const MeshData& data) {
 
 }  // namespace
 
+// Each file is read only once the previous one parsed, so that the first
+// error reported is the same as when reading them one by one.
 MeshData read_tetgen(const std::string& base) {
     MeshData data;
-    const int first = read_node(base + ".node", data);
-    read_ele(base + ".ele", first, data);
+    const int first = read_node(base + ".node", read_file(base + ".node"), data);
+    read_ele(base + ".ele", read_file(base + ".ele"), first, data);
     const std::string face = base + ".face";
-    if (is_regular_file(face)) read_face(face, first, data);
+    if (is_regular_file(face)) read_face(face, read_file(face), first, data);
+    return data;
+}
+
+MeshData read_tetgen_text(const std::string& base, std::string_view node, std::string_view ele,
+                          const std::string_view* face) {
+    MeshData data;
+    const int first = read_node(base + ".node", node, data);
+    read_ele(base + ".ele", ele, first, data);
+    if (face) read_face(base + ".face", *face, first, data);
     return data;
 }
 

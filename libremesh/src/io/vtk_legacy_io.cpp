@@ -482,11 +482,12 @@ void write_body(TextWriter& out, const MeshData& data) {
 
 }  // namespace
 
-MeshData read_vtk_legacy(const std::string& path) {
-    const FileText text = read_file(path);
+MeshData read_vtk_legacy(const std::string& path) { return read_vtk_legacy_text(path, read_file(path)); }
+
+MeshData read_vtk_legacy_text(const std::string& path, std::string_view text) {
     bool binary = false;
-    const std::size_t body = parse_header(path, text.view(), binary);
-    Tokenizer tk(path, text.view().substr(body), false, 4);
+    const std::size_t body = parse_header(path, text, binary);
+    Tokenizer tk(path, text.substr(body), false, 4);
     LegacyParser parser{tk, binary};
     parser.parse();
     if (parser.cells.points.empty()) tk.fail(tk.token_line(), "no POINTS section");
