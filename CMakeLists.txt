@@ -28,6 +28,7 @@ find_package(OpenMP)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(RemeshInstall)  # cmake --install: library, headers, remesh:: package, programs
+include(RemeshFuzz)     # REMESH_FUZZ: sanitizer coverage for tests/fuzz
 
 add_subdirectory(libremesh)
 if(REMESH_BUILD_TOOLS)
@@ -40,6 +41,11 @@ endif()
 if(REMESH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+# The fuzz targets: libFuzzer binaries with REMESH_FUZZ, else replays of
+# their corpora and past findings as tests.
+if(REMESH_FUZZ OR REMESH_BUILD_TESTS)
+  add_subdirectory(tests/fuzz)
 endif()
 if(REMESH_BUILD_BENCH)
   find_package(benchmark QUIET)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages libremesh needs. Idempotent: a fast no-op
 # when everything is present. Used by both README commands and by CI;
-# `install-deps.sh --tsan` adds what tools/tsan.sh needs.
+# `install-deps.sh --tsan` adds what tools/tsan.sh needs, `--fuzz` what
+# tools/fuzz.sh and tools/sanitize.sh need.
 set -euo pipefail
 
 PACKAGES=(
@@ -15,6 +16,12 @@ PACKAGES=(
 # synchronization); CI does not need them.
 if [ "${1:-}" = "--tsan" ]; then
   PACKAGES+=(clang libomp-dev)
+fi
+# tools/fuzz.sh builds libFuzzer targets with clang 14 (libFuzzer and the
+# ASan/UBSan runtimes are in libclang-rt-14-dev) and LLVM's OpenMP runtime;
+# tools/sanitize.sh uses the same compiler.
+if [ "${1:-}" = "--fuzz" ]; then
+  PACKAGES+=(clang-14 libclang-rt-14-dev libomp-dev)
 fi
 
 missing=()
