@@ -34,6 +34,26 @@ Motion::Motion(const MotionParameters& p, const std::vector<Vec3>& pts) : m_p(p)
     if (!(p.pinch_depth >= 0 && p.pinch_depth < 1)) throw OptionError("--pinch-depth must be in [0, 1)");
     if (!(p.stretch_factor >= 1)) throw OptionError("--stretch-factor must be >= 1");
     if (!std::isfinite(p.twist_degrees) || !std::isfinite(p.bow_amplitude)) throw OptionError("motion parameters must be finite");
+    // Finite but huge parameters (--angle 1e308, --stretch-factor 1e308)
+    // overflow mid-motion, and the mesher would reject the positions only
+    // after output was written: refused here, before anything is read.
+    if (!finite_on_box())
+        throw OptionError("motion parameters too large: the motion moves the mesh to non-finite positions");
+}
+
+// The extremes of every motion are at phase 0.5 (stretch) or 1 and, along
+// the axis, at the ends or the middle (bow): the 27 points of the bounding
+// box at halves cover them.
+bool Motion::finite_on_box() const {
+    for (int i = 0; i < 27; ++i) {
+        const Vec3 t(0.5 * (i % 3), 0.5 * (i / 3 % 3), 0.5 * (i / 9));
+        const Vec3 x = m_lo + (m_hi - m_lo).cwiseProduct(t);
+        for (const double s : {0.5, 1.0}) {
+            const Vec3 y = position(x, s);
+            if (!y.allFinite() || !rest_position(y, s).allFinite()) return false;
+        }
+    }
+    return true;
 }
 
 bool Motion::fixed(const Vec3& x) const {

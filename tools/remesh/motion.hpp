@@ -38,6 +38,7 @@ public:
 
 private:
     Vec3 map(const Vec3& x, double s, double direction) const;
+    bool finite_on_box() const;
     double axis_phase(double x_axis) const;
     double twist_angle(double u, double s) const;
     double pinch_scale(double u, double s) const;
