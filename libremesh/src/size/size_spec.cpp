@@ -62,7 +62,17 @@ SizeSpec parse(const std::string& text) {
 
 }  // namespace
 
-void check_size_spec(const std::string& spec) { (void)parse(spec); }
+// Everything that does not depend on the mesh is checked by building the
+// field with stand-ins for the mesh's extent: the lengths, the radius and
+// given ramp coordinates go through the same validation as in
+// parse_size_field, so a spec that passes here fails later only because of
+// the mesh (a flat extent along the ramp's axis).
+void check_size_spec(const std::string& spec) {
+    const SizeSpec s = parse(spec);
+    if (s.kind == SizeSpec::Kind::ramp)
+        (void)SizeField::linear_ramp(s.axis, s.c0.value_or(0.0), s.c1.value_or(1.0), s.l0, s.l1);
+    if (s.kind == SizeSpec::Kind::point) (void)SizeField::near_point(s.center, s.near, s.far, s.radius);
+}
 
 SizeField parse_size_field(const std::string& text, const TetMesh& mesh) {
     const SizeSpec s = parse(text);
