@@ -75,4 +75,13 @@ expect_error convert-bad-input "fold.node" convert "$tmp/fold.node" "$tmp/out_fo
 expect_error convert-bad-extension "out.abc" convert "$tmp/good.node" "$tmp/out.abc"
 expect_error convert-unwritable "nodir" convert "$tmp/good.node" "$tmp/nodir/sub/out.vtu"
 
+# Option values found by fuzzing (tests/fuzz, inputs in tests/data/bad/):
+# motions that overflow mid-run and size specs whose mesh-independent parts
+# are wrong are refused before anything is read or written.
+expect_error motion-overflow "motion parameters too large" deform "$tmp/good.node" -o "$tmp/out_motion" --motion bow --bow-amplitude 1e308 --prepare none
+[ -e "$tmp/out_motion" ] && { echo "FAIL deform created its output for a refused motion"; fail=1; }
+expect_error twist-overflow "motion parameters too large" deform "$tmp/good.node" -o "$tmp/out_motion" --angle -1.7e308 --prepare none
+expect_error size-ramp-equal-coordinates "--size-ramp" improve "$tmp/nosuchfile.node" -o "$tmp/out_ramp.vtu" --size-ramp y:1:2:1:1
+expect_error size-point-zero-radius "--size-point" improve "$tmp/nosuchfile.node" -o "$tmp/out_point.vtu" --size-point 0,0,0:0.1:0.2:0
+
 exit $fail
