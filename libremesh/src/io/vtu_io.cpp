@@ -23,6 +23,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cstring>
+#include <string>
+#include <string_view>
+#include <vector>
 
 namespace remesh::io {
 
@@ -165,6 +168,48 @@ void check_piece_sizes(const std::string& path) {
     }
 }
 
+/// The value of attribute `name="..."` in the tag starting at `tag` ("" if absent).
+std::string_view tag_attribute(std::string_view header, std::size_t tag, std::string_view name) {
+    const std::size_t close = header.find('>', tag);
+    const std::string_view text = header.substr(tag, close == std::string_view::npos ? close : close - tag);
+    for (std::size_t at = text.find(name); at != std::string_view::npos; at = text.find(name, at + 1)) {
+        const bool word = at > 0 && (text[at - 1] == ' ' || text[at - 1] == '\t' || text[at - 1] == '\n');
+        if (!word || text.substr(at + name.size(), 2) != "=\"") continue;
+        const std::size_t begin = at + name.size() + 2, end = text.find('"', begin);
+        return end == std::string_view::npos ? std::string_view() : text.substr(begin, end - begin);
+    }
+    return {};
+}
+
+/// VTK 9.1 dereferences a null pointer (SIGSEGV) when a CellData section
+/// holds two arrays of the same name; PointData ones are ambiguous for the
+/// size and tensor readers. Such files are refused before VTK reads them.
+void check_unique_array_names(const std::string& path, std::string_view header) {
+    for (const std::string_view section : {"CellData", "PointData"}) {
+        const std::string open = "<" + std::string(section), close = "</" + std::string(section) + ">";
+        for (std::size_t begin = header.find(open); begin != std::string_view::npos; begin = header.find(open, begin + 1)) {
+            const std::size_t end = std::min(header.find(close, begin), header.size());
+            std::vector<std::string_view> names;
+            for (std::size_t tag = header.find("<DataArray", begin); tag < end; tag = header.find("<DataArray", tag + 1)) {
+                const std::string_view name = tag_attribute(header, tag, "Name");
+                if (std::find(names.begin(), names.end(), name) != names.end())
+                    throw IoError(path, 0, "two " + std::string(section) + " arrays named '" + std::string(name) + "'");
+                names.push_back(name);
+            }
+        }
+    }
+}
+
+/// The XML before the appended data (the whole file if that does not start
+/// within the first MiB), for the checks that must run before VTK's reader.
+std::string xml_header(const std::string& path) {
+    const FileText head = read_file_head(path, 1 << 20);
+    const std::size_t appended = head.view().find("<AppendedData");
+    if (appended != std::string_view::npos) return std::string(head.view().substr(0, appended));
+    if (file_size(path) <= head.view().size()) return std::string(head.view());
+    return std::string(read_file(path).view());
+}
+
 }  // namespace
 
 MeshData read_vtu(const std::string& path) {
@@ -178,6 +223,7 @@ MeshData read_vtu(const std::string& path) {
     if (!reader->CanReadFile(path.c_str())) throw IoError(path, 0, "not a VTK XML UnstructuredGrid file");
     check_complete(path);
     check_piece_sizes(path);
+    check_unique_array_names(path, xml_header(path));
     reader->SetFileName(path.c_str());
     try {
         reader->Update();
