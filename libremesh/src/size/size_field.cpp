@@ -173,6 +173,13 @@ std::vector<double> read_text_sizes(const std::string& path, std::size_t vertice
 }
 
 
+/// a + t (b - a) for lengths a, b > 0 and t in [0, 1], never outside
+/// [min(a, b), max(a, b)]: the plain formula cancels to 0 at t = 1 when a
+/// is much larger than b (a ramp from 2e37 to 0.05 gave length 0).
+double interpolate_lengths(double a, double b, double t) {
+    return std::clamp((1.0 - t) * a + t * b, std::min(a, b), std::max(a, b));
+}
+
 double median_of(std::vector<double>& x) {
     if (x.empty()) return 0.0;
     const size_t mid = x.size() / 2;
@@ -223,7 +230,7 @@ SizeField SizeField::linear_ramp(int axis, double from, double to, double length
     SizeField f;
     f.m_f = [=](const Vec3& x) {
         const double t = std::clamp((x[axis] - from) / (to - from), 0.0, 1.0);
-        return length_from + t * (length_to - length_from);
+        return interpolate_lengths(length_from, length_to, t);
     };
     f.m_description = std::string("ramp ") + "xyz"[axis] + " " + num(length_from) + " at " + num(from) + " to " +
                       num(length_to) + " at " + num(to);
@@ -238,7 +245,7 @@ SizeField SizeField::near_point(const Vec3& center, double length_near, double l
     SizeField f;
     f.m_f = [=](const Vec3& x) {
         const double t = std::min(1.0, (x - center).norm() / radius);
-        return length_near + t * (length_far - length_near);
+        return interpolate_lengths(length_near, length_far, t);
     };
     f.m_description = "point (" + num(center.x()) + ", " + num(center.y()) + ", " + num(center.z()) + ") " +
                       num(length_near) + " to " + num(length_far) + " within " + num(radius);
