@@ -337,7 +337,9 @@ Scene parse_scene(const std::string& text, const std::string& file_name, const s
     json root;
     try {
         root = json::parse(text);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {
+        // Not only parse_error: a number beyond double's range ("1e999")
+        // is an out_of_range exception of the parser.
         throw SceneError(file_name, "", std::string("invalid JSON: ") + e.what());
     }
     const Node n{root, "", file_name};
