@@ -1,4 +1,5 @@
 #include "cli.hpp"
+#include "interrupt.hpp"
 
 #include <remesh/error.hpp>
 
@@ -48,6 +49,9 @@ int guarded(const std::function<int()>& fn) {
     } catch (const remesh::OptionError& e) {
         std::cerr << "remesh: error: " << e.what() << "\n";
         return kBadInput;
+    } catch (const Interrupted& e) {
+        std::cerr << "remesh: " << e.what() << "\n";
+        return 128 + e.signal();
     } catch (const std::bad_alloc&) {
         std::cerr << "remesh: error: out of memory\n";
         return kInternal;

@@ -1,6 +1,7 @@
 // remesh deform IN -o OUTDIR --motion ...: scripted deformation with dynamic
 // improvement at every step (reference §9.1-9.3), written as a VTU series.
 #include "cli.hpp"
+#include "interrupt.hpp"
 #include "motion.hpp"
 
 #include <remesh/dynamic.hpp>
@@ -132,7 +133,8 @@ int run_deform(const DeformArgs& a) {
         io.time_limit = a.prepare_time;
         io.quality.threads = a.threads;
         io.pass_scheduling = opt.pass_scheduling;
-        const ImproveResult ir = improve_mesh(m, io);
+        const ImproveResult ir = improve_mesh(m, io, {}, [](auto&&...) { return interrupt_signal() == 0; });
+        check_interrupted("no output written");
         if (!a.quiet)
             std::cout << std::fixed << std::setprecision(2) << "prepared the input with the static schedule: dihedral "
                       << ir.before.min_dihedral_deg << "-" << ir.before.max_dihedral_deg << " -> "
@@ -188,6 +190,7 @@ int run_deform(const DeformArgs& a) {
         mesher.set_fixed(fixed);
     }
     for (long k = 1; k <= total; ++k) {
+        check_interrupted("kept the frames and steps.csv rows of the finished steps, no deform.pvd");
         const double s = k <= a.steps ? double(k) / a.steps : double(2 * a.steps - k) / a.steps;
         std::vector<Vec3> pos(rest.size());
         for (size_t i = 0; i < rest.size(); ++i) pos[i] = motion.position(rest[i], s);

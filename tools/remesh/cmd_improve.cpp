@@ -1,5 +1,6 @@
 // remesh improve IN -o OUT [options]: static improvement (reference ch. 4).
 #include "cli.hpp"
+#include "interrupt.hpp"
 
 #include <remesh/error.hpp>
 #include <remesh/improve.hpp>
@@ -230,10 +231,11 @@ Command register_improve(CLI::App& app) {
                 const bool tty = !a->quiet && isatty(STDERR_FILENO);
                 ProgressCallback progress = [tty](const std::string&, double, const std::string& status) {
                     if (tty) std::cerr << "\r\033[K" << status << std::flush;
-                    return true;
+                    return interrupt_signal() == 0;
                 };
                 ImproveResult r = improve_mesh(mesh, o, Logger{}, progress);
                 if (tty) std::cerr << "\r\033[K";
+                check_interrupted("no output written");
                 write_mesh(a->output, mesh.to_data());
                 if (!a->stats.empty()) {
                     const std::string tmp = a->stats + ".tmp";

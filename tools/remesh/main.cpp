@@ -1,11 +1,13 @@
 // remesh: command-line front end of libremesh.
 #include "cli.hpp"
+#include "interrupt.hpp"
 
 #include <iostream>
 #include <vector>
 
 int main(int argc, char** argv) {
     using namespace remesh::cli;
+    install_signal_handlers();
     CLI::App app{"remesh: tetrahedral mesh quality, conversion and improvement (libremesh)"};
     app.require_subcommand(1);
     std::vector<Command> commands = {register_quality(app), register_convert(app), register_improve(app), register_deform(app)};
