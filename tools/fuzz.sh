@@ -6,7 +6,8 @@
 #   tools/fuzz.sh [SECONDS] [TARGET...]   # TARGET: tetgen, medit, vtu, ... (default: all)
 #
 # Each run starts from a copy of the seed corpus tests/fuzz/corpus/<target>
-# (the repository's corpus is never written) with the target's dictionary.
+# (the repository's corpus is never written) and the inputs of past findings
+# (tests/data/bad/<target>), with the target's dictionary.
 # A finding (crash, sanitizer report, timeout > 10 s, > 2 GB RSS, a single
 # allocation > 512 MB) stops that target; its input is kept in
 # build/fuzz/findings/ and the script exits 1 after the other targets ran.
@@ -48,6 +49,10 @@ for name in "${targets[@]}"; do
   corpus="$scratch/corpus/$name" work="$scratch/work/$name"
   mkdir -p "$corpus" "$work"
   cp -r "$here/tests/fuzz/corpus/$name/." "$corpus/"
+  # Past findings (tests/data/bad/<target>) seed the run too, read-only:
+  # libFuzzer writes new inputs only to the first corpus directory.
+  bad=()
+  [ -d "$here/tests/data/bad/$name" ] && bad=("$here/tests/data/bad/$name")
   dict=()
   [ -f "$here/tests/fuzz/$name.dict" ] && dict=("-dict=$here/tests/fuzz/$name.dict")
   log="$build/fuzz-$name.log"
@@ -60,7 +65,7 @@ for name in "${targets[@]}"; do
   # in its own directory.
   (cd "$work" && TMPDIR="$work" ASAN_OPTIONS="$unwind$ASAN_OPTIONS" /usr/bin/time -f '%U %S' -o "$work/time" nice -n 19 "$bin" "${dict[@]}" \
      -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512 -print_final_stats=1 \
-     -artifact_prefix="$build/findings/$name-" "$corpus" >"$log" 2>&1) || rc=$?
+     -artifact_prefix="$build/findings/$name-" "$corpus" "${bad[@]}" >"$log" 2>&1) || rc=$?
   runs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)"
   eps="$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)"
   cpu="$(tail -1 "$work/time" | awk '{printf "%.0f", $1 + $2}' 2>/dev/null || echo '?')"

@@ -84,9 +84,9 @@ expect_error motion-overflow "motion parameters too large" deform "$tmp/good.nod
 expect_error twist-overflow "motion parameters too large" deform "$tmp/good.node" -o "$tmp/out_motion" --angle -1.7e308 --prepare none
 expect_error size-ramp-equal-coordinates "--size-ramp" improve "$tmp/nosuchfile.node" -o "$tmp/out_ramp.vtu" --size-ramp y:1:2:1:1
 expect_error size-point-zero-radius "--size-point" improve "$tmp/nosuchfile.node" -o "$tmp/out_point.vtu" --size-point 0,0,0:0.1:0.2:0
-# Mesh files found by fuzzing that crashed VTK's reader or the command:
-# exit 2, and convert writes nothing.
-for f in "$DATA"/bad/vtu/*.vtu; do
+# Mesh files found by fuzzing (or made to resemble its findings: headers
+# announcing 10^12 elements): exit 2, and convert writes nothing.
+for f in "$DATA"/bad/vtu/*.vtu "$DATA"/bad/medit/*.mesh "$DATA"/bad/vtk_legacy/*.vtk; do
     expect_error "fuzz-$(basename "$f")" "$(basename "$f")" convert "$f" "$tmp/out_bad.vtk"
     [ -e "$tmp/out_bad.vtk" ] && { echo "FAIL convert wrote an output for $f"; fail=1; }
 done
