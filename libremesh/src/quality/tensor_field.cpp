@@ -159,6 +159,27 @@ const char* kSpecForms =
     "stretch:AXIS:S, scale-center[:X,Y,Z], sink[:X,Y,Z], swirl[:X,Y,Z], sine[:along|normal[:S[:A[:L]]]], "
     "matrix:XX,YY,ZZ,XY,YZ,XZ, or a file of per-vertex tensors";
 
+/// A built-in field must be SPD wherever the library evaluates it on the
+/// mesh: at the vertices, edge midpoints (lengths) and barycenters
+/// (quality). Valid parameters can still leave that range on a given mesh
+/// (a sink centred 1e307 away: anisotropy beyond what a double resolves).
+TensorField checked_on(TensorField field, const MeshData& mesh, const std::string& spec) {
+    auto check = [&](const Vec3& x) {
+        const std::string why = tensor_problem(field(x));
+        if (!why.empty()) throw OptionError("tensor '" + spec + "' is " + why + " at " + point_text(x) + " of the mesh");
+    };
+    for (const Vec3& x : mesh.points) check(x);
+    for (const TetVertices& t : mesh.tets) {
+        Vec3 sum = Vec3::Zero();
+        for (int a = 0; a < 4; ++a) {
+            sum += mesh.points[t[a]];
+            for (int b = a + 1; b < 4; ++b) check(0.5 * (mesh.points[t[a]] + mesh.points[t[b]]));
+        }
+        check(0.25 * sum);
+    }
+    return field;
+}
+
 }  // namespace
 
 std::string tensor_problem(const Mat3& E) {
@@ -199,7 +220,7 @@ TensorField TensorField::scale_center(const Vec3& center) {
     if (!center.allFinite()) throw OptionError("tensor scale-center: the center must be finite");
     TensorField f;
     // §7.2, Fig. 7.1c: S_c(x) = 1 / (|x| + 0.5), E_c = S_c I.
-    f.m_f = [center](const Vec3& x) { return Mat3(Mat3::Identity() / ((x - center).norm() + 0.5)); };
+    f.m_f = [center](const Vec3& x) { return Mat3(Mat3::Identity() / ((x - center).stableNorm() + 0.5)); };
     f.m_description = "scale-center " + point_text(center);
     return f;
 }
@@ -210,7 +231,7 @@ TensorField TensorField::sink(const Vec3& center) {
     // §7.2, Fig. 7.2b: S_s = 1 + sqrt|x|, E = [u_r u_s u_t] diag(1, S_s, S_s) [..]ᵀ.
     f.m_f = [center](const Vec3& x) {
         const Vec3 r = x - center;
-        const double n = r.norm();
+        const double n = r.stableNorm();  // no overflow for far centers
         const double s = 1.0 + std::sqrt(n);
         if (!(n > 0)) return Mat3(Mat3::Identity());
         return axial(r / n, 1.0, s);
@@ -225,7 +246,7 @@ TensorField TensorField::swirl(const Vec3& center) {
     // §7.2, Fig. 7.2c: diag(S_s, 1, 1) in the radial basis.
     f.m_f = [center](const Vec3& x) {
         const Vec3 r = x - center;
-        const double n = r.norm();
+        const double n = r.stableNorm();  // no overflow for far centers
         const double s = 1.0 + std::sqrt(n);
         if (!(n > 0)) return Mat3(Mat3::Identity());
         return axial(r / n, s, 1.0);
@@ -321,9 +342,9 @@ TensorField parse_tensor_field(const std::string& spec, const MeshData& mesh) {
         if (!(s > 0)) throw OptionError("tensor '" + spec + "': the factor must be positive, got '" + p[2] + "'");
         return TensorField::stretch(axis, s);
     }
-    if (kind == "scale-center") return TensorField::scale_center(center("scale-center"));
-    if (kind == "sink") return TensorField::sink(center("sink"));
-    if (kind == "swirl") return TensorField::swirl(center("swirl"));
+    if (kind == "scale-center") return checked_on(TensorField::scale_center(center("scale-center")), mesh, spec);
+    if (kind == "sink") return checked_on(TensorField::sink(center("sink")), mesh, spec);
+    if (kind == "swirl") return checked_on(TensorField::swirl(center("swirl")), mesh, spec);
     if (kind == "sine") {
         if (p.size() > 5) throw OptionError("tensor '" + spec + "': expected sine[:along|normal[:S[:A[:L]]]]");
         bool along = true;
@@ -337,7 +358,7 @@ TensorField parse_tensor_field(const std::string& spec, const MeshData& mesh) {
         const double l = p.size() > 4 ? spec_number(p[4], spec, "wavelength") : 1.0;
         if (!(s > 0)) throw OptionError("tensor '" + spec + "': the stretch must be positive");
         if (!(l > 0)) throw OptionError("tensor '" + spec + "': the wavelength must be positive");
-        return TensorField::sine(s, a, l, along);
+        return checked_on(TensorField::sine(s, a, l, along), mesh, spec);
     }
     if (kind == "matrix") {
         if (p.size() != 2) throw OptionError("tensor '" + spec + "': expected matrix:XX,YY,ZZ,XY,YZ,XZ (or 9 numbers)");
