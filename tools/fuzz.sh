@@ -13,8 +13,18 @@
 # build/fuzz/findings/ and the script exits 1 after the other targets ran.
 # Figures (runs, exec/s, seconds) are printed and appended to
 # build/fuzz/fuzz-stats.tsv.
+#   tools/fuzz.sh --stats                 # totals per target from build/fuzz/fuzz-stats.tsv
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+if [ "${1:-}" = "--stats" ]; then
+  # Executions per CPU second: libFuzzer's exec/s is per wall second, which
+  # on a shared machine says more about the load than about the target.
+  printf '%-12s %5s %10s %7s %12s %s\n' target runs execs "CPU s" "execs/CPU s" findings
+  awk -F'\t' 'NR > 1 { runs[$2] += $4; cpu[$2] += $6; n[$2]++; if ($7 != "ok") f[$2]++ }
+    END { for (t in runs) printf "%-12s %5d %10d %7d %12.0f %d\n", t, n[t], runs[t], cpu[t], cpu[t] ? runs[t] / cpu[t] : 0, f[t] }' \
+    "$here/build/fuzz/fuzz-stats.tsv" | sort
+  exit 0
+fi
 seconds=60
 if [ $# -gt 0 ] && [[ "$1" =~ ^[0-9]+$ ]]; then seconds="$1"; shift; fi
 "$here/tools/install-deps.sh" --fuzz
