@@ -3,6 +3,7 @@
 # line where there is one), and no output file left behind.
 set -u
 REMESH="$1"
+DATA="$2"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 fail=0
@@ -74,5 +75,20 @@ expect_error convert-bad-input "fold.node" convert "$tmp/fold.node" "$tmp/out_fo
 [ -e "$tmp/out_fold.vtu" ] && { echo "FAIL convert left a partial output"; fail=1; }
 expect_error convert-bad-extension "out.abc" convert "$tmp/good.node" "$tmp/out.abc"
 expect_error convert-unwritable "nodir" convert "$tmp/good.node" "$tmp/nodir/sub/out.vtu"
+
+# Option values found by fuzzing (tests/fuzz, inputs in tests/data/bad/):
+# motions that overflow mid-run and size specs whose mesh-independent parts
+# are wrong are refused before anything is read or written.
+expect_error motion-overflow "motion parameters too large" deform "$tmp/good.node" -o "$tmp/out_motion" --motion bow --bow-amplitude 1e308 --prepare none
+[ -e "$tmp/out_motion" ] && { echo "FAIL deform created its output for a refused motion"; fail=1; }
+expect_error twist-overflow "motion parameters too large" deform "$tmp/good.node" -o "$tmp/out_motion" --angle -1.7e308 --prepare none
+expect_error size-ramp-equal-coordinates "--size-ramp" improve "$tmp/nosuchfile.node" -o "$tmp/out_ramp.vtu" --size-ramp y:1:2:1:1
+expect_error size-point-zero-radius "--size-point" improve "$tmp/nosuchfile.node" -o "$tmp/out_point.vtu" --size-point 0,0,0:0.1:0.2:0
+# Mesh files found by fuzzing (or made to resemble its findings: headers
+# announcing 10^12 elements): exit 2, and convert writes nothing.
+for f in "$DATA"/bad/vtu/*.vtu "$DATA"/bad/medit/*.mesh "$DATA"/bad/vtk_legacy/*.vtk; do
+    expect_error "fuzz-$(basename "$f")" "$(basename "$f")" convert "$f" "$tmp/out_bad.vtk"
+    [ -e "$tmp/out_bad.vtk" ] && { echo "FAIL convert wrote an output for $f"; fail=1; }
+done
 
 exit $fail
