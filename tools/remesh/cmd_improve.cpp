@@ -83,15 +83,18 @@ void check_size_options(const ImproveArgs& a) {
     if (a.no_tensor_sizes && a.tensor.empty()) throw OptionError("--no-tensor-sizes needs --tensor");
     if (a.tensor_stages != 1 && a.tensor.empty()) throw OptionError("--tensor-stages needs --tensor");
     if (!a.size_array.empty() && a.size_field.empty()) throw OptionError("--size-array needs --size-field FILE.vtu");
+    // The lambdas capture copies: C++17 does not let a lambda capture a
+    // structured binding (GCC accepts it, clang rejects it).
     for (const auto& [flag, value] : {std::pair{"--size", a.size}, {"--size-ramp", a.size_ramp}, {"--size-point", a.size_point}})
-        if (!value.empty()) with_flag(flag, [&] { check_size_spec(size_spec(flag, value)); });
+        if (!value.empty()) with_flag(flag, [&, flag = flag, value = value] { check_size_spec(size_spec(flag, value)); });
 }
 
 // Builds the size field of the options for `mesh` (empty if none).
 SizeField make_size_field(const ImproveArgs& a, const TetMesh& mesh) {
     if (!a.size_field.empty()) return load_size_field(a.size_field, mesh.to_data(), a.size_array);
+    // Copies in the captures, as in check_size_options.
     for (const auto& [flag, value] : {std::pair{"--size", a.size}, {"--size-ramp", a.size_ramp}, {"--size-point", a.size_point}})
-        if (!value.empty()) return with_flag(flag, [&] { return parse_size_field(size_spec(flag, value), mesh); });
+        if (!value.empty()) return with_flag(flag, [&, flag = flag, value = value] { return parse_size_field(size_spec(flag, value), mesh); });
     return {};
 }
 
