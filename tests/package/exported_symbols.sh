@@ -6,12 +6,15 @@
 set -euo pipefail
 lib=$1; include=$2
 command -v nm >/dev/null || { echo "nm not found"; exit 77; }
-names=$(nm -D --defined-only -C "$lib" | sed -n 's/^[0-9a-f]* [A-Za-z] //p' |
+# Strong definitions only (code, data, ifuncs): weak ones are template and
+# inline instantiations, which unoptimized builds emit for std:: containers
+# of exported classes' members.
+names=$(nm -D --defined-only -C "$lib" | sed -n 's/^[0-9a-f]* [TDBRi] //p' |
         grep -E '^(typeinfo (name )?for |vtable for )?remesh::' |
         sed -E 's/^(typeinfo (name )?for |vtable for )//; s/\(.*//; s/\[abi:cxx11\]//' | sort -u)
 [ -n "$names" ] || { echo "no remesh:: symbol exported by $lib"; exit 1; }
 bad=0
-for n in $names; do
+while IFS= read -r n; do
     # remesh::TetMesh::from_data → the class TetMesh and the member from_data;
     # a free function remesh::improve_mesh → improve_mesh. Private members of
     # exported classes are exported with them: the class's name suffices.
@@ -21,13 +24,13 @@ for n in $names; do
         echo "exported but not public: $n"
         bad=1
     fi
-done
+done <<<"$names"
 for internal in SpeculativeRounds smooth_vertex replace_tets_checked topological_pass pass_settings star_sine_trial; do
-    if printf '%s\n' $names | grep -qw -- "$internal"; then
+    if grep -qw -- "$internal" <<<"$names"; then
         echo "internal symbol exported: $internal"
         bad=1
     fi
 done
-count=$(printf '%s\n' $names | wc -l)
+count=$(wc -l <<<"$names")
 [ $bad = 0 ] && echo "OK: $count exported remesh:: names, all declared in $include/remesh"
 exit $bad
