@@ -5,24 +5,16 @@
 # 2 % of the frames out of bounds, exit 0, a substeps column in steps.csv;
 # the consistency checker runs after every step (--check).
 # Plus the README's twist example (bar_delaunay, 90 steps and back).
-#
-# The 360° twists of the compact meshes (cube1k, lshape_delaunay, ball2k) in
-# 8 steps hold no inverted tet, but lshape_delaunay's repair ends 4 of its 16
-# frames just outside the bounds (9.0°-9.9°): for these rows the
-# out-of-bounds allowance is OOB_TWIST frames (figures in docs/performance.md,
-# "Dynamic robustness matrix").
 set -u
-OOB_TWIST=4
 REMESH="$1"; DATA="$2"
 tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
 fail=0
 run() {  # name mesh args...
     local name="$1" mesh="$2"; shift 2
     "$REMESH" deform "$DATA/$mesh.node" -o "$tmp/$name" --return --check --quiet "$@"; local rc=$?
-    /usr/bin/python3 - "$REMESH" "$tmp/$name" "$name" "$rc" "${OOB_ALLOWED:-}" <<'PY' || fail=1
+    /usr/bin/python3 - "$REMESH" "$tmp/$name" "$name" "$rc" <<'PY' || fail=1
 import csv, glob, json, os, subprocess, sys
 remesh, out, name, rc = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
-oob_allowed = int(sys.argv[5]) if sys.argv[5] else None
 assert rc == 0, "%s: deform exit %d" % (name, rc)
 rows = list(csv.DictReader(open(os.path.join(out, "steps.csv"))))
 frames = sorted(glob.glob(os.path.join(out, "step_*.vtu")))[1:]
@@ -36,8 +28,7 @@ for f in frames:
     oob += q["min_dihedral"] < 10 - 1e-9 or q["max_dihedral"] > 170 + 1e-9
 substeps = sum(int(r["substeps"]) for r in rows)
 assert inverted == 0, "%s: %d frames with inverted tets" % (name, inverted)
-limit = 0.02 * len(frames) if oob_allowed is None else oob_allowed
-assert oob <= limit, "%s: %d of %d frames out of 10-170" % (name, oob, len(frames))
+assert oob <= 0.02 * len(frames), "%s: %d of %d frames out of 10-170" % (name, oob, len(frames))
 print("ok   %-22s %3d frames, 0 inverted, %d out of bounds, %d sub-steps, remeshed %.2f%%" % (
     name, len(frames), oob, substeps, 100 * float(rows[-1]["remeshed_volume_cumulative"])))
 PY
@@ -46,11 +37,7 @@ PY
 run readme_twist bar_delaunay --motion twist --steps 90
 for mesh in bar_delaunay cube1k lshape_delaunay ball2k; do
     for motion in twist pinch stretch bow; do
-        if [ "$motion" = twist ] && [ "$mesh" != bar_delaunay ]; then
-            OOB_ALLOWED=$OOB_TWIST run "$mesh-$motion" "$mesh" --motion "$motion" --steps 8  # see the header
-        else
-            run "$mesh-$motion" "$mesh" --motion "$motion" --steps 8
-        fi
+        run "$mesh-$motion" "$mesh" --motion "$motion" --steps 8
     done
 done
 exit $fail

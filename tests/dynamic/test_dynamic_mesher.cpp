@@ -126,9 +126,11 @@ TEST_CASE("DynamicMesher: transfer maps are partitions of unity and conserve int
     REQUIRE(repaired_steps > 0);  // the motion really broke tets
 }
 
-TEST_CASE("DynamicMesher: fixed vertices and the tets between them are never touched", "[dynamic]") {
+TEST_CASE("DynamicMesher: fixed vertices stay; the tets between them only with keep_fixed_tets", "[dynamic]") {
     DynamicOptions o;  // defaults: quadric boundary, 10-170 degrees
     o.check_each_step = true;
+    o.keep_fixed_tets = GENERATE(true, false);
+    INFO("keep_fixed_tets " << o.keep_fixed_tets);
     DynamicMesher mesher(bar(4), o);
     std::vector<Vec3> rest = mesher.mesh().points;
     auto fixed_of = [&](const std::vector<Vec3>& r) {
@@ -165,7 +167,7 @@ TEST_CASE("DynamicMesher: fixed vertices and the tets between them are never tou
                 for (const Vec3& p : pos) found = found || (p - r.mesh.points[i]).norm() == 0.0;
                 REQUIRE(found);
             }
-        REQUIRE(frozen_tets(r.mesh, r.fixed) == frozen0);
+        if (o.keep_fixed_tets) REQUIRE(frozen_tets(r.mesh, r.fixed) == frozen0);
         if (r.stats.inverted_before == 0) REQUIRE(r.stats.inverted_after == 0);
         if (r.stats.inverted_after > 0) REQUIRE(r.status == StepStatus::inverted_input);
         if (r.status == StepStatus::repaired || r.status == StepStatus::unchanged) {
@@ -176,6 +178,49 @@ TEST_CASE("DynamicMesher: fixed vertices and the tets between them are never tou
         std::vector<std::uint8_t> f = fixed_of(rest);
         for (size_t i = 0; i < f.size(); ++i) f[i] = f[i] || r.fixed[i];
         mesher.set_fixed(f);
+    }
+}
+
+TEST_CASE("DynamicMesher: a bad tet between fixed vertices is flipped away unless keep_fixed_tets", "[dynamic]") {
+    // A clamped region whose own tets leave the bounds: an interior vertex
+    // of the clamp pushed most of the way to the far face of one of its
+    // tets. Nothing there can be smoothed; only flips of tets between fixed
+    // vertices can repair it.
+    MeshData m = bar(8);  // Kuhn cells 0.375 x 0.125 x 0.125
+    const int centre = [&] {  // inside the clamp x <= 0.75, with all its neighbours
+        for (size_t i = 0; i < m.points.size(); ++i)
+            if ((m.points[i] - Vec3(0.375, 0.5, 0.5)).norm() < 1e-12) return static_cast<int>(i);
+        return -1;
+    }();
+    REQUIRE(centre >= 0);
+    const auto star_tet = std::find_if(m.tets.begin(), m.tets.end(), [&](const auto& v) {
+        return std::find(v.begin(), v.end(), centre) != v.end();
+    });
+    Vec3 far_face = Vec3::Zero();
+    for (int x : *star_tet)
+        if (x != centre) far_face += m.points[x] / 3.0;
+    m.points[centre] += 0.85 * (far_face - m.points[centre]);
+    REQUIRE(dihedral_extreme(m, true) < 10.0);
+    for (size_t t = 0; t < m.tets.size(); ++t) REQUIRE(signed_volume(m, static_cast<int>(t)) > 0.0);
+    std::vector<std::uint8_t> fixed(m.points.size());
+    for (size_t i = 0; i < m.points.size(); ++i) fixed[i] = m.points[i].x() <= 0.75 + 1e-12;
+
+    DynamicOptions o;
+    o.check_each_step = true;
+    o.keep_fixed_tets = GENERATE(false, true);
+    INFO("keep_fixed_tets " << o.keep_fixed_tets);
+    DynamicMesher mesher(m, o);
+    mesher.set_fixed(fixed);
+    const StepResult r = mesher.step(m.points);
+    REQUIRE(r.stats.inverted_after == 0);
+    for (size_t i = 0; i < r.mesh.points.size(); ++i)
+        if (r.fixed[i]) REQUIRE(std::find(m.points.begin(), m.points.end(), r.mesh.points[i]) != m.points.end());
+    if (o.keep_fixed_tets) {
+        REQUIRE(dihedral_extreme(r.mesh, true) < 10.0);
+    } else {
+        REQUIRE(r.status == StepStatus::repaired);
+        REQUIRE(dihedral_extreme(r.mesh, true) >= 10.0 - 1e-9);
+        REQUIRE(dihedral_extreme(r.mesh, false) <= 170.0 + 1e-9);
     }
 }
 

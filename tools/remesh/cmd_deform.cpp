@@ -32,7 +32,7 @@ struct DeformArgs {
     std::string prepare = "static", passes = "auto";
     double prepare_time = 120;
     int steps = 90, every = 1, max_substeps = DynamicOptions{}.max_substeps;
-    bool back = false, quiet = false, no_vtu = false, check = false;
+    bool back = false, quiet = false, no_vtu = false, check = false, keep_fixed_tets = false;
     int threads = 0;
     double min_angle = 10, max_angle = 170, min_volume_length = DynamicOptions{}.advanced.min_volume_length;
     double angle = 360, fixed_fraction = 0.25, pinch_depth = 0.5, stretch_factor = 5, bow_amplitude = 0.25;
@@ -115,6 +115,7 @@ int run_deform(const DeformArgs& a) {
     opt.schedule = parse_schedule(a.schedule);
     opt.boundary.mode = parse_boundary_mode(a.boundary);
     opt.check_each_step = a.check;
+    opt.keep_fixed_tets = a.keep_fixed_tets;
     opt.parallel.threads = a.threads;
     opt.parallel.scheduling = pass_scheduling(a.passes);
     opt.max_substeps = a.max_substeps;
@@ -283,6 +284,8 @@ Command register_deform(CLI::App& app) {
     sub->add_option("--min-volume-length", a->min_volume_length,
                     "Spire guard: repairs create no tet with a volume-length measure below this (0: off)")
         ->capture_default_str();
+    sub->add_flag("--keep-fixed-tets", a->keep_fixed_tets,
+                  "Never flip the tets between fixed vertices (by default a repair may, keeping them in bounds)");
     sub->add_option("--every", a->every, "Write a VTU every this many steps")->capture_default_str();
     sub->add_flag("--no-vtu", a->no_vtu, "Write only steps.csv");
     sub->add_flag("--check", a->check, "Run the consistency checker after every step");

@@ -114,6 +114,15 @@ struct DynamicOptions {
     /// stay inverted. 1 = no sub-steps (the positions are applied at once;
     /// also what DynamicSchedule::none does, having no repair to run).
     int max_substeps = 32;
+    /// Fixed vertices are never smoothed, contracted or swallowed by a
+    /// cavity. The tets between four fixed vertices (a clamped region) are
+    /// left alone while they hold the bounds, but a repair may flip them when
+    /// a bad tet against the clamp needs it (its fixed face can change no
+    /// other way) or when one is out of bounds itself; no tet between fixed
+    /// vertices is ever created outside the bounds. true: never remove such a
+    /// tet (§9.1's experiment; tets against a clamp may then stay out of
+    /// bounds — docs/architecture.md, "Tets against a clamp").
+    bool keep_fixed_tets = false;
     bool transfer_maps = true;     ///< compute the transfer maps (costs time proportional to the remeshed region)
     bool check_each_step = false;  ///< run the consistency checker after every step (debug; O(mesh))
     DynamicTuning advanced{};      ///< the repair's tuning knobs

@@ -191,9 +191,10 @@ public:
     JournalChanges changes_since(const Checkpoint& cp) const;
 
     /// Removals of protected tets still in the journal while the dynamic
-    /// mesher protects its frozen regions (ch. 9: "fixed-region tets are never
-    /// touched"); an operation's acceptance test rejects the operation while
-    /// the count is non-zero, and its rollback clears it. 0 otherwise.
+    /// mesher protects its fixed vertices (and, if asked, the tets between
+    /// them: DynamicOptions::keep_fixed_tets); an operation's acceptance test
+    /// rejects the operation while the count is non-zero, and its rollback
+    /// clears it. 0 otherwise.
     long protected_removals() const { return m_protected_removals; }
 
 
@@ -255,16 +256,21 @@ private:
     std::vector<Vec3> m_saved_points;
     int m_depth = 0;
     bool m_protect_fixed = false;
+    bool m_protect_frozen_tets = false;
     long m_protected_removals = 0;
 
     friend class MeshPatch;         // src/core/mesh_patch.hpp: records and replays journalled changes
     friend class TetMeshInternals;  // src/core/tet_mesh_internals.hpp: the parallel and dynamic code's access
 
     // Reached through TetMeshInternals only.
-    /// While on, replace_tets journals every removed tet whose four vertices
-    /// are all fixed, or that takes a fixed vertex out of the mesh (a cavity
-    /// swallowing it), and protected_removals() counts those entries.
-    void set_protect_fixed_tets(bool on) { m_protect_fixed = on; }
+    /// While on, replace_tets journals every removed tet that takes a fixed
+    /// vertex out of the mesh (a cavity swallowing it) — and, with
+    /// frozen_tets too, every removed tet whose four vertices are all fixed —
+    /// and protected_removals() counts those entries.
+    void set_protect_fixed(bool on, bool frozen_tets) {
+        m_protect_fixed = on;
+        m_protect_frozen_tets = on && frozen_tets;
+    }
     /// Makes this mesh a copy of src's state (everything bit_identical
     /// compares, plus the frozen-region protection flag and count) without
     /// src's journal. This mesh's journal must be closed. Reuses this mesh's

@@ -32,7 +32,7 @@ public:
     void clear();
 
     /// False if the change cannot be replayed: it journalled a removal that the
-    /// frozen-region protection counts (TetMesh::set_protect_fixed_tets).
+    /// frozen-region protection counts (TetMesh::set_protect_fixed).
     bool replayable() const { return m_replayable; }
 
     /// The vertices whose neighbourhood the change rewrites: those of the tets

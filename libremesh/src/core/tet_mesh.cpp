@@ -509,6 +509,7 @@ void TetMesh::assign_state(const TetMesh& src) {
     m_free_tets = src.m_free_tets;
     m_free_vertices = src.m_free_vertices;
     m_protect_fixed = src.m_protect_fixed;
+    m_protect_frozen_tets = src.m_protect_frozen_tets;
     m_protected_removals = src.m_protected_removals;
 }
 
@@ -545,6 +546,7 @@ void TetMesh::assign_changes(const TetMesh& src, const Checkpoint& cp) {
     m_free_tets = src.m_free_tets;
     m_free_vertices = src.m_free_vertices;
     m_protect_fixed = src.m_protect_fixed;
+    m_protect_frozen_tets = src.m_protect_frozen_tets;
     m_protected_removals = src.m_protected_removals;
 }
 
@@ -883,7 +885,7 @@ void TetMesh::note_protected_removals(const std::vector<TetId>& old_tets, const 
     };
     for (TetId t : old_tets) {
         const auto& v = m_tets[t].v;
-        const bool frozen = std::all_of(v.begin(), v.end(), [&](VertexId x) { return m_vertices[x].data.fixed; });
+        const bool frozen = m_protect_frozen_tets && std::all_of(v.begin(), v.end(), [&](VertexId x) { return m_vertices[x].data.fixed; });
         // A fixed vertex that no new tet keeps would leave the mesh.
         const bool drops_fixed = std::any_of(v.begin(), v.end(), [&](VertexId x) { return m_vertices[x].data.fixed && !kept(x); });
         if (frozen || drops_fixed) {

@@ -12,8 +12,9 @@ public:
     static void assign_state(TetMesh& dst, const TetMesh& src) { dst.assign_state(src); }
     /// TetMesh::assign_changes: dst goes from src's state at cp to src's current state.
     static void assign_changes(TetMesh& dst, const TetMesh& src, const Checkpoint& cp) { dst.assign_changes(src, cp); }
-    /// Frozen-region protection (ch. 9), counted by TetMesh::protected_removals.
-    static void set_protect_fixed_tets(TetMesh& mesh, bool on) { mesh.set_protect_fixed_tets(on); }
+    /// Protection of fixed vertices (and of the tets between them),
+    /// counted by TetMesh::protected_removals.
+    static void set_protect_fixed(TetMesh& mesh, bool on, bool frozen_tets) { mesh.set_protect_fixed(on, frozen_tets); }
 };
 
 }  // namespace remesh

@@ -171,9 +171,9 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
         OpContext ctx = operation_context(opt.quality, opt.boundary, opt.parallel.threads);
         ctx.stats = &stats;
         ctx.logger = &log;
-        // §9.1: tets whose four vertices are fixed (a clamped region) are
-        // never touched — so none may be created outside the bounds either:
-        // no later repair could fix it.
+        // A tet between four fixed vertices (a clamped region) can only be
+        // repaired by flips — never by smoothing — and not at all under
+        // keep_fixed_tets: none may be created outside the bounds.
         ctx.accept = [b = bound](const TetMesh& m, const std::vector<TetId>& created) {
             if (m.protected_removals() != 0) return false;
             for (TetId t : created) {
@@ -192,7 +192,7 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
     DynamicScheduleOptions schedule_options() const {
         // Cavities may swallow free vertices (left isolated, as in the static
         // schedule); a cavity that would swallow a fixed vertex is refused by
-        // the protection of fixed regions (TetMesh internals: protect_fixed_tets).
+        // the protection of fixed vertices (TetMesh internals: set_protect_fixed).
         DynamicScheduleOptions s;
         s.bound = bound;
         s.passes = pass_settings(opt.boundary, opt.operations);
@@ -262,7 +262,7 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
         ClassificationOptions boundary;
         boundary.threads = opt.parallel.threads;
         classify_boundary(mesh, boundary);
-        TetMeshInternals::set_protect_fixed_tets(mesh, true);
+        TetMeshInternals::set_protect_fixed(mesh, true, opt.keep_fixed_tets);
         const Checkpoint cp = mesh.checkpoint();
         OpStatistics stats;
         bool repaired = true;
@@ -274,20 +274,20 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
             // Then the step keeps the given mesh (failed, input intact);
             // with valid input this is a library bug and is rethrown.
             mesh.rollback_nested(cp);
-            TetMeshInternals::set_protect_fixed_tets(mesh, false);
+            TetMeshInternals::set_protect_fixed(mesh, false, false);
             if (s.before.inverted == 0) throw;
             log.warning(std::string("repair around inverted tets abandoned: ") + e.what());
             repaired = false;
         } catch (...) {
             mesh.rollback_nested(cp);  // the step's input state, then the caller sees the error
-            TetMeshInternals::set_protect_fixed_tets(mesh, false);
+            TetMeshInternals::set_protect_fixed(mesh, false, false);
             throw;
         }
         if (repaired) {
             s.region = find_remeshed_region(mesh, mesh.changes_since(cp));
             mesh.commit(cp);
         }
-        TetMeshInternals::set_protect_fixed_tets(mesh, false);
+        TetMeshInternals::set_protect_fixed(mesh, false, false);
         s.after = scan(mesh, bound, opt.parallel.threads);
         return s;
     }
