@@ -155,6 +155,34 @@ TEST_CASE("DynamicMesher: a step that would invert tets goes in safe sub-steps",
     REQUIRE(r2.stats.substeps == r.stats.substeps);
 }
 
+TEST_CASE("DynamicMesher: valid targets are taken in one sub-step, whatever the straight line crosses",
+          "[dynamic][substeps]") {
+    // A rigid half turn about the bar's axis: on the straight line every
+    // point passes through the axis at t = 1/2, where every tet is flat, but
+    // at the targets every tet is the same as before. A simulator's own step
+    // is like this — valid at its end — and must come back as given.
+    DynamicOptions o;
+    o.check_each_step = true;
+    DynamicMesher mesher(bar(4), o);
+    const MeshData input = mesher.mesh();
+    std::vector<Vec3> pos(input.points.size());
+    for (size_t i = 0; i < pos.size(); ++i) {
+        const Vec3& p = input.points[i];
+        pos[i] = Vec3(p.x(), 1.0 - p.y(), 1.0 - p.z());
+    }
+    {
+        const TetMesh m = TetMesh::from_data(input);
+        std::vector<Vec3> d(pos.size());
+        for (size_t i = 0; i < pos.size(); ++i) d[i] = pos[i] - input.points[i];
+        REQUIRE(first_collapse(m, d, 0.0, 1).fraction <= 1.0);
+    }
+    const StepResult r = mesher.step(pos);
+    REQUIRE(r.stats.substeps == 1);
+    REQUIRE(r.status == StepStatus::unchanged);
+    REQUIRE(r.mesh.tets == input.tets);
+    REQUIRE(r.mesh.points == pos);
+}
+
 TEST_CASE("DynamicMesher: with one sub-step an inverting motion ends inverted_input, in bounded time",
           "[dynamic][substeps]") {
     DynamicOptions o;

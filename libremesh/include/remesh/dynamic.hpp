@@ -103,10 +103,13 @@ struct DynamicOptions {
     ParallelOptions parallel{};
     DynamicSchedule schedule = DynamicSchedule::dynamic;
     /// Safe sub-steps. A step moves the vertices along straight lines from
-    /// their current to the given positions. If that move would invert a tet
-    /// (its signed volume, a cubic in the fraction t of the move, reaches 0
-    /// at some t in (0, 1]), the step goes advanced.substep_margin of the way to the
-    /// first such t (confirmed with the exact orientation predicate), repairs
+    /// their current to the given positions. If a tet would be inverted at
+    /// the given positions (a prescribed motion that outruns the mesh; a
+    /// simulator's own valid positions are taken at once, whatever the
+    /// straight line crosses), the step goes advanced.substep_margin of the
+    /// way to the first t in (0, 1] where a tet's signed volume, a cubic in
+    /// the fraction t of the move, reaches 0 (confirmed with the exact
+    /// orientation predicate), repairs
     /// there, and continues toward the targets — the targets of new and
     /// smoothed vertices carried by the sub-step's vertex map — until they
     /// are reached. The max_substeps-th sub-step moves the whole remaining

@@ -320,8 +320,9 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
     }
 
     /// Moves every vertex toward its target (compact numbering) as far as no
-    /// tet inverts: the whole way if the straight-line move keeps every tet
-    /// positive, else `substep_margin` of the way to the first inversion
+    /// tet inverts: the whole way if the straight-line move, or else the
+    /// targets themselves, keep every tet positive; otherwise
+    /// `substep_margin` of the way to the first inversion
     /// (the cubic root of safe_fraction.hpp, confirmed with the exact
     /// predicate). `last`: the whole way regardless. Returns the fraction.
     double move_toward(const std::vector<Vec3>& target, bool last) {
@@ -346,13 +347,24 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
         std::vector<std::uint8_t> positive(mesh.tet_capacity(), 0);
         for (TetId t = 0; t < mesh.tet_capacity(); ++t)
             positive[t] = mesh.tet_alive(t) && positively_oriented(mesh, mesh.tet(t));
+        auto stays_positive = [&] {
+            for (TetId k = 0; k < mesh.tet_capacity(); ++k)
+                if (positive[k] && !positively_oriented(mesh, mesh.tet(k))) return false;
+            return true;
+        };
+        // The straight line is the mesher's path, not the caller's: only the
+        // targets are a state of the caller's. Targets where every tet stays
+        // positive (a simulator's own step, which its line search keeps
+        // valid) are taken at once, even if a tet collapses on the way —
+        // sub-steps there would repair at positions the caller never had,
+        // and carry new vertices' targets through the vertex map, which can
+        // invert tets at targets that were valid.
+        move_all(1.0);
+        if (stays_positive()) return 1.0;
         double t = substep_fraction(collapse, displacement);
         for (int attempt = 0; attempt < 40; ++attempt, t *= 0.5) {
             move_all(t);
-            bool ok = true;
-            for (TetId k = 0; k < mesh.tet_capacity() && ok; ++k)
-                ok = !positive[k] || positively_oriented(mesh, mesh.tet(k));
-            if (ok) return t;
+            if (stays_positive()) return t;
         }
         move_all(0.0);  // rounding defeats every fraction: stay (the cap ends the step)
         return 0.0;
