@@ -32,7 +32,7 @@ struct DeformArgs {
     std::string prepare = "static", passes = "auto";
     double prepare_time = 120;
     int steps = 90, every = 1, max_substeps = DynamicOptions{}.max_substeps;
-    bool back = false, quiet = false, no_vtu = false, check = false, keep_fixed_tets = false;
+    bool back = false, quiet = false, verbose = false, no_vtu = false, check = false, keep_fixed_tets = false;
     int threads = 0;
     double min_angle = 10, max_angle = 170, min_volume_length = DynamicOptions{}.advanced.min_volume_length;
     double angle = 360, fixed_fraction = 0.25, pinch_depth = 0.5, stretch_factor = 5, bow_amplitude = 0.25;
@@ -145,8 +145,17 @@ int run_deform(const DeformArgs& a) {
     } else if (a.prepare != "none") {
         throw OptionError("--prepare must be static or none, got '" + a.prepare + "'");
     }
-    Logger quiet_logger;
-    DynamicMesher mesher(input, opt, quiet_logger);  // validates mesh and options before anything is written
+    // The mesher's warnings (a step stopped at the work cap, a repair
+    // abandoned around inverted tets) go to stderr unless --quiet; --verbose
+    // adds its per-step summary of every repairing step.
+    const Logger logger = a.quiet ? Logger{}
+                                  : Logger([](LogLevel level, const std::string& m) {
+                                        // (On a terminal, first off the progress line.)
+                                        std::cerr << (isatty(2) ? "\r\033[K" : "")
+                                                  << (level >= LogLevel::warning ? "warning: " : "") << m << "\n";
+                                    },
+                                    a.verbose ? LogLevel::info : LogLevel::warning);
+    DynamicMesher mesher(input, opt, logger);  // validates mesh and options before anything is written
     std::vector<Vec3> rest = mesher.mesh().points;
     const Motion motion(mp, rest);
 
@@ -290,7 +299,8 @@ Command register_deform(CLI::App& app) {
     sub->add_flag("--no-vtu", a->no_vtu, "Write only steps.csv");
     sub->add_flag("--check", a->check, "Run the consistency checker after every step");
     add_threads_option(sub, a->threads);
-    sub->add_flag("--quiet", a->quiet, "No progress or summary");
+    sub->add_flag("--quiet", a->quiet, "No progress, warnings or summary");
+    sub->add_flag("--verbose", a->verbose, "Also print the mesher's summary of every repairing step");
     return {sub, [a] { return run_deform(*a); }};
 }
 

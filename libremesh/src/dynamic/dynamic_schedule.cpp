@@ -68,10 +68,14 @@ public:
                 if (good(A)) return true;
             }
             if (m_opt.passes.operations.smoothing) {
-                // From the second round on, every vertex of A: a bad tet
+                // From the second round on, the neighbours too: a bad tet
                 // whose own vertices cannot move (fixed, or pinned by their
-                // other tets) needs its neighbours smoothed first.
-                A = merged(m_mesh, A, m_smoother.run(m_mesh, round > 0 ? A : bad(A), m_ctx).tets);
+                // other tets) needs them smoothed first. Only the tets of A
+                // near a bad one — A grows every round, and smoothing
+                // all of it spread a repair that could not succeed over
+                // nearly the whole of a thin mesh (octopus: 97 % of the
+                // volume reshaped in one step).
+                A = merged(m_mesh, A, m_smoother.run(m_mesh, round > 0 ? near_bad(A) : bad(A), m_ctx).tets);
                 if (good(A)) return true;
             }
             if (bad(A).empty()) return true;
@@ -85,6 +89,26 @@ private:
     bool over_cap() const { return m_opt.max_tets > 0 && m_mesh.num_tets() > m_opt.max_tets; }
     std::vector<TetId> bad(const std::vector<TetId>& A) const { return m_opt.bound.bad_tets(m_mesh, A); }
     bool good(const std::vector<TetId>& A) const { return m_opt.bound.all_good(m_mesh, A); }
+    /// The tets of A within two vertex rings of A's bad tets: those sharing
+    /// a vertex with a bad tet, and those sharing a vertex with one of these.
+    std::vector<TetId> near_bad(const std::vector<TetId>& A) const {
+        std::vector<TetId> near = bad(A);
+        for (int ring = 0; ring < 2; ++ring) {
+            std::vector<VertexId> corners;
+            for (TetId t : near)
+                for (VertexId v : m_mesh.tet(t)) corners.push_back(v);
+            std::sort(corners.begin(), corners.end());
+            near.clear();
+            for (TetId t : A) {
+                if (!m_mesh.tet_alive(t)) continue;
+                const TetVertices& v = m_mesh.tet(t);
+                if (std::any_of(v.begin(), v.end(),
+                                [&](VertexId x) { return std::binary_search(corners.begin(), corners.end(), x); }))
+                    near.push_back(t);
+            }
+        }
+        return near;
+    }
 
     // Lines 5-10 of Listing 8.1: TopologicalPass repeated while A improves
     // sufficiently (§8.2.1); a pass that lowers A's worst quality is undone.
