@@ -289,3 +289,11 @@ TEST_CASE("DynamicMesher: with a scaling tensor the bounds hold in isotropic spa
     }
     REQUIRE(repaired >= 2);
 }
+
+TEST_CASE("dynamic schedule and step status names", "[dynamic]") {
+    for (DynamicSchedule s : {DynamicSchedule::dynamic, DynamicSchedule::static_until_bounds, DynamicSchedule::none})
+        CHECK(parse_dynamic_schedule(dynamic_schedule_name(s)) == s);
+    CHECK(parse_dynamic_schedule("static") == DynamicSchedule::static_until_bounds);
+    CHECK_THROWS_WITH(parse_dynamic_schedule("local"), Catch::Contains("'local'") && Catch::Contains("dynamic, static, none"));
+    CHECK(std::string(step_status_name(StepStatus::bounds_not_met)) == "bounds_not_met");
+}

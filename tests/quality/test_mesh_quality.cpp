@@ -313,3 +313,16 @@ TEST_CASE("summary_to_json and summary_to_text", "[quality]") {
     CHECK(text.find("[ 90,  92)") != std::string::npos);
     CHECK(std::count(text.begin(), text.end(), '\n') >= 6);
 }
+
+TEST_CASE("summary_to_json with the options names the tensor", "[quality]") {
+    TetMesh mesh = TetMesh::from_data(test::kuhn_cube(2));
+    QualityOptions iso;
+    const QualitySummary s = summarize_quality(mesh, iso);
+    CHECK(summary_to_json(s, iso) == summary_to_json(s));  // no tensor: the plain object
+    QualityOptions aniso;
+    aniso.tensor = TensorField::stretch(0, 3.0);
+    aniso.tensor.set_description("say \"x\\3\"");
+    const std::string json = summary_to_json(summarize_quality(mesh, aniso), aniso);
+    CHECK(json.back() == '}');
+    CHECK(json.find(", \"tensor\": \"say \\\"x\\\\3\\\"\"}") != std::string::npos);
+}

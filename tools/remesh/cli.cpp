@@ -31,11 +31,7 @@ void add_passes_option(CLI::App* sub, std::string& passes, const std::string& wh
         ->capture_default_str();
 }
 
-PassScheduling pass_scheduling(const std::string& passes) {
-    if (passes == "speculative") return PassScheduling::speculative;
-    if (passes == "sequential") return PassScheduling::sequential;
-    return PassScheduling::automatic;
-}
+PassScheduling pass_scheduling(const std::string& passes) { return parse_pass_scheduling(passes); }
 
 int guarded(const std::function<int()>& fn) {
     try {

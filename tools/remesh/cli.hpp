@@ -3,6 +3,7 @@
 // options, call the library, print, map exceptions to exit codes.
 #include <CLI/CLI.hpp>
 
+#include <remesh/error.hpp>
 #include <remesh/parallel.hpp>
 
 #include <functional>
@@ -40,6 +41,17 @@ void check_angle_flags(double min_angle, double max_angle);
 void add_passes_option(CLI::App* sub, std::string& passes, const std::string& what);
 /// The PassScheduling of a --passes value (one add_passes_option accepted).
 PassScheduling pass_scheduling(const std::string& passes);
+
+/// Runs f; an OptionError from the library (in the words of its options)
+/// comes out prefixed with the flag it came from.
+template <class F>
+auto with_flag(const std::string& flag, F&& f) {
+    try {
+        return f();
+    } catch (const OptionError& e) {
+        throw OptionError(flag + ": " + e.what());
+    }
+}
 
 /// Runs fn, turning library exceptions into one "remesh: error: ..." line on
 /// stderr and the matching exit code.

@@ -38,20 +38,6 @@ struct DeformArgs {
     double angle = 360, fixed_fraction = 0.25, pinch_depth = 0.5, stretch_factor = 5, bow_amplitude = 0.25;
 };
 
-DynamicSchedule parse_schedule(const std::string& s) {
-    if (s == "dynamic") return DynamicSchedule::dynamic;
-    if (s == "static") return DynamicSchedule::static_until_bounds;
-    if (s == "none") return DynamicSchedule::none;
-    throw OptionError("--schedule must be dynamic, static or none, got '" + s + "'");
-}
-
-BoundaryMode parse_boundary_mode(const std::string& s) {
-    if (s == "fixed") return BoundaryMode::fixed;
-    if (s == "constrained") return BoundaryMode::constrained;
-    if (s == "quadric") return BoundaryMode::quadric;
-    throw OptionError("--boundary must be fixed, constrained or quadric, got '" + s + "'");
-}
-
 int parse_axis(const std::string& s) {
     if (s == "auto") return -1;
     if (s == "x") return 0;
@@ -112,8 +98,8 @@ int run_deform(const DeformArgs& a) {
     check_angle_flags(a.min_angle, a.max_angle);
     opt.min_dihedral = a.min_angle;
     opt.max_dihedral = a.max_angle;
-    opt.schedule = parse_schedule(a.schedule);
-    opt.boundary.mode = parse_boundary_mode(a.boundary);
+    opt.schedule = with_flag("--schedule", [&] { return parse_dynamic_schedule(a.schedule); });
+    opt.boundary.mode = with_flag("--boundary", [&] { return parse_boundary_mode(a.boundary); });
     opt.check_each_step = a.check;
     opt.parallel.threads = a.threads;
     opt.parallel.scheduling = pass_scheduling(a.passes);

@@ -57,15 +57,6 @@ std::string size_spec(const std::string& flag, const std::string& value) {
     return value;
 }
 
-template <class F>
-auto with_flag(const std::string& flag, F&& f) {
-    try {
-        return f();
-    } catch (const OptionError& e) {
-        throw OptionError(flag + ": " + e.what());
-    }
-}
-
 // The size options, checked for consistency before the mesh is read.
 void check_size_options(const ImproveArgs& a) {
     const int fields = !a.size.empty() + !a.size_field.empty() + !a.size_ramp.empty() + !a.size_point.empty();
@@ -96,13 +87,6 @@ SizeField make_size_field(const ImproveArgs& a, const TetMesh& mesh) {
     for (const auto& [flag, value] : {std::pair{"--size", a.size}, {"--size-ramp", a.size_ramp}, {"--size-point", a.size_point}})
         if (!value.empty()) return with_flag(flag, [&, flag = flag, value = value] { return parse_size_field(size_spec(flag, value), mesh); });
     return {};
-}
-
-BoundaryMode parse_boundary(const std::string& s) {
-    if (s == "fixed") return BoundaryMode::fixed;
-    if (s == "constrained") return BoundaryMode::constrained;
-    if (s == "quadric") return BoundaryMode::quadric;
-    throw OptionError("--boundary must be fixed, constrained or quadric, got '" + s + "'");
 }
 
 std::string angles(const QualitySummary& s) {
@@ -188,7 +172,7 @@ Command register_improve(CLI::App& app) {
                 o.quality.measure = parse_measure(a->measure);
                 o.quality.obtuse_bias = a->bias;
                 o.parallel.threads = a->threads;
-                o.boundary.mode = parse_boundary(a->boundary);
+                o.boundary.mode = with_flag("--boundary", [&] { return parse_boundary_mode(a->boundary); });
                 check_angle_flags(a->min_angle, a->max_angle);
                 o.min_angle_goal = a->min_angle;
                 o.max_angle_goal = a->max_angle;

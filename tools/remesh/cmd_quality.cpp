@@ -43,16 +43,7 @@ Command register_quality(CLI::App& app) {
                 if (!args->tensor.empty()) q.tensor = parse_tensor_field(args->tensor, mesh.to_data());
                 QualitySummary s = summarize_quality(mesh, q, args->threads);
                 if (args->json) {
-                    std::string json = summary_to_json(s);
-                    if (q.tensor) {  // angles and measures above are in isotropic space
-                        std::string d;
-                        for (char c : q.tensor.description()) {
-                            if (c == '"' || c == '\\') d += '\\';
-                            d += c;
-                        }
-                        json.insert(json.size() - 1, ", \"tensor\": \"" + d + "\"");
-                    }
-                    std::cout << json << "\n";
+                    std::cout << summary_to_json(s, q) << "\n";
                 } else {
                     std::cout << args->input << "\n";
                     if (q.tensor) std::cout << "tensor: " << q.tensor.description() << " (isotropic space)\n";

@@ -8,6 +8,8 @@
 #include <remesh/export.hpp>
 #include <remesh/tet_mesh.hpp>
 
+#include <string>
+
 namespace remesh {
 
 /// How smoothing may move boundary vertices.
@@ -16,6 +18,12 @@ enum class BoundaryMode {
     constrained,  ///< facet vertices move in their plane, segment vertices on their line, corners never (§3.2.4)
     quadric,      ///< every boundary vertex moves, held near its original surface by its quadric (§3.2.5)
 };
+/// "fixed", "constrained" or "quadric": the value of the CLI's --boundary
+/// and of the Python module's boundary= keyword.
+REMESH_API const char* boundary_mode_name(BoundaryMode m);
+/// Inverse of boundary_mode_name.
+/// @throws OptionError listing the valid names.
+REMESH_API BoundaryMode parse_boundary_mode(const std::string& name);
 
 /// How classify_boundary recognizes facets and segments.
 struct ClassificationOptions {

@@ -45,6 +45,12 @@ enum class DynamicSchedule {
     static_until_bounds,  ///< the static schedule of improve_mesh, stopped once the bounds hold (§9.4 comparison)
     none,     ///< only move the vertices and measure (what happens without remeshing)
 };
+/// "dynamic", "static" or "none": the value of `remesh deform --schedule`
+/// and of the Python module's schedule= keyword.
+REMESH_API const char* dynamic_schedule_name(DynamicSchedule s);
+/// Inverse of dynamic_schedule_name.
+/// @throws OptionError listing the valid names.
+REMESH_API DynamicSchedule parse_dynamic_schedule(const std::string& name);
 
 /// Tuning knobs of the dynamic repair; the defaults are the measured best
 /// (docs/performance.md).
@@ -161,6 +167,7 @@ enum class StepStatus {
     bounds_not_met,  ///< the best valid mesh found, but some tets are still out of bounds
     inverted_input,  ///< the given positions invert tets; repaired what could be, inverted tets may remain
 };
+/// "unchanged", "repaired", "bounds_not_met" or "inverted_input".
 REMESH_API const char* step_status_name(StepStatus s);
 
 /// Figures of one step. Volumes are fractions of the current domain volume

@@ -61,6 +61,11 @@ REMESH_API double thresholded_mean(const std::vector<double>& qualities, double 
 /// significant digits (they round-trip); non-finite values print as null.
 REMESH_API std::string summary_to_json(const QualitySummary& s);
 
+/// @brief What `remesh quality --json` prints for a summary made with @p opt:
+/// summary_to_json(s), plus a key "tensor" with opt.tensor's description
+/// when a tensor is set (the angles and measures are then isotropic-space).
+REMESH_API std::string summary_to_json(const QualitySummary& s, const QualityOptions& opt);
+
 /// @brief Human-readable multi-line report: counts, dihedral angle range,
 /// worst qualities, thresholded means, and the non-empty histogram bins.
 REMESH_API std::string summary_to_text(const QualitySummary& s);

@@ -18,6 +18,8 @@
 
 #include <remesh/export.hpp>
 
+#include <string>
+
 namespace remesh {
 
 /// @brief Threads a library loop uses when @p requested threads are asked for:
@@ -37,6 +39,12 @@ REMESH_API bool openmp_enabled();
 /// speculative from speculative_min_tets tets, a choice made from the mesh,
 /// never from the thread count.
 enum class PassScheduling { automatic, sequential, speculative };
+/// @brief "auto", "sequential" or "speculative": the value of the CLI's
+/// --passes and of the Python module's passes= keyword.
+REMESH_API const char* pass_scheduling_name(PassScheduling s);
+/// @brief Inverse of pass_scheduling_name.
+/// @throws OptionError listing the valid names.
+REMESH_API PassScheduling parse_pass_scheduling(const std::string& name);
 
 /// @brief Whether passes over a mesh of @p tets tets run in speculative rounds
 /// under @p mode (automatic: from @p min_tets tets on).

@@ -5,6 +5,7 @@
 #include <remesh/predicates.hpp>
 
 #include "core/parallel_util.hpp"
+#include "core/spec_text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -95,6 +96,20 @@ VertexKind kind_from_faces(const TetMesh& mesh, VertexId v, const std::vector<co
 }
 
 }  // namespace
+
+const char* boundary_mode_name(BoundaryMode m) {
+    switch (m) {
+        case BoundaryMode::fixed: return "fixed";
+        case BoundaryMode::constrained: return "constrained";
+        case BoundaryMode::quadric: return "quadric";
+    }
+    return "?";
+}
+
+BoundaryMode parse_boundary_mode(const std::string& name) {
+    static constexpr BoundaryMode all[] = {BoundaryMode::fixed, BoundaryMode::constrained, BoundaryMode::quadric};
+    return spec::choice(name, all, boundary_mode_name, "boundary mode");
+}
 
 Quadric triangle_plane_quadric(const Vec3& a, const Vec3& b, const Vec3& c) {
     Quadric q;

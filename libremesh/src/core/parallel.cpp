@@ -2,6 +2,8 @@
 // touching OpenMP's global state.
 #include <remesh/parallel.hpp>
 
+#include "core/spec_text.hpp"
+
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -25,6 +27,21 @@ bool openmp_enabled() {
 #else
     return false;
 #endif
+}
+
+const char* pass_scheduling_name(PassScheduling s) {
+    switch (s) {
+        case PassScheduling::automatic: return "auto";
+        case PassScheduling::sequential: return "sequential";
+        case PassScheduling::speculative: return "speculative";
+    }
+    return "?";
+}
+
+PassScheduling parse_pass_scheduling(const std::string& name) {
+    static constexpr PassScheduling all[] = {PassScheduling::automatic, PassScheduling::sequential,
+                                             PassScheduling::speculative};
+    return spec::choice(name, all, pass_scheduling_name, "pass scheduling");
 }
 
 }  // namespace remesh

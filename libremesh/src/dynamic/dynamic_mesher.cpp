@@ -8,6 +8,7 @@
 #include <remesh/parallel.hpp>
 
 #include "core/parallel_util.hpp"
+#include "core/spec_text.hpp"
 #include "core/tet_mesh_internals.hpp"
 
 #include "dynamic/dynamic_schedule.hpp"
@@ -35,6 +36,21 @@ const char* step_status_name(StepStatus s) {
         case StepStatus::inverted_input: return "inverted_input";
     }
     return "?";
+}
+
+const char* dynamic_schedule_name(DynamicSchedule s) {
+    switch (s) {
+        case DynamicSchedule::dynamic: return "dynamic";
+        case DynamicSchedule::static_until_bounds: return "static";
+        case DynamicSchedule::none: return "none";
+    }
+    return "?";
+}
+
+DynamicSchedule parse_dynamic_schedule(const std::string& name) {
+    static constexpr DynamicSchedule all[] = {DynamicSchedule::dynamic, DynamicSchedule::static_until_bounds,
+                                              DynamicSchedule::none};
+    return spec::choice(name, all, dynamic_schedule_name, "schedule");
 }
 
 namespace {

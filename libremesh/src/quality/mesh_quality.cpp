@@ -291,6 +291,19 @@ std::string summary_to_json(const QualitySummary& s) {
     return os.str();
 }
 
+std::string summary_to_json(const QualitySummary& s, const QualityOptions& opt) {
+    std::string json = summary_to_json(s);
+    if (opt.tensor) {
+        std::string d;
+        for (char c : opt.tensor.description()) {
+            if (c == '"' || c == '\\') d += '\\';
+            d += c;
+        }
+        json.insert(json.size() - 1, ", \"tensor\": \"" + d + "\"");
+    }
+    return json;
+}
+
 std::string summary_to_text(const QualitySummary& s) {
     std::ostringstream os;
     os << "tets: " << s.tets << "  vertices: " << s.vertices << "  inverted: " << s.inverted << "\n";
