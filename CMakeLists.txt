@@ -31,6 +31,31 @@ include(RemeshInstall)  # cmake --install: library, headers, remesh:: package, p
 include(RemeshFuzz)     # REMESH_FUZZ: sanitizer coverage for tests/fuzz
 
 add_subdirectory(libremesh)
+
+# The Python package (libremesh/bindings/python, docs/python.md): on when
+# pybind11 and the headers of the system Python are found. The system Python
+# (/usr/bin/python3), not whichever python3 comes first on PATH: Debian's
+# numpy, scipy and meshio are its packages.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the remesh module is built for")
+endif()
+find_package(Python 3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python_FOUND)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+if(Python_FOUND AND pybind11_FOUND)
+  set(REMESH_PYTHON_DEFAULT ON)
+else()
+  set(REMESH_PYTHON_DEFAULT OFF)
+endif()
+option(REMESH_PYTHON "Build the Python package remesh (pybind11)" ${REMESH_PYTHON_DEFAULT})
+if(REMESH_PYTHON)
+  if(NOT (Python_FOUND AND pybind11_FOUND))
+    message(FATAL_ERROR "REMESH_PYTHON needs pybind11 and the Python headers (Debian: pybind11-dev python3-dev)")
+  endif()
+  add_subdirectory(libremesh/bindings/python)
+endif()
 if(REMESH_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()

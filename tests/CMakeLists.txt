@@ -59,6 +59,20 @@ if(TARGET remesh_cli AND TARGET elastic_sim_cli AND EXISTS ${CMAKE_CURRENT_SOURC
   set_tests_properties(cli.render PROPERTIES ENVIRONMENT "ELASTIC_SIM=$<TARGET_FILE:elastic_sim_cli>")
 endif()
 
+# The Python package (REMESH_PYTHON): each tests/python/test_*.py under
+# pytest, importing the build tree's package; the tests that compare with
+# the command run it. No bytecode or pytest cache is written into the source tree.
+if(TARGET remesh_python AND TARGET remesh_cli)
+  file(GLOB REMESH_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(script ${REMESH_PYTHON_TESTS})
+    get_filename_component(name ${script} NAME_WE)
+    string(REGEX REPLACE "^test_" "" name ${name})
+    add_test(NAME python.${name} COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${script})
+    set_tests_properties(python.${name} PROPERTIES TIMEOUT 900 ENVIRONMENT
+      "PYTHONPATH=${REMESH_PYTHON_BUILD_DIR};PYTHONDONTWRITEBYTECODE=1;REMESH_CLI=$<TARGET_FILE:remesh_cli>;OMP_NUM_THREADS=2")
+  endforeach()
+endif()
+
 # The shared library's symbol table is its public API (hidden visibility).
 if(REMESH_SHARED)
   add_test(NAME package.exported_symbols

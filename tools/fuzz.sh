@@ -31,7 +31,7 @@ if [ $# -gt 0 ] && [[ "$1" =~ ^[0-9]+$ ]]; then seconds="$1"; shift; fi
 build="$here/build/fuzz"
 CC=clang-14 CXX=clang++-14 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DREMESH_FUZZ=ON -DREMESH_BUILD_TESTS=OFF -DREMESH_BUILD_BENCH=OFF -DREMESH_BUILD_TOOLS=OFF \
-  -DREMESH_BUILD_SIM=ON >/dev/null
+  -DREMESH_BUILD_SIM=ON -DREMESH_PYTHON=OFF >/dev/null
 nice -n 15 cmake --build "$build" -j "${FUZZ_JOBS:-2}" --target fuzzers
 
 targets=("$@")

@@ -19,7 +19,8 @@ flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-po
 CC=gcc CXX=g++ cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" -DCMAKE_CXX_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
-  -DREMESH_BUILD_BENCH=OFF -DREMESH_BUILD_SIM=$([ $all = 1 ] && echo ON || echo OFF) -DREMESH_BUILD_TOOLS=ON >/dev/null
+  -DREMESH_BUILD_BENCH=OFF -DREMESH_BUILD_SIM=$([ $all = 1 ] && echo ON || echo OFF) -DREMESH_BUILD_TOOLS=ON \
+  -DREMESH_PYTHON=OFF >/dev/null
 nice -n 15 cmake --build "$build" -j "${SANITIZE_JOBS:-2}"
 
 # Left out of the CI selection (the release ctest runs all of them; under
@@ -30,6 +31,10 @@ nice -n 15 cmake --build "$build" -j "${SANITIZE_JOBS:-2}"
 #                           runs in the unit tests kept here)
 #   package.install_package builds the examples against an installed copy
 #   cli.render and [sim]    elastic_sim is not built (its scene parser is fuzzed)
+#   python.*                the Python module is not built (REMESH_PYTHON=OFF): an
+#                           ASan extension needs libasan preloaded into the
+#                           interpreter, whose own allocations then dominate the
+#                           reports; its C++ is the library's, tested here
 #   the whole-schedule unit tests named below (improve_mesh on the corpus,
 #   size control, resize escape, tensor runs, the dynamic property test)
 LEFT_OUT='^(threads1\.remesh_tests|package\.install_package|cli\.(deform_matrix|deform|improve|size|threads|tetstats_agreement|render)'

@@ -25,7 +25,7 @@ if [ "${1:-}" = "--unit" ]; then unit=1; shift; fi
 if [ "${1:-}" = "--core" ]; then unit=1; core=1; shift; fi
 # -O1 keeps TSan runs of the mesh tests tolerable; -g for readable reports.
 flags="-fsanitize=thread -g -O1 -fno-omit-frame-pointer"
-extra=(-DREMESH_BUILD_BENCH=OFF)
+extra=(-DREMESH_BUILD_BENCH=OFF -DREMESH_PYTHON=OFF)
 if [ $unit = 1 ]; then extra+=(-DREMESH_BUILD_SIM=OFF -DREMESH_BUILD_TOOLS=OFF); else extra+=(-DREMESH_BUILD_SIM=ON -DREMESH_BUILD_TOOLS=ON); fi
 CC=clang CXX=clang++ cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
