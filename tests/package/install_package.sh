@@ -43,6 +43,23 @@ if [ -x "$prefix/bin/remesh" ]; then
     "$prefix/bin/remesh" quality "$DATA/cube1k.node" >/dev/null 2>"$tmp/err" \
         && echo "ok   installed bin/remesh runs" || { echo "FAIL installed bin/remesh: $(cat "$tmp/err")"; fail=1; }
 fi
+# The Python package (REMESH_PYTHON): installed where the interpreter's own
+# platlib is relative to its prefix (Debian, /usr/local:
+# lib/python3.11/dist-packages), and importable from there with the
+# installed library (RPATH), the build tree out of the way.
+py="$(cache Python_EXECUTABLE)"
+if [ "$(cache REMESH_PYTHON)" = ON ]; then
+    rel="$("$py" -c "import os, sysconfig; print(os.path.relpath(sysconfig.get_path('platlib'), sysconfig.get_path('data')))")"
+    if [ ! -f "$prefix/$rel/remesh/__init__.py" ]; then
+        echo "FAIL the Python package is not in $rel under the prefix"; fail=1
+    elif (cd "$tmp" && env -u PYTHONPATH PYTHONDONTWRITEBYTECODE=1 PYTHONPATH="$prefix/$rel" "$py" -c \
+            "import remesh, sys; assert remesh.__file__.startswith('$prefix'); m = remesh.read(sys.argv[1]); assert remesh.quality(m.points, m.tets)['inverted'] == 0" \
+            "$DATA/cube1k.node") 2>"$tmp/err"; then
+        echo "ok   installed Python package imports from $rel"
+    else
+        echo "FAIL installed Python package: $(cat "$tmp/err")"; fail=1
+    fi
+fi
 if [ -x "$prefix/bin/elastic-sim" ]; then
     "$prefix/bin/elastic-sim" --help >/dev/null 2>"$tmp/err" \
         && echo "ok   installed bin/elastic-sim runs" || { echo "FAIL installed bin/elastic-sim: $(cat "$tmp/err")"; fail=1; }
