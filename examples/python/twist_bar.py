@@ -1,9 +1,9 @@
 #!/usr/bin/python3
-"""A co-rotational linear-elastic bar, twisted by half a turn and released,
+"""A co-rotational linear-elastic bar, twisted by three quarters of a turn and released,
 with explicit time steps; remesh.DynamicMesher keeps every dihedral angle in
 10-170 degrees after every time step.
 
-    twist_bar.py [MESH] [-o OUT] [--twist-degrees 180] [--twist-time 1] [--release-time 1] [--every 20]
+    twist_bar.py [MESH] [-o OUT] [--twist-degrees 270] [--twist-time 1] [--release-time 1] [--every 20]
 
 State carried across remeshing with the transfer maps: per vertex the rest
 position and the velocity (vertex_map), per tet the largest strain it has
@@ -46,7 +46,9 @@ class Rest:
     def __init__(self, rest, tets):
         dm = edges(rest, tets)
         self.dm_inv = np.linalg.inv(dm)
-        self.volume = np.linalg.det(dm) / 6.0
+        # |det|: a remeshed tet's rest shape comes from interpolated rest
+        # positions and can be inverted where the twist sheared the material.
+        self.volume = np.abs(np.linalg.det(dm)) / 6.0
         self.mass = np.zeros(len(rest))  # lumped: a quarter of each tet's mass at its vertices
         np.add.at(self.mass, tets.ravel(), np.repeat(RHO * self.volume / 4, 4))
 
@@ -94,7 +96,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("mesh", nargs="?", default=HERE.parents[1] / "tests" / "data" / "bar_delaunay.node")
     ap.add_argument("-o", "--output", type=pathlib.Path, default=pathlib.Path("out/python_twist"))
-    ap.add_argument("--twist-degrees", type=float, default=180.0)
+    ap.add_argument("--twist-degrees", type=float, default=270.0)
     ap.add_argument("--twist-time", type=float, default=1.0, help="seconds of twisting")
     ap.add_argument("--release-time", type=float, default=1.0, help="seconds after the release")
     ap.add_argument("--every", type=int, default=20, help="write every N-th time step")
