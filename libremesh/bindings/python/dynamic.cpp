@@ -27,6 +27,7 @@ DynamicOptions read_dynamic_options(Keywords& k, const MeshData& data, const std
     k.get("max_substeps", o.max_substeps);
     k.get("transfer_maps", o.transfer_maps);
     k.get("check", o.check_each_step);
+    k.get("keep_fixed_tets", o.keep_fixed_tets);
     DynamicTuning& a = o.advanced;
     k.get("max_rounds", a.max_rounds);
     k.get("topological_mean_gain", a.topological_mean_gain);

@@ -85,7 +85,9 @@ class DynamicMesher:
     safe sub-steps (max_substeps, default 32; 1 = none).
 
     fixed: per-vertex flags (bool array) of vertices that are never
-    smoothed or removed (they still follow the given positions).
+    smoothed or removed (they still follow the given positions); the tets
+    between four fixed vertices may be flipped (only into tets within the
+    bounds) unless keep_fixed_tets=True.
     min_angle, max_angle: the dihedral bounds (degrees); min_quality > 0
     bounds quality under ``measure`` instead.
     measure, bias: the objective (default minsine).
@@ -125,7 +127,7 @@ class DynamicMesher:
                  keep_sizes: bool = False, size_range: Optional[Tuple[float, float]] = None,
                  tensor=None, schedule: str = "dynamic", max_substeps: int = 32,
                  transfer_maps: bool = True, passes: str = "auto", threads: int = 0, check: bool = False,
-                 max_rounds: Optional[int] = None, topological_mean_gain: Optional[float] = None,
+                 keep_fixed_tets: bool = False, max_rounds: Optional[int] = None, topological_mean_gain: Optional[float] = None,
                  min_volume_length: Optional[float] = None, substep_margin: Optional[float] = None,
                  max_tet_growth: Optional[float] = None,
                  logger: Optional[Callable[[str, str], None]] = None, log_level: str = "info"):
@@ -146,7 +148,7 @@ class DynamicMesher:
             size_ramp=size_ramp, size_point=size_point, keep_sizes=keep_sizes,
             size_range=None if size_range is None else tuple(float(x) for x in size_range), tensor=tensor,
             schedule=schedule, max_substeps=max_substeps, transfer_maps=transfer_maps, passes=passes,
-            threads=threads, check=check, max_rounds=max_rounds, topological_mean_gain=topological_mean_gain,
+            threads=threads, check=check, keep_fixed_tets=keep_fixed_tets, max_rounds=max_rounds, topological_mean_gain=topological_mean_gain,
             min_volume_length=min_volume_length, substep_margin=substep_margin, max_tet_growth=max_tet_growth)
         self._m = _remesh.DynamicMesher(points, tets, fixed, options, logger, log_level)
         self._vertices = len(points)
