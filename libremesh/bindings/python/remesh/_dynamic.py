@@ -81,8 +81,9 @@ class DynamicMesher:
     Each step hands it the vertices' new positions (in the numbering of the
     last step's mesh); it repairs only the tets whose dihedral angles left
     [min_angle, max_angle] and returns the new mesh with transfer maps for
-    per-tet and per-vertex state. A move that would invert a tet goes in
-    safe sub-steps (max_substeps, default 32; 1 = none).
+    per-tet and per-vertex state. Positions that would invert a tet are
+    reached in safe sub-steps (max_substeps, default 32; 1 = none); valid
+    positions are taken at once.
 
     fixed: per-vertex flags (bool array) of vertices that are never
     smoothed or removed (they still follow the given positions); the tets
