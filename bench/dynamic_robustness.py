@@ -7,8 +7,11 @@ cumulative remeshed volume, median and worst seconds per step, exit code.
 
 usage: bench/dynamic_robustness.py [--remesh BIN] [--meshes a,b,...] [--steps 90,30]
                                    [--bounds 10:170,15:165] [--motions twist,pinch,...]
-                                   [--timeout SECONDS] [--jobs N]
-Meshes are looked up in ../shared/meshes, then tests/data. Prints a Markdown
+                                   [--timeout SECONDS] [--jobs N] [--prepare-each]
+Meshes are looked up in ../shared/meshes, then tests/data. Each mesh is
+prepared once (deform's default --prepare static, which does not depend on
+the motion or the bounds; its step_0000.vtu is then every row's input with
+--prepare none); --prepare-each prepares it again in every row. Prints a Markdown
 table (the one in docs/performance.md) and exits 1 if a row has a frame with
 an inverted tet, more than 2 % of frames out of bounds, or a step over 60 s.
 """
@@ -24,7 +27,18 @@ ap.add_argument("--steps", default="90,30")
 ap.add_argument("--bounds", default="10:170,15:165")
 ap.add_argument("--timeout", type=float, default=1800)
 ap.add_argument("--jobs", type=int, default=1)
+ap.add_argument("--prepare-each", action="store_true")
 args = ap.parse_args()
+prepared_dir = tempfile.TemporaryDirectory()
+prepared = {}
+
+
+def prepare(name):
+    """The mesh deform's --prepare static makes of `name` (written as its step 0)."""
+    out = os.path.join(prepared_dir.name, name)
+    subprocess.run([args.remesh, "deform", mesh_path(name), "-o", out, "--motion", "twist", "--angle", "0", "--steps", "1", "--quiet"], check=True,
+                   capture_output=True, text=True)
+    return os.path.join(out, "step_0000.vtu")
 
 
 def mesh_path(name):
@@ -46,7 +60,8 @@ def run(job):
     name, motion, steps, (lo, hi) = job
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "out")
-        cmd = [args.remesh, "deform", mesh_path(name), "-o", out, "--motion", motion, "--steps", str(steps), "--return",
+        source = [mesh_path(name)] if args.prepare_each else [prepared[name], "--prepare", "none"]
+        cmd = [args.remesh, "deform", *source, "-o", out, "--motion", motion, "--steps", str(steps), "--return",
                "--min-angle", str(lo), "--max-angle", str(hi), "--quiet"]
         t0 = time.time()
         try:
@@ -75,6 +90,8 @@ for name in args.meshes.split(","):
     if mesh_path(name) is None:
         print("skipped %s (mesh not found)" % name, file=sys.stderr)
         continue
+    if not args.prepare_each:
+        prepared[name] = prepare(name)
     for steps in map(int, args.steps.split(",")):
         for b in args.bounds.split(","):
             lo, hi = map(float, b.split(":"))
