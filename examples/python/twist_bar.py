@@ -106,10 +106,6 @@ def main():
     mesh = remesh.read(a.mesh)
     # Start from a well-shaped mesh (a Delaunay input has slivers).
     points, tets, _ = remesh.improve(mesh.points, mesh.tets, time_limit=30)
-    # Keep only the vertices of tets: improve's output can hold vertices left
-    # without a tet by contractions, which would have no mass here.
-    used, tets = np.unique(tets, return_inverse=True)
-    points, tets = points[used], tets.reshape(-1, 4).astype(np.int32)
     lo, hi = points.min(axis=0), points.max(axis=0)
     center, end = (lo + hi) / 2, 0.1 * (hi[0] - lo[0])
     left, right = points[:, 0] <= lo[0] + end, points[:, 0] >= hi[0] - end

@@ -223,6 +223,12 @@ TEST_CASE("DynamicMesher: a long twist and back never holds an inverted tet", "[
         REQUIRE(r.stats.inverted_after == 0);
         REQUIRE(inverted(r.mesh) == 0);
         REQUIRE(r.status != StepStatus::inverted_input);
+        // Every point is a corner of some tet (a simulator's vertex of no
+        // tet would have no mass).
+        std::vector<char> used(r.mesh.points.size(), 0);
+        for (const auto& t : r.mesh.tets)
+            for (int v : t) used[static_cast<size_t>(v)] = 1;
+        REQUIRE(std::count(used.begin(), used.end(), 0) == 0);
         substeps += r.stats.substeps;
         if (!r.transfer.identity) rest = transfer_vertex_field(r.transfer, rest);
     }

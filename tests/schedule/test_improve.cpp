@@ -48,6 +48,14 @@ TEST_CASE("improve_mesh never worsens the mesh and keeps it valid", "[schedule][
         CHECK(check_mesh(m).ok());
         CHECK(test::mesh_volume(m) == Approx(vol).epsilon(1e-10));
         CHECK(r.status != ImproveStatus::unchanged);
+        // Vertices swallowed by insertion cavities leave the mesh: every
+        // output point is a corner of some tet (a simulator gives a point of
+        // no tet no mass). cube1k's improvement swallows some.
+        const MeshData out = m.to_data();
+        std::vector<char> used(out.points.size(), 0);
+        for (const auto& t : out.tets)
+            for (int v : t) used[static_cast<size_t>(v)] = 1;
+        CHECK(std::count(used.begin(), used.end(), 0) == 0);
     }
 }
 

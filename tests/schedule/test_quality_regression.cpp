@@ -29,11 +29,11 @@ constexpr double kMarginDeg = 0.75;
 
 TEST_CASE("the static schedule reaches its measured quality on small meshes", "[schedule][improve][regression]") {
     const Expected expected[] = {
-        {"cube1k", 40.46, 112.02},
-        {"rand1", 41.20, 109.79},
-        {"lshape_delaunay", 41.00, 110.38},
-        {"knight_delaunay", 10.68, 159.67},
-        {"octopus", 11.36, 161.92},
+        {"cube1k", 41.51, 108.77},
+        {"rand1", 41.30, 109.47},
+        {"lshape_delaunay", 40.55, 111.77},
+        {"knight_delaunay", 10.68, 154.06},
+        {"octopus", 11.36, 161.27},
     };
     for (const Expected& e : expected) {
         INFO(e.mesh);

@@ -206,8 +206,8 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
     }
 
     DynamicScheduleOptions schedule_options() const {
-        // Cavities may swallow free vertices (left isolated, as in the static
-        // schedule); a cavity that would swallow a fixed vertex is refused by
+        // Cavities may swallow free vertices (they leave the mesh, as in the
+        // static schedule); a cavity that would swallow a fixed vertex is refused by
         // the protection of fixed vertices (TetMesh internals: set_protect_fixed).
         DynamicScheduleOptions s;
         s.bound = bound;

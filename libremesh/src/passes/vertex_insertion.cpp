@@ -142,12 +142,20 @@ OpOutcome insert_impl(TetMesh& m, const Vec3& p, const Vec3& home, const std::ve
         for (auto& x : t)
             if (x == kNone) x = v;
     std::vector<TetId> K;
-    // Vertices strictly inside the cavity lose their tets and stay as
-    // isolated vertices (none with keep_vertices).
+    std::vector<VertexId> cavity_vertices;  // (the cavity's slots are reused by the new tets)
+    for (TetId t : cav.tets)
+        for (VertexId x : m.tet(t)) cavity_vertices.push_back(x);
     if (!try_replace_tets(m, cav.tets, fresh, K, ctx)) {
         m.rollback(cp);
         return record(), out;
     }
+    // Vertices strictly inside the cavity (none with keep_vertices) lost
+    // every tet: they leave the mesh, or they would stay in its output as
+    // points of no tet (a simulator gives them no mass).
+    std::sort(cavity_vertices.begin(), cavity_vertices.end());
+    cavity_vertices.erase(std::unique(cavity_vertices.begin(), cavity_vertices.end()), cavity_vertices.end());
+    for (VertexId x : cavity_vertices)
+        if (m.vertex_alive(x) && m.vertex_tet(x) == kNone) m.remove_vertex(x);
     if (on_boundary) setup_boundary_vertex(m, v, home, opt.classification);
     const double q_k = improve_cavity(m, v, K, q_i, opt, ctx);
     bool ok = !ctx.require_improvement || q_k > q_i;

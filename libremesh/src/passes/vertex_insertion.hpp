@@ -38,7 +38,7 @@ struct InsertionOptions {
 /// result only if the worst tet of K beats the worst deleted tet (§3.4.3).
 /// `home` is the vertex's home position for quadric smoothing (== p inside).
 /// `split` lists the boundary faces p lies on (empty for an interior point).
-/// Vertices strictly inside the cavity are left isolated (with
+/// Vertices strictly inside the cavity leave the mesh (with
 /// opt.cavity.keep_vertices there are none).
 /// Cavity improvement always hill-climbs; with ctx.require_improvement ==
 /// false (size control) the final quality test is skipped. ctx.size_limits,
