@@ -43,11 +43,15 @@ def shortest_height(points, tets):
 class Rest:
     """What the forces need from the rest shape: inverse edge matrices and volumes."""
 
-    def __init__(self, rest, tets):
+    def __init__(self, rest, tets, current):
         dm = edges(rest, tets)
+        # A remeshed tet's rest shape comes from interpolated rest positions:
+        # where the twist sheared the material it can be inverted (hence |det|)
+        # or flat. A (nearly) flat one starts unstressed from its current shape.
+        now = edges(current, tets)
+        flat = np.abs(np.linalg.det(dm)) < 1e-2 * np.abs(np.linalg.det(now))
+        dm[flat] = now[flat]
         self.dm_inv = np.linalg.inv(dm)
-        # |det|: a remeshed tet's rest shape comes from interpolated rest
-        # positions and can be inverted where the twist sheared the material.
         self.volume = np.abs(np.linalg.det(dm)) / 6.0
         self.mass = np.zeros(len(rest))  # lumped: a quarter of each tet's mass at its vertices
         np.add.at(self.mass, tets.ravel(), np.repeat(RHO * self.volume / 4, 4))
@@ -115,7 +119,7 @@ def main():
     rest_x, x = points.copy(), points.copy()  # per vertex: rest and current positions
     velocity = np.zeros_like(x)
     max_strain = np.zeros(len(tets))  # per tet: the largest strain norm so far
-    rest = Rest(rest_x, tets)
+    rest = Rest(rest_x, tets, x)
     wave_speed = np.sqrt((LAM + 2 * MU) / RHO)
     t, step, frames, released = 0.0, 0, [], False
     while t < a.twist_time + a.release_time:
@@ -141,7 +145,7 @@ def main():
             rest_x, velocity = r.vertex_map @ rest_x, r.vertex_map @ velocity
             max_strain = r.tet_map @ max_strain
             x, tets = r.points, r.tets
-            rest = Rest(rest_x, tets)
+            rest = Rest(rest_x, tets, x)
         if step % a.every == 0:
             write_frame(a.output, len(frames), r, velocity, max_strain, frames)
             print(f"t={t:6.3f} s  step {step:5d}  {len(tets)} tets  dihedral {r.stats['min_dihedral']:.1f}-"
