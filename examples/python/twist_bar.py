@@ -1,9 +1,10 @@
 #!/usr/bin/python3
-"""A co-rotational linear-elastic bar, twisted by three quarters of a turn and released,
-with explicit time steps; remesh.DynamicMesher keeps every dihedral angle in
-10-170 degrees after every time step.
+"""A co-rotational linear-elastic bar, twisted by three quarters of a turn and held
+(or released), with explicit time steps; remesh.DynamicMesher keeps every
+dihedral angle in 15-165 degrees after every time step.
 
-    twist_bar.py [MESH] [-o OUT] [--twist-degrees 270] [--twist-time 1] [--release-time 1] [--every 20]
+    twist_bar.py [MESH] [-o OUT] [--twist-degrees 270] [--twist-time 1] [--release-time 0.5]
+                 [--release] [--every 20] [--min-angle 15] [--max-angle 165]
 
 State carried across remeshing with the transfer maps: per vertex the rest
 position and the velocity (vertex_map), per tet the largest strain it has
@@ -102,18 +103,27 @@ def main():
     ap.add_argument("-o", "--output", type=pathlib.Path, default=pathlib.Path("out/python_twist"))
     ap.add_argument("--twist-degrees", type=float, default=270.0)
     ap.add_argument("--twist-time", type=float, default=1.0, help="seconds of twisting")
-    ap.add_argument("--release-time", type=float, default=1.0, help="seconds after the release")
+    ap.add_argument("--release-time", type=float, default=0.5, help="seconds after the twist")
+    # Let go of the right end after the twist. The fast unwinding that follows
+    # outruns what the rest positions carried by the vertex map can describe
+    # (a remeshed tet's rest shape is only right where the deformation is
+    # near affine across it): with it the mesh grows and the explicit time
+    # step shrinks until the run stalls.
+    ap.add_argument("--release", action="store_true", help="let the right end go after the twist")
     ap.add_argument("--every", type=int, default=20, help="write every N-th time step")
+    ap.add_argument("--min-angle", type=float, default=15.0, help="dihedral bounds the mesher keeps (degrees)")
+    ap.add_argument("--max-angle", type=float, default=165.0)
     a = ap.parse_args()
     a.output.mkdir(parents=True, exist_ok=True)
 
     mesh = remesh.read(a.mesh)
     # Start from a well-shaped mesh (a Delaunay input has slivers).
-    points, tets, _ = remesh.improve(mesh.points, mesh.tets, time_limit=30)
+    points, tets, _ = remesh.improve(mesh.points, mesh.tets)
     lo, hi = points.min(axis=0), points.max(axis=0)
     center, end = (lo + hi) / 2, 0.1 * (hi[0] - lo[0])
     left, right = points[:, 0] <= lo[0] + end, points[:, 0] >= hi[0] - end
-    mesher = remesh.DynamicMesher(points, tets, fixed=left | right, min_angle=10, max_angle=170)
+    mesher = remesh.DynamicMesher(points, tets, fixed=left | right, min_angle=a.min_angle,
+                                   max_angle=a.max_angle)
     points, tets = mesher.points, mesher.tets  # (the mesher's numbering: the input's, tets positive)
 
     rest_x, x = points.copy(), points.copy()  # per vertex: rest and current positions
@@ -133,14 +143,14 @@ def main():
         t += dt
         left, right = rest_x[:, 0] <= lo[0] + end, rest_x[:, 0] >= hi[0] - end
         x[left], velocity[left] = rest_x[left], 0.0
-        if t < a.twist_time:  # the right end turns at a constant rate, then is let go
-            x[right] = rotated(rest_x[right], a.twist_degrees * t / a.twist_time, center)
+        if t < a.twist_time or not a.release:  # the right end turns at a constant rate, then stays
+            x[right] = rotated(rest_x[right], a.twist_degrees * min(t / a.twist_time, 1.0), center)
             velocity[right] = 0.0
-        elif not released:
+        elif not released:  # --release: let go of the right end
             mesher.set_fixed(left)
             released = True
 
-        r = mesher.step(x)  # repair the tets whose angles left 10-170 degrees
+        r = mesher.step(x)  # repair the tets whose angles left the bounds
         if r.status != "unchanged":
             rest_x, velocity = r.vertex_map @ rest_x, r.vertex_map @ velocity
             max_strain = r.tet_map @ max_strain
