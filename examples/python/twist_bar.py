@@ -1,10 +1,10 @@
 #!/usr/bin/python3
 """A co-rotational linear-elastic bar, twisted by three quarters of a turn and held
 (or released), with explicit time steps; remesh.DynamicMesher keeps every
-dihedral angle in 15-165 degrees after every time step.
+dihedral angle in 10-170 degrees after every time step.
 
     twist_bar.py [MESH] [-o OUT] [--twist-degrees 270] [--twist-time 1] [--release-time 0.5]
-                 [--release] [--every 20] [--min-angle 15] [--max-angle 165]
+                 [--release] [--every 20] [--min-angle 10] [--max-angle 170]
 
 State carried across remeshing with the transfer maps: per vertex the rest
 position and the velocity (vertex_map), per tet the largest strain it has
@@ -111,8 +111,8 @@ def main():
     # step shrinks until the run stalls.
     ap.add_argument("--release", action="store_true", help="let the right end go after the twist")
     ap.add_argument("--every", type=int, default=20, help="write every N-th time step")
-    ap.add_argument("--min-angle", type=float, default=15.0, help="dihedral bounds the mesher keeps (degrees)")
-    ap.add_argument("--max-angle", type=float, default=165.0)
+    ap.add_argument("--min-angle", type=float, default=10.0, help="dihedral bounds the mesher keeps (degrees)")
+    ap.add_argument("--max-angle", type=float, default=170.0)
     a = ap.parse_args()
     a.output.mkdir(parents=True, exist_ok=True)
 
