@@ -74,11 +74,12 @@ for name in "${targets[@]}"; do
   # Until our code checks the offsets first, the VTU targets let such an
   # allocation fail (or pass, up to 2 GB) instead of counting it.
   unwind="" malloc_limit=512
-  case "$name" in vtu|field_vtu) unwind="fast_unwind_on_malloc=0:allocator_may_return_null=1:" malloc_limit=2048 ;; esac
+  # (Appended after the global ASAN_OPTIONS: the later value of an option wins.)
+  case "$name" in vtu|field_vtu) unwind=":fast_unwind_on_malloc=0:allocator_may_return_null=1" malloc_limit=2048 ;; esac
   rc=0
   # The target's scratch files (and any relative path an input names) stay
   # in its own directory.
-  (cd "$work" && TMPDIR="$work" ASAN_OPTIONS="$unwind$ASAN_OPTIONS" /usr/bin/time -f '%U %S' -o "$work/time" nice -n 19 "$bin" "${dict[@]}" \
+  (cd "$work" && TMPDIR="$work" ASAN_OPTIONS="$ASAN_OPTIONS$unwind" /usr/bin/time -f '%U %S' -o "$work/time" nice -n 19 "$bin" "${dict[@]}" \
      -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=$malloc_limit -print_final_stats=1 \
      -artifact_prefix="$build/findings/$name-" "$corpus" "${bad[@]}" >"$log" 2>&1) || rc=$?
   runs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)"
