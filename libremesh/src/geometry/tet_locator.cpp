@@ -192,7 +192,11 @@ void TetLocator::candidates(const Vec3& lo, const Vec3& hi, std::vector<int>& ou
 TetLocator::Location TetLocator::make_location(int index, const Vec3& p, double distance) const {
     Location loc;
     loc.id = ids_[index];
-    const auto w = barycentric_coordinates(tets_[index], p);
+    std::array<double, 4> w{0.25, 0.25, 0.25, 0.25};  // (no barycentrics: the corners equally)
+    try {
+        w = barycentric_coordinates(tets_[index], p);
+    } catch (const std::invalid_argument&) {
+    }
     loc.inside = *std::min_element(w.begin(), w.end()) >= -kInsideTolerance;
     loc.distance = distance;
     double sum = 0.0;
@@ -213,7 +217,13 @@ bool TetLocator::find_containing(const Vec3& p, Location& loc) const {
         // tet's height outside its face, hence just outside its box.
         const double slack = 2 * kInsideTolerance * (b.hi - b.lo).maxCoeff();
         if (degenerate_[t] || (p.array() < b.lo.array() - slack).any() || (p.array() > b.hi.array() + slack).any()) continue;
-        const auto w = barycentric_coordinates(tets_[t], p);
+        // (p itself non-finite, or a tet flat in floating point at p: no weights.)
+        std::array<double, 4> w;
+        try {
+            w = barycentric_coordinates(tets_[t], p);
+        } catch (const std::invalid_argument&) {
+            continue;
+        }
         const double m = *std::min_element(w.begin(), w.end());
         if (m >= -kInsideTolerance && m > best_min) {  // ascending t: ties keep the smaller id
             best = t;

@@ -13,6 +13,7 @@
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <numeric>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -78,7 +79,7 @@ public:
     double operator()(const Vec3& x) const {
         const auto c = cell_of(x);
         double best = -std::numeric_limits<double>::infinity();
-        int best_tet = -1;
+        int best_tet = -1, first_candidate = -1;
         Eigen::Vector4d best_l = Eigen::Vector4d::Zero();
         const int max_ring = std::max({m_res[0], m_res[1], m_res[2]});
         for (int r = 0; r <= max_ring; ++r) {
@@ -90,6 +91,7 @@ public:
                         if (X < 0 || Y < 0 || Z < 0 || X >= m_res[0] || Y >= m_res[1] || Z >= m_res[2]) continue;
                         const int ci = index(X, Y, Z);
                         for (int k = m_offsets[ci]; k < m_offsets[ci + 1]; ++k) {
+                            if (first_candidate < 0) first_candidate = m_items[k];
                             const Tet& t = m_tets[m_items[k]];
                             const Vec3 l = t.inv * (x - t.origin);
                             const Eigen::Vector4d bl(1.0 - l.sum(), l[0], l[1], l[2]);
@@ -105,6 +107,14 @@ public:
             // best candidate once the search has looked one ring further.
             if (best >= -1e-12 || (best_tet >= 0 && r >= 1)) break;
         }
+        // No finite barycentrics anywhere (only degenerate tets near x, or
+        // a non-finite x): the first candidate's corners, equally weighted.
+        if (best_tet < 0 || !std::isfinite(best)) {
+            best_tet = first_candidate;
+            best_l = Eigen::Vector4d::Constant(0.25);
+        }
+        if (best_tet < 0)  // no tet at all: the mean value
+            return m_values.empty() ? 1.0 : std::accumulate(m_values.begin(), m_values.end(), 0.0) / m_values.size();
         const Tet& t = m_tets[best_tet];
         best_l = best_l.cwiseMax(0.0);
         best_l /= best_l.sum();
