@@ -68,19 +68,13 @@ for name in "${targets[@]}"; do
   log="$build/fuzz-$name.log"
   # VTK's reader leaks on some corrupt files (tests/fuzz/lsan.supp); the
   # suppression needs full stacks through VTK, which has no frame pointers.
-  # Open finding (docs/reliability.md, tests/fuzz/open_findings/vtu): VTK
-  # sizes the connectivity array from the last offset before checking it,
-  # up to 8e18 bytes; the reader then fails with exit 2 (bad_alloc caught).
-  # Until our code checks the offsets first, the VTU targets let such an
-  # allocation fail (or pass, up to 2 GB) instead of counting it.
-  unwind="" malloc_limit=512
-  # (Appended after the global ASAN_OPTIONS: the later value of an option wins.)
-  case "$name" in vtu|field_vtu) unwind=":fast_unwind_on_malloc=0:allocator_may_return_null=1" malloc_limit=2048 ;; esac
+  unwind=""
+  case "$name" in vtu|field_vtu) unwind=":fast_unwind_on_malloc=0" ;; esac
   rc=0
   # The target's scratch files (and any relative path an input names) stay
   # in its own directory.
   (cd "$work" && TMPDIR="$work" ASAN_OPTIONS="$ASAN_OPTIONS$unwind" /usr/bin/time -f '%U %S' -o "$work/time" nice -n 19 "$bin" "${dict[@]}" \
-     -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=$malloc_limit -print_final_stats=1 \
+     -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512 -print_final_stats=1 \
      -artifact_prefix="$build/findings/$name-" "$corpus" "${bad[@]}" >"$log" 2>&1) || rc=$?
   runs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)"
   eps="$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)"

@@ -90,5 +90,12 @@ for f in "$DATA"/bad/vtu/*.vtu "$DATA"/bad/medit/*.mesh "$DATA"/bad/vtk_legacy/*
     expect_error "fuzz-$(basename "$f")" "$(basename "$f")" convert "$f" "$tmp/out_bad.vtk"
     [ -e "$tmp/out_bad.vtk" ] && { echo "FAIL convert wrote an output for $f"; fail=1; }
 done
+# Size and tensor field files found by fuzzing: the file is named, nothing written.
+for f in "$DATA"/bad/field_vtu/*.vtu; do
+    for flag in --size --tensor; do
+        expect_error "fuzz-field$flag-$(basename "$f")" "$(basename "$f")" improve "$tmp/good.node" -o "$tmp/out_field.vtu" "$flag" "$f"
+        [ -e "$tmp/out_field.vtu" ] && { echo "FAIL improve wrote an output for $flag $f"; fail=1; }
+    done
+done
 
 exit $fail

@@ -4,6 +4,7 @@
 #include "io/text_output.hpp"
 #include "io/vtk_cells.hpp"
 #include "io/vtk_support.hpp"
+#include "io/vtu_checks.hpp"
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
@@ -20,11 +21,10 @@
 #include <vtkXMLUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
-#include <algorithm>
-#include <charconv>
+#include <array>
 #include <cstring>
+#include <map>
 #include <string>
-#include <string_view>
 #include <vector>
 
 namespace remesh::io {
@@ -124,90 +124,35 @@ void add_user_arrays(const std::string& path, vtkUnstructuredGrid* grid, const M
     }
 }
 
-/// A complete VTK XML file ends with its closing tag; VTK itself does not
-/// always notice when the last appended array is cut short.
-void check_complete(const std::string& path) {
-    if (read_file_tail(path, 256).find("</VTKFile>") == std::string::npos) {
-        throw IoError(path, 0, "truncated VTU file (no closing </VTKFile> tag)");
-    }
-}
-
-/// Sum of the integer attribute `name="N"` over the tags of `header` ("" -> -1 if absent).
-long sum_attribute(std::string_view header, std::string_view name) {
-    long total = -1;
-    for (std::size_t at = header.find(name); at != std::string_view::npos; at = header.find(name, at + 1)) {
-        const std::size_t open = at + name.size();
-        if (header.substr(open, 2) != "=\"") continue;
-        long value = -1;
-        const char* first = header.data() + open + 2;
-        const auto [ptr, ec] = std::from_chars(first, header.data() + header.size(), value);
-        if (ec != std::errc() || value < 0) return -1;
-        total = (total < 0 ? 0 : total) + std::min(value, 1L << 50);
-    }
-    return total;
-}
-
-/// VTK allocates the arrays from the Piece sizes before reading any data, so
-/// a corrupt NumberOfPoints/NumberOfCells must be caught first: each point
-/// needs at least 12 bytes and each cell 2 (times zlib's maximal ratio if
-/// the file is compressed).
-void check_piece_sizes(const std::string& path) {
-    const FileText text = read_file_head(path, 1 << 20);
-    const std::string_view header = text.view().substr(0, text.view().find("<AppendedData"));
-    const auto bytes = static_cast<double>(file_size(path));
-    const double ratio = header.find("compressor=") != std::string_view::npos ? 1100.0 : 1.0;
-    const long points = sum_attribute(header, "NumberOfPoints");
-    const long cells = sum_attribute(header, "NumberOfCells");
-    if (points > 0 && 12.0 * static_cast<double>(points) > bytes * ratio) {
-        throw IoError(path, 0,
-                      "NumberOfPoints=" + std::to_string(points) + " is too large for the file size (corrupt file?)");
-    }
-    if (cells > 0 && 2.0 * static_cast<double>(cells) > bytes * ratio) {
-        throw IoError(path, 0,
-                      "NumberOfCells=" + std::to_string(cells) + " is too large for the file size (corrupt file?)");
-    }
-}
-
-/// The value of attribute `name="..."` in the tag starting at `tag` ("" if absent).
-std::string_view tag_attribute(std::string_view header, std::size_t tag, std::string_view name) {
-    const std::size_t close = header.find('>', tag);
-    const std::string_view text = header.substr(tag, close == std::string_view::npos ? close : close - tag);
-    for (std::size_t at = text.find(name); at != std::string_view::npos; at = text.find(name, at + 1)) {
-        const bool word = at > 0 && (text[at - 1] == ' ' || text[at - 1] == '\t' || text[at - 1] == '\n');
-        if (!word || text.substr(at + name.size(), 2) != "=\"") continue;
-        const std::size_t begin = at + name.size() + 2, end = text.find('"', begin);
-        return end == std::string_view::npos ? std::string_view() : text.substr(begin, end - begin);
-    }
-    return {};
-}
-
-/// VTK 9.1 dereferences a null pointer (SIGSEGV) when a CellData section
-/// holds two arrays of the same name; PointData ones are ambiguous for the
-/// size and tensor readers. Such files are refused before VTK reads them.
-void check_unique_array_names(const std::string& path, std::string_view header) {
-    for (const std::string_view section : {"CellData", "PointData"}) {
-        const std::string open = "<" + std::string(section), close = "</" + std::string(section) + ">";
-        for (std::size_t begin = header.find(open); begin != std::string_view::npos; begin = header.find(open, begin + 1)) {
-            const std::size_t end = std::min(header.find(close, begin), header.size());
-            std::vector<std::string_view> names;
-            for (std::size_t tag = header.find("<DataArray", begin); tag < end; tag = header.find("<DataArray", tag + 1)) {
-                const std::string_view name = tag_attribute(header, tag, "Name");
-                if (std::find(names.begin(), names.end(), name) != names.end())
-                    throw IoError(path, 0, "two " + std::string(section) + " arrays named '" + std::string(name) + "'");
-                names.push_back(name);
-            }
+/// VTK writes each piece of a file with its own copy of the points the
+/// piece's cells use; the reader appends them. Points of equal coordinates
+/// are one vertex again (the first copy's marker), so that the pieces'
+/// shared faces are interior faces and not a crack in the mesh.
+void merge_piece_points(MeshData& data) {
+    std::map<std::array<double, 3>, VertexId> first;
+    std::vector<VertexId> renumber(data.points.size());
+    std::vector<Vec3> points;
+    std::vector<int> markers;
+    for (std::size_t i = 0; i < data.points.size(); ++i) {
+        const Vec3& p = data.points[i];
+        if (!p.allFinite()) {  // never a map key (NaN has no order); refused later by name
+            renumber[i] = static_cast<VertexId>(points.size());
+            points.push_back(p);
+            if (!data.point_markers.empty()) markers.push_back(data.point_markers[i]);
+            continue;
         }
+        const auto [it, added] = first.emplace(std::array<double, 3>{p.x(), p.y(), p.z()}, static_cast<VertexId>(points.size()));
+        renumber[i] = it->second;
+        if (!added) continue;
+        points.push_back(p);
+        if (!data.point_markers.empty()) markers.push_back(data.point_markers[i]);
     }
-}
-
-/// The XML before the appended data (the whole file if that does not start
-/// within the first MiB), for the checks that must run before VTK's reader.
-std::string xml_header(const std::string& path) {
-    const FileText head = read_file_head(path, 1 << 20);
-    const std::size_t appended = head.view().find("<AppendedData");
-    if (appended != std::string_view::npos) return std::string(head.view().substr(0, appended));
-    if (file_size(path) <= head.view().size()) return std::string(head.view());
-    return std::string(read_file(path).view());
+    for (TetVertices& t : data.tets)
+        for (VertexId& v : t) v = renumber[static_cast<std::size_t>(v)];
+    for (MarkedFace& f : data.faces)
+        for (VertexId& v : f.v) v = renumber[static_cast<std::size_t>(v)];
+    data.points = std::move(points);
+    data.point_markers = std::move(markers);
 }
 
 }  // namespace
@@ -221,9 +166,7 @@ MeshData read_vtu(const std::string& path) {
     reader->SetReaderErrorObserver(errors);
     reader->SetParserErrorObserver(errors);
     if (!reader->CanReadFile(path.c_str())) throw IoError(path, 0, "not a VTK XML UnstructuredGrid file");
-    check_complete(path);
-    check_piece_sizes(path);
-    check_unique_array_names(path, xml_header(path));
+    const VtuLayout layout = check_before_vtk_reads(path);
     reader->SetFileName(path.c_str());
     try {
         reader->Update();
@@ -237,7 +180,9 @@ MeshData read_vtu(const std::string& path) {
     }
     vtkUnstructuredGrid* grid = reader->GetOutput();
     if (!grid) throw IoError(path, 0, "unreadable VTU file: no unstructured grid");
-    return vtk_to_mesh(path, grid_to_cells(path, grid));
+    MeshData data = vtk_to_mesh(path, grid_to_cells(path, grid));
+    if (layout.pieces > 1) merge_piece_points(data);
+    return data;
 }
 
 void write_vtu_file(const std::string& path, const MeshData& data, const std::vector<NamedArray>& cell_data,

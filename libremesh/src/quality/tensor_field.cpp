@@ -318,9 +318,14 @@ std::vector<Mat3> read_vertex_tensors(const std::string& path, std::size_t verti
 TensorField load_tensor_field(const std::string& path, const MeshData& mesh, const std::string& array) {
     if (io::has_vtu_extension(path)) {
         const MeshData background = read_mesh(path);
-        TensorField f = TensorField::from_vertex_values(background, read_vtu_tensors(path, array, background.points.size()));
-        f.set_description("vertex values (" + path + ")");
-        return f;
+        std::vector<Mat3> tensors = read_vtu_tensors(path, array, background.points.size());
+        try {
+            TensorField f = TensorField::from_vertex_values(background, std::move(tensors));
+            f.set_description("vertex values (" + path + ")");
+            return f;
+        } catch (const OptionError& e) {
+            throw IoError(path, 0, e.what());  // the file's own background mesh is unusable
+        }
     }
     TensorField f = TensorField::from_vertex_values(mesh, read_vertex_tensors(path, mesh.points.size(), array));
     f.set_description("vertex values (" + path + ")");

@@ -294,9 +294,15 @@ SizeField load_size_field(const std::string& path, const MeshData& mesh, const s
     if (io::has_vtu_extension(path)) {
         const MeshData background = read_mesh(path);
         std::vector<double> v = read_vtu_point_array(path, array, background.points.size());
-        SizeField f = SizeField::from_vertex_values(background, std::move(v));
-        f.set_description("vertex values (" + path + ")");
-        return f;
+        try {
+            SizeField f = SizeField::from_vertex_values(background, std::move(v));
+            f.set_description("vertex values (" + path + ")");
+            return f;
+        } catch (const OptionError& e) {
+            // The background mesh is the file's (all its tets degenerate, say):
+            // a fault of the file, not of the caller's options.
+            throw IoError(path, 0, e.what());
+        }
     }
     SizeField f = SizeField::from_vertex_values(mesh, read_vertex_sizes(path, mesh.points.size(), array));
     f.set_description("vertex values (" + path + ")");
