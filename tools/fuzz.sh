@@ -8,8 +8,10 @@
 # Each run starts from a copy of the seed corpus tests/fuzz/corpus/<target>
 # (the repository's corpus is never written) and the inputs of past findings
 # (tests/data/bad/<target>), with the target's dictionary.
-# A finding (crash, sanitizer report, timeout > 10 s, > 2 GB RSS, a single
-# allocation > 512 MB) stops that target; its input is kept in
+# A finding (crash, sanitizer report, one input taking > FUZZ_TIMEOUT s of
+# wall time (default 10; raise it when other work shares the cores, since
+# the fuzzers run at the lowest priority), > 2 GB RSS, a single allocation
+# > 512 MB) stops that target; its input is kept in
 # build/fuzz/findings/ and the script exits 1 after the other targets ran.
 # Figures (runs, exec/s, seconds) are printed and appended to
 # build/fuzz/fuzz-stats.tsv.
@@ -74,7 +76,7 @@ for name in "${targets[@]}"; do
   # The target's scratch files (and any relative path an input names) stay
   # in its own directory.
   (cd "$work" && TMPDIR="$work" ASAN_OPTIONS="$ASAN_OPTIONS$unwind" /usr/bin/time -f '%U %S' -o "$work/time" nice -n 19 "$bin" "${dict[@]}" \
-     -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=512 -print_final_stats=1 \
+     -max_total_time="$seconds" -timeout="${FUZZ_TIMEOUT:-10}" -rss_limit_mb=2048 -malloc_limit_mb=512 -print_final_stats=1 \
      -artifact_prefix="$build/findings/$name-" "$corpus" "${bad[@]}" >"$log" 2>&1) || rc=$?
   runs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)"
   eps="$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)"
