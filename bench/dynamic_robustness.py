@@ -9,9 +9,10 @@ usage: bench/dynamic_robustness.py [--remesh BIN] [--meshes a,b,...] [--steps 90
                                    [--bounds 10:170,15:165] [--motions twist,pinch,...]
                                    [--timeout SECONDS] [--jobs N] [--prepare-each]
 Meshes are looked up in ../shared/meshes, then tests/data. Each mesh is
-prepared once (deform's default --prepare static, which does not depend on
-the motion or the bounds; its step_0000.vtu is then every row's input with
---prepare none); --prepare-each prepares it again in every row. Prints a Markdown
+prepared once per pair of bounds (deform's default --prepare static: the
+static schedule, then a repair to the bounds at rest; it does not depend on
+the motion, and its step_0000.vtu is then the input of the rows with those
+bounds, with --prepare none); --prepare-each prepares it again in every row. Prints a Markdown
 table (the one in docs/performance.md) and exits 1 if a row has a frame with
 an inverted tet, more than 2 % of frames out of bounds, or a step over 60 s.
 """
@@ -33,11 +34,11 @@ prepared_dir = tempfile.TemporaryDirectory()
 prepared = {}
 
 
-def prepare(name):
-    """The mesh deform's --prepare static makes of `name` (written as its step 0)."""
-    out = os.path.join(prepared_dir.name, name)
-    subprocess.run([args.remesh, "deform", mesh_path(name), "-o", out, "--motion", "twist", "--angle", "0", "--steps", "1", "--quiet"], check=True,
-                   capture_output=True, text=True)
+def prepare(name, lo, hi):
+    """The mesh deform's --prepare static makes of `name` for bounds lo-hi (written as its step 0)."""
+    out = os.path.join(prepared_dir.name, "%s-%g-%g" % (name, lo, hi))
+    subprocess.run([args.remesh, "deform", mesh_path(name), "-o", out, "--motion", "twist", "--angle", "0", "--steps", "1",
+                    "--min-angle", str(lo), "--max-angle", str(hi), "--quiet"], check=True, capture_output=True, text=True)
     return os.path.join(out, "step_0000.vtu")
 
 
@@ -60,7 +61,7 @@ def run(job):
     name, motion, steps, (lo, hi) = job
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "out")
-        source = [mesh_path(name)] if args.prepare_each else [prepared[name], "--prepare", "none"]
+        source = [mesh_path(name)] if args.prepare_each else [prepared[name, lo, hi], "--prepare", "none"]
         cmd = [args.remesh, "deform", *source, "-o", out, "--motion", motion, "--steps", str(steps), "--return",
                "--min-angle", str(lo), "--max-angle", str(hi), "--quiet"]
         t0 = time.time()
@@ -90,11 +91,11 @@ for name in args.meshes.split(","):
     if mesh_path(name) is None:
         print("skipped %s (mesh not found)" % name, file=sys.stderr)
         continue
-    if not args.prepare_each:
-        prepared[name] = prepare(name)
     for steps in map(int, args.steps.split(",")):
         for b in args.bounds.split(","):
             lo, hi = map(float, b.split(":"))
+            if not args.prepare_each and (name, lo, hi) not in prepared:
+                prepared[name, lo, hi] = prepare(name, lo, hi)
             for motion in args.motions.split(","):
                 jobs.append((name, motion, steps, (lo, hi)))
 

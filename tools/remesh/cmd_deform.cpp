@@ -142,6 +142,21 @@ int run_deform(const DeformArgs& a) {
                                     },
                                     a.verbose ? LogLevel::info : LogLevel::warning);
     DynamicMesher mesher(input, opt, logger);  // validates mesh and options before anything is written
+    if (a.prepare == "static") {
+        // The static schedule keeps the boundary exact; the steps' boundary
+        // mode and bounds may reach further at rest. Repair now, while every
+        // vertex is free: once the clamp fixes its vertices, a bad tet among
+        // them could never change. A fresh mesher then starts the steps, so
+        // the remeshed volume counts the motion's repairs only.
+        const StepResult at_rest = mesher.improve();
+        if (at_rest.status != StepStatus::unchanged) {
+            mesher = DynamicMesher(mesher.mesh(), opt, logger);
+            if (!a.quiet)
+                std::cout << std::fixed << std::setprecision(2) << "repaired at rest to the bounds: dihedral "
+                          << at_rest.stats.min_dihedral << "-" << at_rest.stats.max_dihedral << " deg, "
+                          << at_rest.stats.tets << " tets (" << step_status_name(at_rest.status) << ")\n";
+        }
+    }
     std::vector<Vec3> rest = mesher.mesh().points;
     const Motion motion(mp, rest);
 
