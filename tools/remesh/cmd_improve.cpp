@@ -107,7 +107,7 @@ Command register_improve(CLI::App& app) {
     sub->add_option("--bias", a->bias, "Factor on obtuse-angle sines for biasedminsine")->capture_default_str();
     sub->add_option("--min-angle", a->min_angle, "Stop once every dihedral angle is at least this (degrees)");
     sub->add_option("--max-angle", a->max_angle, "... and at most this (degrees)");
-    sub->add_option("--time-limit", a->time_limit, "Stop after this many seconds (checked between passes)");
+    sub->add_option("--time-limit", a->time_limit, "Stop the improvement after this many seconds (checked between operations; reading and writing come on top)");
     sub->add_option("--min-relative-gain", a->min_relative_gain,
                     "On meshes of >= 2000 tets a round must raise the worst quality or the thresholded means by this "
                     "fraction of their rise so far to count as progress (0 = Listing 4.5's absolute test)")

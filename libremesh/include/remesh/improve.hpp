@@ -90,7 +90,7 @@ struct ImproveOptions {
     ParallelOptions parallel{};     ///< threads and pass scheduling; the result does not depend on threads
     double min_angle_goal = 0.0;    ///< stop once the smallest dihedral angle (degrees) is at least this (0 = no goal)
     double max_angle_goal = 180.0;  ///< ... and the largest at most this (180 = no goal)
-    double time_limit = 0.0;        ///< seconds; 0 = none (checked between passes)
+    double time_limit = 0.0;        ///< seconds; 0 = none (checked between operations: a run ends a few ms after it)
     /// 0 (default): the handles' order decides the order in which passes try
     /// their candidates. N != 0: the mesh is first renumbered by a
     /// permutation drawn from N (vertices, tets and each tet's vertex order),
@@ -171,8 +171,10 @@ struct ImproveResult {
 ///         0 < s <= 1 <= l).
 REMESH_API void validate_improve_options(const ImproveOptions& options);
 
-/// Improves the mesh in place. Progress is reported after every pass; if the
-/// callback returns false the schedule stops (the mesh stays valid).
+/// Improves the mesh in place. Progress is reported after every pass and,
+/// during a pass, about twice a second ("NAME pass: running, T s"); if the
+/// callback returns false the run stops within a few operations (the mesh
+/// stays valid).
 /// @throws OptionError as validate_improve_options.
 REMESH_API ImproveResult improve_mesh(TetMesh& mesh, const ImproveOptions& options = {}, const Logger& logger = {},
                            const ProgressCallback& progress = {});

@@ -295,13 +295,144 @@ bool read_word(vtkXMLDataParser* parser, vtkXMLDataElement* array, vtkTypeUInt64
     return true;
 }
 
+/// VTK 9.1's reader trusts the file's element structure: a DataArray
+/// without a format, a Points array of two components, an unknown element
+/// among the Cells arrays or appended data without its '_' marker made it
+/// dereference null pointers, leak, or print errors of its own. Every
+/// element it reads is therefore checked first, as VTK itself writes them;
+/// `appended` says whether the file has an AppendedData section with its
+/// marker.
+class StructureCheck {
+public:
+    StructureCheck(const std::string& path, bool appended) : m_path(path), m_appended(appended) {}
+
+    void grid(vtkXMLDataElement* root) {
+        vtkXMLDataElement* grid = nullptr;
+        for (int i = 0; i < root->GetNumberOfNestedElements(); ++i) {
+            vtkXMLDataElement* e = root->GetNestedElement(i);
+            if (is(e, "UnstructuredGrid")) {
+                if (grid) fail("two UnstructuredGrid elements");
+                grid = e;
+            } else if (!is(e, "AppendedData")) {
+                fail(std::string("unexpected element <") + e->GetName() + "> in <VTKFile>");
+            }
+        }
+        if (!grid) fail("no <UnstructuredGrid> element");
+        for (int i = 0; i < grid->GetNumberOfNestedElements(); ++i) {
+            vtkXMLDataElement* e = grid->GetNestedElement(i);
+            if (is(e, "Piece")) piece(e, i);
+            else if (is(e, "FieldData")) arrays(e, "FieldData");
+            else fail(std::string("unexpected element <") + e->GetName() + "> in <UnstructuredGrid>");
+        }
+    }
+
+private:
+    static bool is(vtkXMLDataElement* e, const char* name) { return e && e->GetName() && std::strcmp(e->GetName(), name) == 0; }
+
+    [[noreturn]] void fail(const std::string& why) const { throw IoError(m_path, 0, "malformed VTU file: " + why); }
+
+    void piece(vtkXMLDataElement* piece, int index) {
+        const std::string where = "piece " + std::to_string(index);
+        vtkTypeInt64 points = -1, cells = -1;
+        if (!piece->GetScalarAttribute("NumberOfPoints", points) || points < 0) fail(where + ": no valid NumberOfPoints");
+        if (!piece->GetScalarAttribute("NumberOfCells", cells) || cells < 0) fail(where + ": no valid NumberOfCells");
+        int seen_points = 0, seen_cells = 0, seen_pd = 0, seen_cd = 0;
+        for (int i = 0; i < piece->GetNumberOfNestedElements(); ++i) {
+            vtkXMLDataElement* e = piece->GetNestedElement(i);
+            if (is(e, "Points")) { ++seen_points; point_array(e, where); }
+            else if (is(e, "Cells")) { ++seen_cells; cell_arrays(e, where); }
+            else if (is(e, "PointData")) { ++seen_pd; arrays(e, where + " PointData"); }
+            else if (is(e, "CellData")) { ++seen_cd; arrays(e, where + " CellData"); }
+            else fail(where + ": unexpected element <" + e->GetName() + ">");
+        }
+        if (seen_points > 1 || seen_cells > 1 || seen_pd > 1 || seen_cd > 1) fail(where + ": a section appears twice");
+        if (points > 0 && seen_points == 0) fail(where + ": no <Points>");
+        if (cells > 0 && seen_cells == 0) fail(where + ": no <Cells>");
+    }
+
+    void point_array(vtkXMLDataElement* points, const std::string& where) {
+        if (points->GetNumberOfNestedElements() != 1 || !is(points->GetNestedElement(0), "DataArray"))
+            fail(where + ": <Points> must hold one DataArray");
+        vtkXMLDataElement* a = points->GetNestedElement(0);
+        data_array(a, where + " Points");
+        int components = 0;
+        if (!a->GetScalarAttribute("NumberOfComponents", components) || components != 3)
+            fail(where + ": the Points array must have NumberOfComponents=\"3\"");
+    }
+
+    void cell_arrays(vtkXMLDataElement* cells, const std::string& where) {
+        int connectivity = 0, offsets = 0, types = 0;
+        for (int i = 0; i < cells->GetNumberOfNestedElements(); ++i) {
+            vtkXMLDataElement* a = cells->GetNestedElement(i);
+            if (!is(a, "DataArray")) fail(where + ": unexpected element <" + std::string(a->GetName()) + "> in <Cells>");
+            data_array(a, where + " Cells");
+            const char* name = a->GetAttribute("Name");
+            const std::string n = name ? name : "";
+            if (n == "connectivity") ++connectivity;
+            else if (n == "offsets") ++offsets;
+            else if (n == "types") ++types;
+            else if (n != "faces" && n != "faceoffsets") fail(where + ": unexpected Cells array '" + n + "'");
+        }
+        if (connectivity != 1 || offsets != 1 || types != 1)
+            fail(where + ": <Cells> must hold one each of the connectivity, offsets and types arrays");
+    }
+
+    void arrays(vtkXMLDataElement* section, const std::string& where) {
+        for (int i = 0; i < section->GetNumberOfNestedElements(); ++i) {
+            vtkXMLDataElement* a = section->GetNestedElement(i);
+            if (!is(a, "DataArray") && !is(a, "Array"))
+                fail(where + ": unexpected element <" + std::string(a->GetName()) + ">");
+            if (!a->GetAttribute("Name")) fail(where + ": an array without a Name");
+            data_array(a, where);
+        }
+    }
+
+    void data_array(vtkXMLDataElement* a, const std::string& where) {
+        const char* name = a->GetAttribute("Name");
+        const std::string what = where + (name ? std::string(" array '") + name + "'" : std::string(" array"));
+        int type = 0;
+        const char* type_name = a->GetAttribute("type");
+        if (!type_name || (std::strcmp(type_name, "String") != 0 && !a->GetWordTypeAttribute("type", type)))
+            fail(what + ": no valid type");
+        const char* format = a->GetAttribute("format");
+        const std::string f = format ? format : "";
+        if (f != "ascii" && f != "binary" && f != "appended") fail(what + ": format must be ascii, binary or appended");
+        if (f == "appended") {
+            vtkTypeInt64 offset = -1;
+            if (!m_appended) fail(what + ": appended data, but no <AppendedData> section with its '_' marker");
+            if (!a->GetScalarAttribute("offset", offset) || offset < 0) fail(what + ": no valid offset");
+        }
+        if (a->GetAttribute("NumberOfComponents")) {
+            int components = 0;
+            if (!a->GetScalarAttribute("NumberOfComponents", components) || components < 1)
+                fail(what + ": NumberOfComponents must be a positive integer");
+        }
+    }
+
+    const std::string& m_path;
+    bool m_appended;
+};
+
+/// Whether the file has an AppendedData section whose data starts with the
+/// '_' marker (after whitespace), as VTK requires.
+bool has_appended_marker(const std::string& path, bool& section) {
+    const FileText head = read_file_head(path, 1 << 20);
+    const std::size_t tag = head.view().find("<AppendedData");
+    section = tag != std::string_view::npos;
+    if (!section) return false;
+    const std::size_t close = head.view().find('>', tag);
+    if (close == std::string_view::npos) return false;
+    const std::size_t first = head.view().find_first_not_of(" \t\r\n", close + 1);
+    return first != std::string_view::npos && head.view()[first] == '_';
+}
+
 /// VTK sizes a piece's connectivity array by the last value of its
 /// `offsets` array before reading the connectivity: a corrupt last value
 /// (1e18, or negative) became an allocation of up to 8e18 bytes. Each
 /// connectivity entry takes at least one byte of the file (times the
 /// compression ratio), which bounds that value. An offsets array that
 /// cannot be read here is left to VTK, whose reading of it fails the same way.
-void check_cell_offsets(const std::string& path) {
+void check_structure_and_offsets(const std::string& path) {
     std::ifstream stream(path, std::ios::in | std::ios::binary);
     if (!stream) throw IoError(path, 0, "cannot open the file");
     auto errors = vtkSmartPointer<VtkErrorCapture>::New();
@@ -311,6 +442,10 @@ void check_cell_offsets(const std::string& path) {
     if (!parser->Parse()) throw IoError(path, 0, "unreadable VTU file: " + (errors->failed() ? errors->message() : std::string("malformed XML")));
     vtkXMLDataElement* root = parser->GetRootElement();
     if (!root) return;
+    bool appended_section = false;
+    const bool appended = has_appended_marker(path, appended_section);
+    if (appended_section && !appended) throw IoError(path, 0, "malformed VTU file: <AppendedData> without its '_' marker");
+    StructureCheck(path, appended).grid(root);
     const vtkSmartPointer<vtkDataCompressor> compressor = compressor_named(root->GetAttribute("compressor"));
     if (root->GetAttribute("compressor") && !compressor) return;  // VTK refuses an unknown compressor itself
     parser->SetCompressor(compressor);
@@ -343,7 +478,7 @@ VtuLayout check_before_vtk_reads(const std::string& path) {
     const std::string header = xml_header(path);
     check_unique_array_names(path, header);
     check_compression_headers(path, header);
-    check_cell_offsets(path);
+    check_structure_and_offsets(path);
     VtuLayout layout;
     for (std::size_t at = header.find("<Piece"); at != std::string::npos; at = header.find("<Piece", at + 1)) ++layout.pieces;
     return layout;

@@ -91,7 +91,22 @@ struct OpContext {
     /// min(this, the worst volume-length among the tets it replaces or
     /// reshapes). 0: off.
     double min_volume_length = 0.0;
+    /// The run's deadline or cancellation, or null: true = stop now. The
+    /// passes poll it between operations (every kStopPollInterval
+    /// candidates, and at each speculative round) and then return early with
+    /// the mesh valid; the operations themselves never call it.
+    std::function<bool()> stop;
 };
+
+/// Candidates between two polls of OpContext::stop: a clock read per 64
+/// operations costs nothing next to them, and 64 operations take
+/// milliseconds, so a pass ends promptly after the deadline.
+constexpr long kStopPollInterval = 64;
+
+/// OpContext::stop, polled every kStopPollInterval-th candidate `i`.
+inline bool stop_requested(const OpContext& ctx, long i) {
+    return i % kStopPollInterval == 0 && ctx.stop && ctx.stop();
+}
 
 /// Quality of tet t under ctx.quality.
 double tet_quality(const TetMesh& mesh, TetId t, const QualityOptions& q);

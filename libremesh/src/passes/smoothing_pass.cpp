@@ -159,7 +159,9 @@ SmoothingPassResult SmoothingPass::run(TetMesh& mesh, const std::vector<TetId>& 
     if (spec && static_cast<long>(m_vertices.size()) >= kMinSpeculative) {
         run_speculative(mesh, ctx, *spec, res);
     } else {
-        for (VertexId v : m_vertices) {
+        for (std::size_t i = 0; i < m_vertices.size(); ++i) {
+            const VertexId v = m_vertices[i];
+            if (stop_requested(ctx, static_cast<long>(i))) break;
             if (!vertex_movable(mesh, v, m_options.boundary)) continue;
             std::uint64_t sig = 0;
             if (m_remember) {

@@ -289,6 +289,8 @@ void SpeculativeRounds::lead(PassRun& run, int team) {
     using Clock = std::chrono::steady_clock;
     try {
         for (run.pos = 0; run.pos < m_queue.size(); run.pos += static_cast<std::size_t>(run.round)) {
+            // (The helpers are between rounds here: stopping is a normal end.)
+            if (m_commit_ctx.stop && m_commit_ctx.stop()) break;
             const auto t0 = Clock::now();
             ++m_timing.rounds;
             run.count = std::min<long>(run.round, static_cast<long>(m_queue.size() - run.pos));

@@ -223,6 +223,7 @@ void run_operations(TetMesh& mesh, long n, const OpContext& ctx, SpeculativeRoun
                     long round = kSpeculativeRound) {
     if (!spec || n < min_candidates) {
         for (long i = 0; i < n; ++i) {
+            if (stop_requested(ctx, i)) break;
             const OpOutcome out = op(mesh, i, ctx);
             if (out.changed) on_commit(out);
         }

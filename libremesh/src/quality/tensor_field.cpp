@@ -299,6 +299,9 @@ TensorField TensorField::from_vertex_values(const MeshData& mesh, std::vector<Ma
         for (VertexId v : t)
             if (v < 0 || static_cast<std::size_t>(v) >= mesh.points.size())
                 throw OptionError("tensor field background mesh has a bad vertex index " + std::to_string(v));
+    for (std::size_t i = 0; i < mesh.points.size(); ++i)
+        if (!mesh.points[i].allFinite())
+            throw OptionError("tensor field background mesh: vertex " + std::to_string(i) + " has a non-finite coordinate");
     auto interp = std::make_shared<const TensorInterpolator>(mesh, std::move(values));
     TensorField f;
     f.m_f = [interp](const Vec3& x) { return (*interp)(x); };

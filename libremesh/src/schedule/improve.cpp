@@ -132,6 +132,7 @@ public:
         m_ctx = operation_context(o.quality, o.boundary, o.parallel.threads);
         m_ctx.stats = &m_stats;
         m_ctx.logger = &m_log;
+        m_ctx.stop = [this] { return stop_within_pass(); };
         m_passes = pass_settings(o.boundary, o.operations);
         m_passes.smooth.min_accepted_gain = 1e-7;  // far below the §4.3 success thresholds
         m_passes.contract.smoothing = m_passes.insert.smoothing = m_passes.smooth;
@@ -302,6 +303,21 @@ private:
     }
 
     double elapsed() const { return std::chrono::duration<double>(Clock::now() - m_start).count(); }
+
+    // OpContext::stop: a pass over a large mesh takes many seconds, so the
+    // time limit and the caller's cancel are honoured inside it too; the
+    // caller's callback hears of the running pass about twice a second.
+    bool stop_within_pass() {
+        const double now = elapsed();
+        if (m_opt.time_limit > 0 && now >= m_opt.time_limit) return true;
+        if (m_progress && !m_cancelled && now - m_last_poll >= 0.5) {
+            m_last_poll = now;
+            std::ostringstream status;
+            status << std::fixed << std::setprecision(2) << m_running_pass << " pass: running, " << now << " s";
+            if (!m_progress("improve", -1.0, status.str())) m_cancelled = true;
+        }
+        return m_cancelled;
+    }
 
     std::string stop_reason() const {
         if (goal_met(m_opt, m_current)) return "goal met";
@@ -514,6 +530,7 @@ private:
         if (!enabled(pass) || !stop_reason().empty()) return false;
         const std::vector<TetId> K = targets ? std::move(*targets) : improvable_tets();
         if (K.empty()) return false;
+        m_running_pass = pass_name(pass);
         switch (pass) {
             case Pass::smoothing: m_smoother.run(m_mesh, K, m_ctx, spec()); break;
             case Pass::topological: topological_pass(m_mesh, K, m_ctx, m_passes.topo, spec()); break;
@@ -619,6 +636,8 @@ private:
     bool m_resized = false;                      // the size-control phase changed the mesh
     bool m_tensor_sizes = false;                 // size control implied by the tensor field
     bool m_cancelled = false;
+    double m_last_poll = 0.0;        // elapsed() at the last mid-pass progress call
+    std::string m_running_pass = "size control";
     std::string m_plateau_reason;  // why the rounds ended by themselves (main_loop)
     int m_desperation_passes = 0;  // desperation passes so far (once per run on large meshes)
     double m_abandon_ratio = 0.0;  // InsertionOptions' default, used on large meshes

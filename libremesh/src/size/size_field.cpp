@@ -274,6 +274,9 @@ SizeField SizeField::from_vertex_values(const MeshData& mesh, std::vector<double
         for (VertexId v : t)
             if (v < 0 || static_cast<size_t>(v) >= mesh.points.size())
                 throw OptionError("size field background mesh has a bad vertex index " + std::to_string(v));
+    for (std::size_t i = 0; i < mesh.points.size(); ++i)
+        if (!mesh.points[i].allFinite())
+            throw OptionError("size field background mesh: vertex " + std::to_string(i) + " has a non-finite coordinate");
     auto interp = std::make_shared<const VertexInterpolator>(mesh, std::move(values));
     SizeField f;
     f.m_f = [interp](const Vec3& x) { return (*interp)(x); };

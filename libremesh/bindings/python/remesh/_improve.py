@@ -45,7 +45,7 @@ def improve(points, tets, *,
     bias: factor on obtuse-angle sines of biasedminsine.
     boundary: fixed | constrained (along flat facets and straight ridges) | quadric;
     quadric_offset, quadric_scale: alpha and beta of quadric smoothing.
-    time_limit: seconds (checked between passes). min_relative_gain: on meshes
+    time_limit: seconds (checked between operations). min_relative_gain: on meshes
     of >= 2000 tets a round must raise the worst quality or the thresholded
     means by this fraction of their rise so far.
     smoothing ... boundary_insertion: switch single operations off;
