@@ -29,6 +29,8 @@ nice -n 15 cmake --build "$build" -j "${SANITIZE_JOBS:-2}"
 #   cli.deform_matrix, cli.deform, cli.improve, cli.size, cli.threads,
 #   cli.tetstats_agreement  long end-to-end runs of the schedules (their code
 #                           runs in the unit tests kept here)
+#   cli.time_limit          a 48k-tet run with time and memory bounds of the
+#                           release build (ASan's own memory exceeds them)
 #   package.install_package builds the examples against an installed copy
 #   cli.render and [sim]    elastic_sim is not built (its scene parser is fuzzed)
 #   python.*                the Python module is not built (REMESH_PYTHON=OFF): an
@@ -37,7 +39,7 @@ nice -n 15 cmake --build "$build" -j "${SANITIZE_JOBS:-2}"
 #                           reports; its C++ is the library's, tested here
 #   the whole-schedule unit tests named below (improve_mesh on the corpus,
 #   size control, resize escape, tensor runs, the dynamic property test)
-LEFT_OUT='^(threads1\.remesh_tests|package\.install_package|cli\.(deform_matrix|deform|improve|size|threads|tetstats_agreement|render)'
+LEFT_OUT='^(threads1\.remesh_tests|package\.install_package|cli\.(deform_matrix|deform|improve|size|threads|tetstats_agreement|render|time_limit)'
 LEFT_OUT+='|every --no switch|DynamicMesher property|the static schedule reaches|size control refines'
 LEFT_OUT+='|the resize escape|improve_mesh|on a curved domain|a graded field|angle goals|min_relative_gain'
 LEFT_OUT+='|parallel insertion pass|improve with a tensor)'
