@@ -90,7 +90,7 @@ struct DynamicOptions {
     QualityOptions quality{Measure::min_sine, 0.7};  ///< objective the operations maximize
     /// How boundary vertices may move: quadric, with boundary flips across
     /// folds of up to 20° (BoundaryOptions::flip_angle).
-    BoundaryOptions boundary{BoundaryMode::quadric, 0.8, 500.0, 20.0};
+    BoundaryOptions boundary = BoundaryOptions::deforming_body();
     /// Which operations the repair may use (all; the flips of
     /// operations.set_topological act together in the dynamic repair's
     /// topological pass).

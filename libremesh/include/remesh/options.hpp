@@ -33,6 +33,15 @@ struct BoundaryOptions {
     /// (faces meeting at more than this angle) are never flipped. 0 (the
     /// static default): exactly flat boundary edges only. DynamicOptions: 20.
     double flip_angle = 0.0;
+
+    /// DynamicOptions' default: quadric, with flips across folds of up to
+    /// 20°; α and β as above.
+    static BoundaryOptions deforming_body() {
+        BoundaryOptions b;
+        b.mode = BoundaryMode::quadric;
+        b.flip_angle = 20.0;
+        return b;
+    }
 };
 
 /// Which local operations may run (reference ch. 3). Switching smoothing off
