@@ -9,9 +9,11 @@ set -u
 REMESH="$1"; DATA="$2"
 tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' EXIT
 fail=0
-run() {  # name mesh args...
+run() {  # name mesh (a test mesh's name or a path) args...
     local name="$1" mesh="$2"; shift 2
-    "$REMESH" deform "$DATA/$mesh.node" -o "$tmp/$name" --return --check --quiet "$@"; local rc=$?
+    local input="$DATA/$mesh.node"
+    [ -e "$mesh" ] && input="$mesh"  # a path instead of a test mesh's name
+    "$REMESH" deform "$input" -o "$tmp/$name" --return --check --quiet "$@"; local rc=$?
     /usr/bin/python3 - "$REMESH" "$tmp/$name" "$name" "$rc" <<'PY' || fail=1
 import csv, glob, json, os, subprocess, sys
 remesh, out, name, rc = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
@@ -35,9 +37,14 @@ PY
 }
 # The README's example.
 run readme_twist bar_delaunay --motion twist --steps 90
+# Each mesh is prepared once (deform's default --prepare static, which does
+# not depend on the motion; written as step 0 of a run that does not move)
+# and its four motions start from that mesh, with --prepare none.
 for mesh in bar_delaunay cube1k lshape_delaunay ball2k; do
+    "$REMESH" deform "$DATA/$mesh.node" -o "$tmp/prepared-$mesh" --motion twist --angle 0 --steps 1 --quiet ||
+        { echo "FAIL $mesh: preparation exit $?"; fail=1; continue; }
     for motion in twist pinch stretch bow; do
-        run "$mesh-$motion" "$mesh" --motion "$motion" --steps 8
+        run "$mesh-$motion" "$tmp/prepared-$mesh/step_0000.vtu" --prepare none --motion "$motion" --steps 8
     done
 done
 exit $fail
