@@ -9,7 +9,8 @@ list(FILTER REMESH_TEST_SOURCES EXCLUDE REGEX "/sim/test_")
 # The library's tests exercise internal headers: they link the internal
 # archive (the library's own objects, every symbol reachable). tests/tools/
 # tests the command's own pieces (the scripted motions of deform).
-add_executable(remesh_tests main.cpp support/test_support.cpp support/parallel_checks.cpp ${REMESH_TEST_SOURCES}
+add_executable(remesh_tests main.cpp support/test_support.cpp support/parallel_checks.cpp support/surface_sampling.cpp
+                            ${REMESH_TEST_SOURCES}
                             ${PROJECT_SOURCE_DIR}/tools/remesh/motion.cpp)
 target_link_libraries(remesh_tests PRIVATE remesh_internal Catch2::Catch2)
 target_include_directories(remesh_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tools/remesh)

@@ -36,6 +36,8 @@ struct DeformArgs {
     int threads = 0;
     double min_angle = 10, max_angle = 170, min_volume_length = DynamicOptions{}.advanced.min_volume_length;
     double angle = 360, fixed_fraction = 0.25, pinch_depth = 0.5, stretch_factor = 5, bow_amplitude = 0.25;
+    double hausdorff = 1e-3, feature_angle = 45.0;
+    bool hausdorff_abs = false;
 };
 
 int parse_axis(const std::string& s) {
@@ -100,6 +102,9 @@ int run_deform(const DeformArgs& a) {
     opt.max_dihedral = a.max_angle;
     opt.schedule = with_flag("--schedule", [&] { return parse_dynamic_schedule(a.schedule); });
     opt.boundary.mode = with_flag("--boundary", [&] { return parse_boundary_mode(a.boundary); });
+    opt.boundary.hausdorff = a.hausdorff;
+    opt.boundary.hausdorff_absolute = a.hausdorff_abs;
+    opt.boundary.feature_angle = a.feature_angle;
     opt.check_each_step = a.check;
     opt.keep_fixed_tets = a.keep_fixed_tets;
     opt.parallel.threads = a.threads;
@@ -152,7 +157,7 @@ int run_deform(const DeformArgs& a) {
     std::ofstream csv(out / "steps.csv");
     if (!csv) throw IoError((out / "steps.csv").string(), 0, "cannot create the file");
     csv << "step,min_dihedral,max_dihedral,inverted,tets,remeshed_volume_step,remeshed_volume_cumulative,seconds,"
-           "substeps\n"
+           "substeps,surface_distance,surface_bound\n"
         << std::setprecision(10);
 
     const bool tty = isatty(2) && !a.quiet;
@@ -173,6 +178,7 @@ int run_deform(const DeformArgs& a) {
     const long total = a.back ? 2L * a.steps : a.steps;
     double worst_min = 180, worst_max = 0, seconds = 0;
     long failed = 0, inverted_steps = 0, substeps = 0, first_inverted = 0, most_inverted = 0;
+    double worst_surface_ratio = 0;  // hausdorff mode: measured distance / bound, worst repair
     StepResult last;
     // The clamped vertices are the input's vertices in the clamped region,
     // fixed once: the mesher carries the flags through its steps, and the
@@ -208,6 +214,8 @@ int run_deform(const DeformArgs& a) {
         seconds += st.seconds;
         if (r.status == StepStatus::bounds_not_met) ++failed;
         substeps += st.substeps;
+        if (st.surface.active && st.surface.bound > 0)
+            worst_surface_ratio = std::max(worst_surface_ratio, st.surface.hausdorff() / st.surface.bound);
         if (st.inverted_after > 0) {
             ++inverted_steps;
             if (!first_inverted) first_inverted = k;
@@ -215,7 +223,7 @@ int run_deform(const DeformArgs& a) {
         }
         csv << k << ',' << st.min_dihedral << ',' << st.max_dihedral << ',' << st.inverted_after << ',' << st.tets
             << ',' << st.remeshed_volume << ',' << st.cumulative_remeshed_volume << ',' << st.seconds << ','
-            << st.substeps << std::endl;
+            << st.substeps << ',' << st.surface.hausdorff() << ',' << st.surface.bound << std::endl;
         if (k % a.every == 0 || k == total) write_frame(k, &r);
         if (tty)
             std::cerr << "\rstep " << k << "/" << total << std::fixed << std::setprecision(2) << "  dihedral "
@@ -234,8 +242,11 @@ int run_deform(const DeformArgs& a) {
                   << 100.0 * mesher.cumulative_remeshed_volume(false) << "% excluding smoothing), "
                   << (failed ? std::to_string(failed) + " steps out of bounds, " : "") << inverted_steps
                   << " steps with inverted tets, " << substeps << " sub-steps, " << last.stats.tets << " tets, "
-                  << seconds << " s remeshing\n"
-                  << "wrote " << (out / "steps.csv").string();
+                  << seconds << " s remeshing\n";
+        if (opt.boundary.mode == BoundaryMode::hausdorff)
+            std::cout << "surface: worst measured two-sided distance of a repair " << std::setprecision(3)
+                      << worst_surface_ratio << " x its bound\n";
+        std::cout << "wrote " << (out / "steps.csv").string();
         if (!a.no_vtu) std::cout << " and " << (out / "deform.pvd").string() << " (" << frames.size() << " frames)";
         std::cout << "\n";
     }
@@ -262,7 +273,15 @@ Command register_deform(CLI::App& app) {
     sub->add_option("--min-angle", a->min_angle, "Lower dihedral bound (degrees)")->capture_default_str();
     sub->add_option("--max-angle", a->max_angle, "Upper dihedral bound (degrees)")->capture_default_str();
     sub->add_option("--schedule", a->schedule, "dynamic|static|none")->capture_default_str();
-    sub->add_option("--boundary", a->boundary, "Boundary smoothing: fixed|constrained|quadric")->capture_default_str();
+    sub->add_option("--boundary", a->boundary, "Boundary smoothing: fixed|constrained|quadric|hausdorff")->capture_default_str();
+    sub->add_option("--hausdorff", a->hausdorff,
+                    "With --boundary hausdorff: each repair keeps the surface within this distance of the surface "
+                    "it starts from, both ways; a fraction of that surface's bounding-box diagonal")
+        ->capture_default_str();
+    sub->add_flag("--hausdorff-abs", a->hausdorff_abs, "--hausdorff is a length, not a fraction of the diagonal");
+    sub->add_option("--feature-angle", a->feature_angle,
+                    "With --boundary hausdorff: boundary edges folding by more than this (degrees) are kept as features")
+        ->capture_default_str();
     sub->add_option("--axis", a->axis, "Motion axis: x|y|z|auto (longest side)")->capture_default_str();
     sub->add_option("--angle", a->angle, "twist: total rotation of the free end (degrees)")->capture_default_str();
     sub->add_option("--fixed-fraction", a->fixed_fraction, "twist: fraction of the length held fixed at the low end")

@@ -32,6 +32,8 @@ struct ImproveArgs {
     double bias = 0.7;
     double min_angle = 0, max_angle = 180, time_limit = 0, min_relative_gain = 0.01;
     double quadric_offset = 0.8, quadric_scale = 500;
+    double hausdorff = 1e-3, feature_angle = 45.0;
+    bool hausdorff_abs = false;
     bool no_smoothing = false, no_edge_removal = false, no_face_removal = false, no_multiface = false;
     bool no_flip22 = false, no_boundary_edge_removal = false, quiet = false, check = false;
     bool no_contraction = false, no_insertion = false, no_boundary_insertion = false, no_resize_escape = false;
@@ -112,7 +114,16 @@ Command register_improve(CLI::App& app) {
                     "On meshes of >= 2000 tets a round must raise the worst quality or the thresholded means by this "
                     "fraction of their rise so far to count as progress (0 = Listing 4.5's absolute test)")
         ->capture_default_str();
-    sub->add_option("--boundary", a->boundary, "Boundary vertices: fixed|constrained|quadric")->capture_default_str();
+    sub->add_option("--boundary", a->boundary, "Boundary vertices: fixed|constrained|quadric|hausdorff")->capture_default_str();
+    sub->add_option("--hausdorff", a->hausdorff,
+                    "With --boundary hausdorff: the surface stays within this distance of the input surface, both "
+                    "ways; a fraction of the input's bounding-box diagonal (0 = the constrained mode)")
+        ->capture_default_str();
+    sub->add_flag("--hausdorff-abs", a->hausdorff_abs, "--hausdorff is a length, not a fraction of the diagonal");
+    sub->add_option("--feature-angle", a->feature_angle,
+                    "With --boundary hausdorff: boundary edges whose faces fold by more than this (degrees) are kept "
+                    "as features")
+        ->capture_default_str();
     sub->add_option("--quadric-offset", a->quadric_offset, "Quadric smoothing alpha")->capture_default_str();
     sub->add_option("--quadric-scale", a->quadric_scale, "Quadric smoothing beta")->capture_default_str();
     sub->add_flag("--no-smoothing", a->no_smoothing, "Disable vertex smoothing");
@@ -183,6 +194,9 @@ Command register_improve(CLI::App& app) {
                 o.advanced.min_relative_gain = a->min_relative_gain;
                 o.boundary.quadric_offset = a->quadric_offset;
                 o.boundary.quadric_scale = a->quadric_scale;
+                o.boundary.hausdorff = a->hausdorff;
+                o.boundary.hausdorff_absolute = a->hausdorff_abs;
+                o.boundary.feature_angle = a->feature_angle;
                 o.operations.smoothing = !a->no_smoothing;
                 o.operations.edge_removal = !a->no_edge_removal;
                 o.operations.face_removal = !a->no_face_removal;
@@ -247,6 +261,16 @@ Command register_improve(CLI::App& app) {
                                   << e.median_length << ", in range [" << r.size.shortest << ", " << r.size.longest
                                   << "] x ideal: " << std::setprecision(1) << 100 * b.fraction_in_range << "% -> "
                                   << 100 * e.fraction_in_range << "% (ideal: " << r.size.field << ")\n";
+                    }
+                    if (r.surface.active) {
+                        const SurfaceReport& s = r.surface;
+                        std::cout << std::setprecision(3) << std::scientific << "surface: bound " << s.bound
+                                  << " (" << s.bound / s.diagonal << " of the diagonal); measured output->input "
+                                  << s.output_to_input << ", input->output " << s.input_to_output << ", two-sided "
+                                  << s.hausdorff() << "\n"
+                                  << std::fixed << std::setprecision(3) << "         volume change "
+                                  << 100 * s.volume_change() << "%, " << s.feature_edges << " feature edges, "
+                                  << s.segment_vertices << " segment and " << s.corner_vertices << " corner vertices\n";
                     }
                     std::cout << "wrote " << a->output << "\n";
                 }

@@ -75,6 +75,16 @@ py::dict stats_dict(const StepStats& s) {
     d["seconds"] = s.seconds;
     d["operations"] = s.operations;
     d["substeps"] = s.substeps;
+    if (s.surface.active) {
+        py::dict surface;
+        surface["bound"] = s.surface.bound;
+        surface["output_to_input"] = s.surface.output_to_input;
+        surface["input_to_output"] = s.surface.input_to_output;
+        surface["hausdorff"] = s.surface.hausdorff();
+        surface["volume_change"] = s.surface.volume_change();
+        surface["feature_edges"] = s.surface.feature_edges;
+        d["surface"] = surface;
+    }
     return d;
 }
 

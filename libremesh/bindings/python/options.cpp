@@ -39,6 +39,9 @@ void read_boundary(Keywords& k, BoundaryOptions& b) {
     k.get("quadric_offset", b.quadric_offset);
     k.get("quadric_scale", b.quadric_scale);
     k.get("flip_angle", b.flip_angle);
+    k.get("hausdorff", b.hausdorff);
+    k.get("hausdorff_abs", b.hausdorff_absolute);
+    k.get("feature_angle", b.feature_angle);
 }
 
 void read_operations(Keywords& k, OperationOptions& o) {

@@ -17,8 +17,13 @@ enum class BoundaryMode {
     fixed,        ///< boundary vertices never move
     constrained,  ///< facet vertices move in their plane, segment vertices on their line, corners never (§3.2.4)
     quadric,      ///< every boundary vertex moves, held near its original surface by its quadric (§3.2.5)
+    /// The surface may move and be re-triangulated (smoothing, contraction,
+    /// insertion, flips of boundary edges) while it stays within a distance
+    /// EPS of the input surface both ways (BoundaryOptions::hausdorff;
+    /// docs/hausdorff.md); feature edges, corners and marker borders stay.
+    hausdorff,
 };
-/// "fixed", "constrained" or "quadric": the value of the CLI's --boundary
+/// "fixed", "constrained", "quadric" or "hausdorff": the value of the CLI's --boundary
 /// and of the Python module's boundary= keyword.
 REMESH_API const char* boundary_mode_name(BoundaryMode m);
 /// Inverse of boundary_mode_name.
@@ -37,6 +42,16 @@ struct ClassificationOptions {
     /// Faces with different markers are never merged into one facet, so the
     /// ridge between two marked regions is a segment even when flat.
     bool respect_markers = true;
+    /// Degrees; 0 (default): off. If > 0, vertices are classified by feature
+    /// edges instead of planar regions: a boundary edge is a feature edge
+    /// when the normals of its two faces differ by more than this angle or
+    /// their markers differ (with respect_markers). A vertex on no feature
+    /// edge is a facet vertex (a free point of a possibly curved surface,
+    /// `dir` its mean normal), on two collinear ones a segment vertex (`dir`
+    /// their direction), otherwise (one, three and more, or a bent feature
+    /// line) a corner. Used by the hausdorff boundary mode (Mmg's default
+    /// angle is 45°).
+    double feature_angle = 0.0;
     /// Threads of classify_boundary (parallel.hpp: 0 = OpenMP's default); the
     /// classification does not depend on it.
     int threads = 0;
@@ -49,6 +64,32 @@ struct BoundaryClassification {
     long facet_vertices = 0;
     long segment_vertices = 0;
     long corner_vertices = 0;
+    /// With ClassificationOptions::feature_angle: the feature edges (faces
+    /// folding by more than the angle, or marker borders); 0 otherwise.
+    long feature_edges = 0;
+};
+
+/// What the hausdorff boundary mode did to the surface (ImproveResult::surface,
+/// StepStats::surface). The bound is guaranteed by the operations' test
+/// (docs/hausdorff.md); the distances are measured afterwards by sampling
+/// both surfaces (corners, edge midpoints and a barycentric grid of 15
+/// points per face) against the other surface's AABB tree: each is a lower
+/// bound of the true one-sided distance, at most `bound`.
+struct SurfaceReport {
+    bool active = false;           ///< the hausdorff mode ran (ε > 0)
+    double bound = 0.0;            ///< ε, a length
+    double diagonal = 0.0;         ///< bounding-box diagonal of the reference (input) surface
+    double output_to_input = 0.0;  ///< measured: farthest output-surface sample from the input surface
+    double input_to_output = 0.0;  ///< measured: farthest input-surface sample from the output surface
+    double volume_before = 0.0;    ///< domain volume of the input
+    double volume_after = 0.0;
+    long feature_edges = 0;        ///< features found (ClassificationOptions::feature_angle)
+    long segment_vertices = 0;     ///< vertices on two feature edges (move along them)
+    long corner_vertices = 0;      ///< vertices on one or three and more (never move)
+    /// The measured two-sided distance.
+    double hausdorff() const { return output_to_input > input_to_output ? output_to_input : input_to_output; }
+    /// (after − before) / before.
+    double volume_change() const { return volume_before != 0 ? (volume_after - volume_before) / volume_before : 0.0; }
 };
 
 /// Classifies every boundary vertex, resetting kind/dir/quadric/home of all

@@ -201,6 +201,9 @@ struct StepStats {
     double seconds = 0.0;        ///< wall time of the step
     long operations = 0;         ///< successful local operations
     long substeps = 0;           ///< sub-steps taken (1 if the move was safe as given; DynamicOptions::max_substeps)
+    /// Hausdorff boundary mode: the last repair's surface against the surface
+    /// at its start (inactive if no repair ran).
+    SurfaceReport surface;
 };
 
 /// Everything a step returns.

@@ -162,6 +162,7 @@ struct ImproveResult {
     SizeControlReport size;        ///< size control, if requested
     std::string tensor;            ///< description of quality.tensor ("" if isotropic); angles are then isotropic-space
     int tensor_stages = 0;         ///< stages E^(k/n) run (ImproveTuning::tensor_stages; 0 without a tensor)
+    SurfaceReport surface;         ///< the hausdorff boundary mode's distances, volume change, features
 };
 
 /// Checks options before any work: every error names the option (the field

@@ -17,8 +17,10 @@ namespace remesh {
 /// How boundary vertices may move and the boundary may be re-triangulated.
 struct BoundaryOptions {
     /// fixed, constrained (along flat facets and straight segments; the
-    /// domain is kept exactly) or quadric (§3.2.5: along the surface's
-    /// quadric, the domain may change slightly). improve_mesh's default is
+    /// domain is kept exactly), quadric (§3.2.5: along the surface's
+    /// quadric, the domain may change slightly) or hausdorff (the surface
+    /// may move and be re-triangulated within `hausdorff` of the input
+    /// surface, both ways; docs/hausdorff.md). improve_mesh's default is
     /// constrained, DynamicOptions' quadric (a deforming body's faces are not flat).
     BoundaryMode mode = BoundaryMode::constrained;
     double quadric_offset = 0.8;  ///< α of quadric smoothing (§3.2.5)
@@ -33,6 +35,20 @@ struct BoundaryOptions {
     /// (faces meeting at more than this angle) are never flipped. 0 (the
     /// static default): exactly flat boundary edges only. DynamicOptions: 20.
     double flip_angle = 0.0;
+    /// Hausdorff mode: the bound ε on the distance between the input surface
+    /// and the surface the run makes, both ways, >= 0. Relative to the
+    /// diagonal of the input surface's bounding box (DynamicOptions: of the
+    /// surface at the start of each repair) unless hausdorff_absolute. 0:
+    /// the surface may not move, the run is the constrained mode's exactly.
+    double hausdorff = 1e-3;
+    bool hausdorff_absolute = false;  ///< `hausdorff` is a length, not a fraction of the diagonal
+    /// Hausdorff mode, degrees in (0, 180): boundary edges whose faces fold
+    /// by more than this (or that separate markers) are features, kept as
+    /// edges, the vertices inside a straight feature line move only along
+    /// it, and the others on features (ends, junctions of three and more,
+    /// bends) are corners, which never move (ClassificationOptions::
+    /// feature_angle). Mmg's default, 45.
+    double feature_angle = 45.0;
 };
 
 /// Which local operations may run (reference ch. 3). Switching smoothing off

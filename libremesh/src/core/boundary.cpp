@@ -95,6 +95,58 @@ VertexKind kind_from_faces(const TetMesh& mesh, VertexId v, const std::vector<co
     return VertexKind::corner;
 }
 
+// Feature classification (ClassificationOptions::feature_angle): each
+// boundary edge (v, w) at v has exactly two boundary faces at v (the boundary
+// is manifold, TetMesh::from_data); it is a feature edge when they fold by
+// more than the feature angle or carry different markers. Returns the kind
+// from the number of feature edges; `features` receives that number.
+VertexKind kind_from_features(const TetMesh& mesh, VertexId v, const std::vector<const BFace*>& at_v,
+                              const ClassificationOptions& opt, Vec3& dir, int& features) {
+    features = 0;
+    if (at_v.empty()) return VertexKind::interior;
+    const double cos_feature = std::cos(opt.feature_angle * M_PI / 180.0);
+    std::vector<VertexId> feature_ends;
+    Vec3 normal_sum = Vec3::Zero();
+    for (size_t i = 0; i < at_v.size(); ++i) {
+        normal_sum += at_v[i]->normal;
+        for (VertexId w : at_v[i]->v) {
+            if (w == v) continue;
+            for (size_t k = i + 1; k < at_v.size(); ++k) {
+                const auto& fv = at_v[k]->v;
+                if (std::find(fv.begin(), fv.end(), w) == fv.end()) continue;
+                const BFace& x = *at_v[i];
+                const BFace& y = *at_v[k];
+                const bool marker_border = opt.respect_markers && x.marker != y.marker;
+                const bool smooth = coplanar_faces(mesh, x, y, opt.coplanar_tolerance) || x.normal.dot(y.normal) >= cos_feature;
+                if (marker_border || !smooth) feature_ends.push_back(w);
+            }
+        }
+    }
+    features = static_cast<int>(feature_ends.size());
+    if (features == 0) {
+        const double len = normal_sum.norm();
+        dir = len > 0 ? Vec3(normal_sum / len) : at_v[0]->normal;
+        return VertexKind::facet;
+    }
+    // A vertex inside a straight feature line slides along it (the line is
+    // kept exactly); one on a bent feature line stays, since moving it would
+    // move the feature, which the surface alone does not show (a marker
+    // border on a flat face).
+    if (features == 2 &&
+        nearly_collinear(mesh.point(feature_ends[0]), mesh.point(v), mesh.point(feature_ends[1]), opt.coplanar_tolerance)) {
+        dir = (mesh.point(feature_ends[1]) - mesh.point(feature_ends[0])).normalized();
+        return VertexKind::segment;
+    }
+    return VertexKind::corner;
+}
+
+VertexKind classify_faces(const TetMesh& mesh, VertexId v, const std::vector<const BFace*>& at_v,
+                          const ClassificationOptions& opt, Vec3& dir, int& features) {
+    features = 0;
+    if (opt.feature_angle > 0) return kind_from_features(mesh, v, at_v, opt, dir, features);
+    return kind_from_faces(mesh, v, at_v, opt, dir);
+}
+
 }  // namespace
 
 const char* boundary_mode_name(BoundaryMode m) {
@@ -102,12 +154,14 @@ const char* boundary_mode_name(BoundaryMode m) {
         case BoundaryMode::fixed: return "fixed";
         case BoundaryMode::constrained: return "constrained";
         case BoundaryMode::quadric: return "quadric";
+        case BoundaryMode::hausdorff: return "hausdorff";
     }
     return "?";
 }
 
 BoundaryMode parse_boundary_mode(const std::string& name) {
-    static constexpr BoundaryMode all[] = {BoundaryMode::fixed, BoundaryMode::constrained, BoundaryMode::quadric};
+    static constexpr BoundaryMode all[] = {BoundaryMode::fixed, BoundaryMode::constrained, BoundaryMode::quadric,
+                                           BoundaryMode::hausdorff};
     return spec::choice(name, all, boundary_mode_name, "boundary mode");
 }
 
@@ -159,6 +213,7 @@ BoundaryClassification classify_boundary(TetMesh& mesh, const ClassificationOpti
     // vertices are classified in parallel into `result`; the mesh is written
     // afterwards, serially and in handle order (set_vertex_data journals).
     std::vector<VertexData> result(static_cast<size_t>(nv));
+    std::vector<int> features_at(static_cast<size_t>(nv), 0);
     par::for_chunks(nv, resolve_threads(opt.threads), [&](long begin, long end, long) {
         std::vector<const BFace*> at_v;
         for (long i = begin; i < end; ++i) {
@@ -173,7 +228,7 @@ BoundaryClassification classify_boundary(TetMesh& mesh, const ClassificationOpti
             for (int k = start[v]; k < start[v + 1]; ++k) at_v.push_back(&faces[incident[k]]);
             for (const BFace* x : at_v)
                 d.quadric += triangle_plane_quadric(mesh.point(x->v[0]), mesh.point(x->v[1]), mesh.point(x->v[2]));
-            d.kind = kind_from_faces(mesh, v, at_v, opt, d.dir);
+            d.kind = classify_faces(mesh, v, at_v, opt, d.dir, features_at[static_cast<size_t>(v)]);
         }
     });
     for (VertexId v = 0; v < nv; ++v) {
@@ -186,8 +241,10 @@ BoundaryClassification classify_boundary(TetMesh& mesh, const ClassificationOpti
             default: ++out.corner_vertices; break;
         }
         out.boundary_vertices += d.kind != VertexKind::interior;
+        out.feature_edges += features_at[static_cast<size_t>(v)];
         mesh.set_vertex_data(v, d);
     }
+    out.feature_edges /= 2;  // each feature edge was counted at both ends
     return out;
 }
 
@@ -205,7 +262,8 @@ VertexKind classify_vertex(const TetMesh& mesh, VertexId v, Vec3& dir, const Cla
     std::vector<const BFace*> at_v;
     for (const auto& f : faces) at_v.push_back(&f);
     dir = Vec3::Zero();
-    return kind_from_faces(mesh, v, at_v, opt, dir);
+    int features = 0;
+    return classify_faces(mesh, v, at_v, opt, dir, features);
 }
 
 }  // namespace remesh

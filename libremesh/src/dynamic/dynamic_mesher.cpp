@@ -17,6 +17,7 @@
 #include "dynamic/transfer_maps.hpp"
 #include "passes/pass_settings.hpp"
 #include "passes/speculative_rounds.hpp"
+#include "passes/surface_reference.hpp"
 #include "size/size_limits.hpp"
 
 #include <remesh/size_field.hpp>
@@ -24,6 +25,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 namespace remesh {
@@ -140,6 +142,7 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
     DynamicOptions opt;
     Logger log;
     TetMesh mesh;
+    std::optional<SurfaceReference> surface;  // hausdorff mode: the current repair's reference surface
     MeshData data;                        // current compact mesh
     std::vector<VertexId> vertex_handle;  // compact index → handle
     std::vector<std::uint8_t> fixed;
@@ -184,9 +187,10 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
     }
 
     OpContext context(OpStatistics& stats) const {
-        OpContext ctx = operation_context(opt.quality, opt.boundary, opt.parallel.threads);
+        OpContext ctx = operation_context(opt.quality, effective_boundary(opt.boundary), opt.parallel.threads);
         ctx.stats = &stats;
         ctx.logger = &log;
+        if (surface) ctx.surface_bound = surface->bound();
         // A tet between four fixed vertices (a clamped region) can only be
         // repaired by flips — never by smoothing — and not at all under
         // keep_fixed_tets: none may be created outside the bounds.
@@ -211,7 +215,7 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
         // the protection of fixed vertices (TetMesh internals: set_protect_fixed).
         DynamicScheduleOptions s;
         s.bound = bound;
-        s.passes = pass_settings(opt.boundary, opt.operations);
+        s.passes = pass_settings(effective_boundary(opt.boundary), opt.operations);
         s.max_rounds = opt.advanced.max_rounds;
         s.max_tets = static_cast<long>(std::ceil(opt.advanced.max_tet_growth * step_start_tets));
         s.topological_mean_gain = opt.advanced.topological_mean_gain;
@@ -261,6 +265,7 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
         Scan before, after;
         RemeshedRegion region;
         long operations = 0;
+        SurfaceReport surface;  // hausdorff mode: against the surface at the repair's start
     };
 
     /// Scans, repairs the out-of-bounds tets inside one transaction and scans
@@ -278,6 +283,13 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
         ClassificationOptions boundary;
         boundary.threads = opt.parallel.threads;
         classify_boundary(mesh, boundary);
+        // Hausdorff mode: the repair's bound is relative to the surface it
+        // starts from (features re-read there too). The static schedule
+        // (static_until_bounds) sets up its own.
+        surface.reset();
+        const BoundaryOptions effective = effective_boundary(opt.boundary);
+        if (effective.mode == BoundaryMode::hausdorff && opt.schedule != DynamicSchedule::static_until_bounds)
+            surface.emplace(mesh, effective, opt.parallel.threads);
         TetMeshInternals::set_protect_fixed(mesh, true, opt.keep_fixed_tets);
         const Checkpoint cp = mesh.checkpoint();
         OpStatistics stats;
@@ -303,6 +315,7 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
             s.region = find_remeshed_region(mesh, mesh.changes_since(cp));
             mesh.commit(cp);
         }
+        if (surface) s.surface = surface->report(mesh);
         TetMeshInternals::set_protect_fixed(mesh, false, false);
         s.after = scan(mesh, bound, opt.parallel.threads);
         return s;
@@ -411,6 +424,7 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
             Substep s = repair_here();
             st.substeps = sub;
             st.operations += s.operations;
+            if (s.surface.active) st.surface = s.surface;
             if (sub == 1) {
                 st.bad_tets_before = s.before.bad;
                 st.inverted_before = s.before.inverted;

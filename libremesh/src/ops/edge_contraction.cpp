@@ -2,6 +2,7 @@
 #include "ops/edge_contraction.hpp"
 
 #include "ops/link_condition.hpp"
+#include "ops/surface_bound.hpp"
 #include "size/size_limits.hpp"
 
 #include <remesh/predicates.hpp>
@@ -21,6 +22,9 @@ bool domain_preserved(const TetMesh& m, VertexId s, VertexId r, BoundaryMode mod
     if (dr.fixed || dr.kind == VertexKind::corner) return false;
     if (dr.kind == VertexKind::interior) return true;
     if (ds.kind == VertexKind::interior || mode == BoundaryMode::quadric || mode == BoundaryMode::fixed) return false;
+    // Hausdorff mode: a facet vertex of a curved patch (on no feature edge)
+    // may go into any boundary neighbour; the surface bound decides.
+    if (mode == BoundaryMode::hausdorff && dr.kind == VertexKind::facet) return true;
     const Vec3 e = m.point(s) - m.point(r);
     const double len = e.norm();
     if (dr.kind == VertexKind::facet) return std::abs(dr.dir.dot(e)) <= 1e-12 * len;
@@ -69,14 +73,16 @@ OpOutcome try_contract(TetMesh& m, VertexId s, VertexId r, const ContractionOpti
     }
 
     const double spire_ref = spire_reference(m, before, ctx);
+    const SurfaceSnapshot surface = surface_snapshot(m, before, ctx);
     Checkpoint cp = m.checkpoint();
     std::vector<TetId> created;
     if (!try_replace_tets(m, star_r, fresh, created, ctx)) {
         m.rollback(cp);
         return out;
     }
-    if (m.is_boundary_vertex(r)) {
-        // Guard: the region covered must not change (flat boundary rules).
+    if (m.is_boundary_vertex(r) && !ctx.surface_bound) {
+        // Guard: the region covered must not change (flat boundary rules;
+        // in the hausdorff mode the surface bound replaces it).
         if (std::abs(total_volume(m, created) - vol_before) > 1e-12 * std::abs(vol_before)) {
             m.rollback(cp);
             return out;
@@ -86,6 +92,16 @@ OpOutcome try_contract(TetMesh& m, VertexId s, VertexId r, const ContractionOpti
     ds.quadric += m.vertex_data(r).quadric;
     m.set_vertex_data(s, ds);
     m.remove_vertex(r);
+    if (ctx.surface_bound) {
+        // The contraction's own change of the surface; the smoothing below
+        // checks its move itself.
+        std::vector<TetId> merged;
+        m.vertex_star(s, merged);
+        if (!surface_bound_holds(m, merged, surface, ctx)) {
+            m.rollback(cp);
+            return out;
+        }
+    }
     if (opt.smooth_merged_vertex) {
         OpContext inner = ctx;
         inner.require_improvement = true;  // smoothing itself only ever improves

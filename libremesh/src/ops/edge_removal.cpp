@@ -2,6 +2,7 @@
 // removal, and the helpers shared by the topological operations.
 #include "ops/edge_removal.hpp"
 
+#include "ops/surface_bound.hpp"
 #include "size/size_limits.hpp"
 
 #include <remesh/predicates.hpp>
@@ -184,6 +185,16 @@ bool flat_boundary_ring(const TetMesh& mesh, const EdgeRing& ring, double fold_a
     return mesh.find_edge_tet(ring.ring.front(), ring.ring.back()) == kNone;
 }
 
+bool boundary_ring_flippable(const TetMesh& mesh, const EdgeRing& ring, const OpContext& ctx) {
+    if (!flat_boundary_ring(mesh, ring, 0.0)) {
+        if (!flat_boundary_ring(mesh, ring, ctx.boundary_fold_angle)) return false;
+        if (ctx.surface_bound && mesh.vertex_data(ring.a).kind != VertexKind::facet &&
+            mesh.vertex_data(ring.b).kind != VertexKind::facet)
+            return false;
+    }
+    return true;
+}
+
 bool same_label(const TetMesh& mesh, const std::vector<TetId>& tets) {
     for (TetId t : tets)
         if (mesh.tet_label(t) != mesh.tet_label(tets.front())) return false;
@@ -198,6 +209,7 @@ bool apply_replacement(TetMesh& mesh, const std::vector<TetId>& old_tets, const 
         return false;
     }
     const double spire_ref = spire_reference(mesh, old_tets, ctx);
+    const SurfaceSnapshot surface = surface_snapshot(mesh, old_tets, ctx);
     const Checkpoint cp = mesh.checkpoint();
     std::vector<TetId> created;
     if (!try_replace_tets(mesh, old_tets, new_tets, created, ctx)) {
@@ -205,7 +217,8 @@ bool apply_replacement(TetMesh& mesh, const std::vector<TetId>& old_tets, const 
         out = OpOutcome{};
         return false;
     }
-    if (!spire_guard_holds(mesh, created, spire_ref, ctx) || (ctx.accept && !ctx.accept(mesh, created))) {
+    if (!spire_guard_holds(mesh, created, spire_ref, ctx) || !surface_bound_holds(mesh, created, surface, ctx) ||
+        (ctx.accept && !ctx.accept(mesh, created))) {
         mesh.rollback(cp);
         out = OpOutcome{};
         return false;
@@ -273,7 +286,7 @@ OpOutcome remove_edge(TetMesh& mesh, TetId t, VertexId a, VertexId b, const OpCo
     detail::ring_from_tet(mesh, t, a, b, ring);
     const int m = static_cast<int>(ring.tets.size());
     if (ring.boundary) {
-        if (!opt.boundary || !detail::flat_boundary_ring(mesh, ring, ctx.boundary_fold_angle)) return {};
+        if (!opt.boundary || !detail::boundary_ring_flippable(mesh, ring, ctx)) return {};
     } else if (!opt.interior) {
         return {};
     }

@@ -79,6 +79,12 @@ void ring_from_tet(const TetMesh& mesh, TetId t, VertexId a, VertexId b, EdgeRin
 /// equal markers and fold by at most fold_angle (the domain changes).
 bool flat_boundary_ring(const TetMesh& mesh, const EdgeRing& ring, double fold_angle = 0.0);
 
+/// flat_boundary_ring with the context's fold angle; under a surface bound
+/// (the hausdorff mode) a folded edge must also have an end on no feature
+/// edge (a facet vertex of the feature classification): every feature edge
+/// and marker border has two non-facet ends, so no feature is flipped away.
+bool boundary_ring_flippable(const TetMesh& mesh, const EdgeRing& ring, const OpContext& ctx);
+
 /// Edge removal on an already validated ring (interior, or flat boundary),
 /// counted and timed as `kind`.
 OpOutcome remove_edge_ring(TetMesh& mesh, const EdgeRing& ring, const OpContext& ctx, OpKind kind);

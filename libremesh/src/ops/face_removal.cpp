@@ -231,7 +231,7 @@ OpOutcome flip_22(TetMesh& mesh, TetId t, int f, const OpContext& ctx) {
         if (!mesh.is_boundary_face(t, mesh.local_index(t, o)) || !mesh.is_boundary_face(t1, mesh.local_index(t1, o)))
             continue;
         detail::ring_from_tet(mesh, t, u, w, ring);
-        if (ring.tets.size() != 2 || !detail::flat_boundary_ring(mesh, ring, ctx.boundary_fold_angle)) continue;
+        if (ring.tets.size() != 2 || !detail::boundary_ring_flippable(mesh, ring, ctx)) continue;
         OpOutcome out = detail::remove_edge_ring(mesh, ring, ctx, OpKind::flip_22);
         if (out.changed) return out;
     }

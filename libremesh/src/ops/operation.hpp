@@ -18,7 +18,8 @@
 
 namespace remesh {
 
-struct SizeLimits;  // size/size_limits.hpp
+struct SizeLimits;    // size/size_limits.hpp
+struct SurfaceBound;  // ops/surface_bound.hpp
 
 /// Kinds of local operations, for statistics (Tables 5.8-5.10).
 enum class OpKind : int {
@@ -91,6 +92,11 @@ struct OpContext {
     /// min(this, the worst volume-length among the tets it replaces or
     /// reshapes). 0: off.
     double min_volume_length = 0.0;
+    /// The hausdorff boundary mode's reference surface and bound, or null
+    /// (off): every operation that changes boundary faces keeps the surface
+    /// within the bound of the reference both ways (ops/surface_bound.hpp).
+    /// Not owned.
+    const SurfaceBound* surface_bound = nullptr;
 };
 
 /// Quality of tet t under ctx.quality.

@@ -3,6 +3,7 @@
 #include "ops/smoothing.hpp"
 
 #include "ops/min_norm_point.hpp"
+#include "ops/surface_bound.hpp"
 #include "size/size_limits.hpp"
 
 #include <remesh/predicates.hpp>
@@ -347,7 +348,12 @@ bool setup_vertex(const TetMesh& mesh, VertexId v, const SmoothingOptions& opt, 
     const VertexData& vd = mesh.vertex_data(v);
     s = Setup{};
     s.x0 = mesh.point(v);
-    if (opt.boundary == BoundaryMode::constrained && vd.kind != VertexKind::interior) {
+    // Hausdorff mode (docs/hausdorff.md): a facet vertex of a curved patch
+    // moves freely, a segment vertex along its feature's chord; both keep the
+    // quadric term of §3.2.5, which holds them near their surface, and the
+    // surface bound decides (ops/surface_bound.hpp).
+    const bool on_line = opt.boundary == BoundaryMode::hausdorff && vd.kind == VertexKind::segment;
+    if ((opt.boundary == BoundaryMode::constrained && vd.kind != VertexKind::interior) || on_line) {
         const double len = vd.dir.norm();
         if (!(len > 0.5)) return false;  // no usable plane/line
         s.dir = vd.dir / len;
@@ -356,7 +362,8 @@ bool setup_vertex(const TetMesh& mesh, VertexId v, const SmoothingOptions& opt, 
     const double l2 = link_length2(ws);
     if (!(l2 > 0.0)) return false;
     s.length = std::sqrt(l2);
-    if (opt.boundary == BoundaryMode::quadric && vd.kind != VertexKind::interior) {
+    const bool quadric_term = opt.boundary == BoundaryMode::quadric || opt.boundary == BoundaryMode::hausdorff;
+    if (quadric_term && vd.kind != VertexKind::interior) {
         const double m = vd.quadric.A.trace();  // number of original boundary faces (unit normals)
         if (m > 0.5) {
             s.quadric = true;
@@ -381,7 +388,7 @@ bool vertex_movable(const TetMesh& mesh, VertexId v, BoundaryMode mode) {
         case VertexKind::interior: return true;
         case VertexKind::facet:
         case VertexKind::segment: return mode != BoundaryMode::fixed;
-        case VertexKind::corner: return mode == BoundaryMode::quadric;
+        case VertexKind::corner: return mode == BoundaryMode::quadric;  // hausdorff: corners stay
     }
     return false;
 }
@@ -590,9 +597,11 @@ private:
     // the moved star; either fails → rolled back.
     bool move() {
         const double spire_ref = spire_reference(m_mesh, m_ws.star, m_ctx);
+        const SurfaceSnapshot surface = surface_snapshot(m_mesh, m_ws.star, m_ctx);
         const Checkpoint cp = m_mesh.checkpoint();
         m_mesh.move_vertex(m_v, m_x);
-        if (!spire_guard_holds(m_mesh, m_ws.star, spire_ref, m_ctx) || (m_ctx.accept && !m_ctx.accept(m_mesh, m_ws.star))) {
+        if (!spire_guard_holds(m_mesh, m_ws.star, spire_ref, m_ctx) ||
+            !surface_bound_holds(m_mesh, m_ws.star, surface, m_ctx) || (m_ctx.accept && !m_ctx.accept(m_mesh, m_ws.star))) {
             m_mesh.rollback(cp);
             return false;
         }

@@ -11,6 +11,7 @@ PassSettings pass_settings(const BoundaryOptions& boundary, const OperationOptio
     PassSettings p;
     p.operations = operations;
     p.smooth.boundary = boundary.mode;
+    p.insert.classification.feature_angle = boundary.mode == BoundaryMode::hausdorff ? boundary.feature_angle : 0.0;
     p.smooth.quadric_offset = boundary.quadric_offset;
     p.smooth.quadric_scale = boundary.quadric_scale;
     p.topo.edge_removal = operations.edge_removal;
@@ -33,6 +34,9 @@ OpContext operation_context(const QualityOptions& quality, const BoundaryOptions
     ctx.threads = threads;
     // Folded boundary flips move the surface: only where the mode lets it move.
     if (boundary.mode == BoundaryMode::quadric) ctx.boundary_fold_angle = boundary.flip_angle * M_PI / 180.0;
+    // Hausdorff mode: any edge that is no feature may flip (the surface bound
+    // decides; boundary_ring_flippable keeps features).
+    if (boundary.mode == BoundaryMode::hausdorff) ctx.boundary_fold_angle = boundary.feature_angle * M_PI / 180.0;
     return ctx;
 }
 
@@ -48,6 +52,16 @@ void validate_boundary_options(const BoundaryOptions& b) {
         throw OptionError("boundary.quadric_offset must be finite, got " + std::to_string(b.quadric_offset));
     if (!(b.flip_angle >= 0.0 && b.flip_angle < 90.0))
         throw OptionError("boundary.flip_angle must be in [0, 90) degrees, got " + std::to_string(b.flip_angle));
+    if (!(b.hausdorff >= 0.0) || !std::isfinite(b.hausdorff))
+        throw OptionError("boundary.hausdorff must be a finite number >= 0, got " + std::to_string(b.hausdorff));
+    if (!(b.feature_angle > 0.0 && b.feature_angle < 180.0))
+        throw OptionError("boundary.feature_angle must be in (0, 180) degrees, got " + std::to_string(b.feature_angle));
+}
+
+BoundaryOptions effective_boundary(const BoundaryOptions& b) {
+    BoundaryOptions e = b;
+    if (e.mode == BoundaryMode::hausdorff && e.hausdorff == 0.0) e.mode = BoundaryMode::constrained;
+    return e;
 }
 
 void validate_size_options(const SizeOptions& s, bool implied) {

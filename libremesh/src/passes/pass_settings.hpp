@@ -42,6 +42,10 @@ OpContext operation_context(const QualityOptions& quality, const BoundaryOptions
 /// @throws OptionError
 void validate_quality_options(const QualityOptions& quality);
 void validate_boundary_options(const BoundaryOptions& boundary);
+/// The boundary options a run uses: the hausdorff mode with ε = 0 is the
+/// constrained mode (the surface may not move), so that it reproduces the
+/// exact-boundary results bit for bit.
+BoundaryOptions effective_boundary(const BoundaryOptions& boundary);
 /// `implied`: size control runs without sizes.field or sizes.keep_input (the
 /// static schedule's tensor size control), so a range may be given.
 void validate_size_options(const SizeOptions& sizes, bool implied = false);

@@ -2,6 +2,7 @@
 #include "passes/smoothing_pass.hpp"
 
 #include "core/parallel_util.hpp"
+#include "ops/surface_bound.hpp"
 #include "passes/speculative_rounds.hpp"
 
 #include <algorithm>
@@ -114,9 +115,11 @@ void SmoothingPass::run_speculative(TetMesh& mesh, const OpContext& ctx, Specula
         }
         // As smooth_vertex applies its result (smoothing.cpp).
         const double spire_ref = spire_reference(mesh, r.star, ctx);
+        const SurfaceSnapshot surface = surface_snapshot(mesh, r.star, ctx);
         const Checkpoint cp = mesh.checkpoint();
         mesh.move_vertex(v, r.x);
-        if (!spire_guard_holds(mesh, r.star, spire_ref, ctx) || (ctx.accept && !ctx.accept(mesh, r.star))) {
+        if (!spire_guard_holds(mesh, r.star, spire_ref, ctx) || !surface_bound_holds(mesh, r.star, surface, ctx) ||
+            (ctx.accept && !ctx.accept(mesh, r.star))) {
             mesh.rollback(cp);
             if (m_remember) m_converged[v] = r.sig;
             return false;

@@ -2,6 +2,7 @@
 #include "passes/vertex_insertion.hpp"
 
 #include "ops/edge_removal.hpp"
+#include "ops/surface_bound.hpp"
 #include "passes/smoothing_pass.hpp"
 #include "passes/speculative_rounds.hpp"
 #include "size/size_limits.hpp"
@@ -133,6 +134,7 @@ OpOutcome insert_impl(TetMesh& m, const Vec3& p, const Vec3& home, const std::ve
     }
 
     const double spire_ref = spire_reference(m, cav.tets, ctx);
+    const SurfaceSnapshot surface = surface_snapshot(m, cav.tets, ctx);
     Checkpoint cp = m.checkpoint();
     VertexData data;
     data.home = home;
@@ -156,6 +158,12 @@ OpOutcome insert_impl(TetMesh& m, const Vec3& p, const Vec3& home, const std::ve
     cavity_vertices.erase(std::unique(cavity_vertices.begin(), cavity_vertices.end()), cavity_vertices.end());
     for (VertexId x : cavity_vertices)
         if (m.vertex_alive(x) && m.vertex_tet(x) == kNone) m.remove_vertex(x);
+    // The insertion's own change of the surface (a split face is the same
+    // surface up to rounding); cavity improvement checks its operations itself.
+    if (on_boundary && !surface_bound_holds(m, K, surface, ctx)) {
+        m.rollback(cp);
+        return record(), out;
+    }
     if (on_boundary) setup_boundary_vertex(m, v, home, opt.classification);
     const double q_k = improve_cavity(m, v, K, q_i, opt, ctx);
     bool ok = !ctx.require_improvement || q_k > q_i;

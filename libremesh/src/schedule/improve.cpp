@@ -15,6 +15,7 @@
 #include "passes/size_control.hpp"
 #include "passes/smoothing_pass.hpp"
 #include "passes/speculative_rounds.hpp"
+#include "passes/surface_reference.hpp"
 #include "passes/topological_pass.hpp"
 #include "passes/vertex_insertion.hpp"
 #include "schedule/seeded_renumbering.hpp"
@@ -129,10 +130,21 @@ public:
         if (m_speculative)
             m_log.info("global passes as speculative rounds (" + std::to_string(mesh.num_tets()) +
                        " tets; same output for any thread count)");
-        m_ctx = operation_context(o.quality, o.boundary, o.parallel.threads);
+        const BoundaryOptions boundary = effective_boundary(o.boundary);
+        m_ctx = operation_context(o.quality, boundary, o.parallel.threads);
         m_ctx.stats = &m_stats;
         m_ctx.logger = &m_log;
-        m_passes = pass_settings(o.boundary, o.operations);
+        if (boundary.mode == BoundaryMode::hausdorff) {
+            // The input surface's AABB tree, once per run; every boundary
+            // change is tested against it (ops/surface_bound.hpp).
+            m_surface.emplace(mesh, boundary, o.parallel.threads);
+            m_ctx.surface_bound = m_surface->bound();
+            const SurfaceReport& start = m_surface->start();
+            m_log.info("hausdorff boundary: bound " + std::to_string(start.bound) + " (diagonal " +
+                       std::to_string(start.diagonal) + "), " + std::to_string(start.feature_edges) +
+                       " feature edges, " + std::to_string(start.corner_vertices) + " corners");
+        }
+        m_passes = pass_settings(boundary, o.operations);
         m_passes.smooth.min_accepted_gain = 1e-7;  // far below the §4.3 success thresholds
         m_passes.contract.smoothing = m_passes.insert.smoothing = m_passes.smooth;
         m_smoother = SmoothingPass(m_passes.smooth);
@@ -583,6 +595,7 @@ private:
                    : (r.passes.empty() || (w1 <= w0 && base.thresholded_means == r.after.thresholded_means))
                        ? ImproveStatus::unchanged
                        : ImproveStatus::improved;
+        if (m_surface) r.surface = m_surface->report(m_mesh);
         if (m_limits) {
             r.size.after = summarize_edge_lengths(m_mesh, m_limits->field, m_limits->shortest, m_limits->longest, m_limits->tensor);
             r.size.rejections = m_limits->rejections.load();
@@ -615,6 +628,7 @@ private:
     Progress m_origin;  // progress indicators at the start (after the size phase): min_relative_gain's baseline
     std::optional<QualitySummary> m_phase_end;  // quality right after the size-control phase
     std::optional<SizeLimits> m_limits;          // size control, if requested
+    std::optional<SurfaceReference> m_surface;   // the hausdorff boundary mode's reference surface
     double m_relaxation = 1.0;                   // ImproveTuning::size_relaxation, resolved
     bool m_resized = false;                      // the size-control phase changed the mesh
     bool m_tensor_sizes = false;                 // size control implied by the tensor field
@@ -846,6 +860,15 @@ std::string improve_result_to_json(const ImproveResult& r) {
         o << ", \"after\": ";
         edges(r.size.after);
         o << "}";
+    }
+    if (r.surface.active) {
+        const SurfaceReport& s = r.surface;
+        o << ", \"surface\": {\"bound\": " << s.bound << ", \"diagonal\": " << s.diagonal
+          << ", \"output_to_input\": " << s.output_to_input << ", \"input_to_output\": " << s.input_to_output
+          << ", \"hausdorff\": " << s.hausdorff() << ", \"volume_before\": " << s.volume_before
+          << ", \"volume_after\": " << s.volume_after << ", \"volume_change\": " << s.volume_change()
+          << ", \"feature_edges\": " << s.feature_edges << ", \"segment_vertices\": " << s.segment_vertices
+          << ", \"corner_vertices\": " << s.corner_vertices << "}";
     }
     o << ", \"operations\": [";
     for (size_t i = 0; i < r.operations.size(); ++i) {

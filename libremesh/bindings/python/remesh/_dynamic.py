@@ -92,9 +92,10 @@ class DynamicMesher:
     min_angle, max_angle: the dihedral bounds (degrees); min_quality > 0
     bounds quality under ``measure`` instead.
     measure, bias: the objective (default minsine).
-    boundary: quadric (default) | constrained | fixed; quadric_offset,
+    boundary: quadric (default) | constrained | fixed | hausdorff; quadric_offset,
     quadric_scale: alpha, beta; flip_angle: boundary flips across folds of up
-    to this many degrees.
+    to this many degrees; hausdorff, hausdorff_abs, feature_angle: as in
+    remesh.improve, each repair bounded against the surface it starts from.
     smoothing ... boundary_insertion: which operations the repair may use.
     size, size_field, size_array, size_ramp, size_point, keep_sizes,
     size_range: size limits as in remesh.improve.
@@ -120,6 +121,7 @@ class DynamicMesher:
                  measure: str = "minsine", bias: float = 0.7,
                  boundary: str = "quadric", quadric_offset: float = 0.8, quadric_scale: float = 500.0,
                  flip_angle: float = 20.0,
+                 hausdorff: float = 1e-3, hausdorff_abs: bool = False, feature_angle: float = 45.0,
                  smoothing: bool = True, edge_removal: bool = True, face_removal: bool = True,
                  multi_face_removal: bool = True, flip22: bool = True, boundary_edge_removal: bool = True,
                  contraction: bool = True, insertion: bool = True, boundary_insertion: bool = True,
@@ -142,6 +144,7 @@ class DynamicMesher:
         options = dict(
             min_angle=min_angle, max_angle=max_angle, min_quality=min_quality, measure=measure, bias=bias,
             boundary=boundary, quadric_offset=quadric_offset, quadric_scale=quadric_scale, flip_angle=flip_angle,
+            hausdorff=hausdorff, hausdorff_abs=hausdorff_abs, feature_angle=feature_angle,
             smoothing=smoothing, edge_removal=edge_removal, face_removal=face_removal,
             multi_face_removal=multi_face_removal, flip22=flip22, boundary_edge_removal=boundary_edge_removal,
             contraction=contraction, insertion=insertion, boundary_insertion=boundary_insertion, size=size,

@@ -15,6 +15,7 @@ def improve(points, tets, *,
             min_angle: Optional[float] = None, max_angle: Optional[float] = None,
             measure: str = "biasedminsine", bias: float = 0.7,
             boundary: str = "constrained", quadric_offset: float = 0.8, quadric_scale: float = 500.0,
+            hausdorff: float = 1e-3, hausdorff_abs: bool = False, feature_angle: float = 45.0,
             time_limit: Optional[float] = None, min_relative_gain: float = 0.01,
             smoothing: bool = True, edge_removal: bool = True, face_removal: bool = True,
             multi_face_removal: bool = True, flip22: bool = True, boundary_edge_removal: bool = True,
@@ -45,6 +46,12 @@ def improve(points, tets, *,
     bias: factor on obtuse-angle sines of biasedminsine.
     boundary: fixed | constrained (along flat facets and straight ridges) | quadric;
     quadric_offset, quadric_scale: alpha and beta of quadric smoothing.
+    hausdorff (with boundary="hausdorff"): the surface may move and be
+    re-triangulated within this distance of the input surface, both ways, as
+    a fraction of the input's bounding-box diagonal (hausdorff_abs=True: a
+    length); feature_angle: edges folding by more than this (degrees) are
+    kept as features. stats["surface"] reports the measured distances, the
+    volume change and the features found.
     time_limit: seconds (checked between passes). min_relative_gain: on meshes
     of >= 2000 tets a round must raise the worst quality or the thresholded
     means by this fraction of their rise so far.
@@ -87,7 +94,8 @@ def improve(points, tets, *,
         raise _remesh.OptionError("tensor_sizes, tensor_stages: need tensor")
     options = dict(
         min_angle=min_angle, max_angle=max_angle, measure=measure, bias=bias, boundary=boundary,
-        quadric_offset=quadric_offset, quadric_scale=quadric_scale, time_limit=time_limit,
+        quadric_offset=quadric_offset, quadric_scale=quadric_scale, hausdorff=hausdorff,
+        hausdorff_abs=hausdorff_abs, feature_angle=feature_angle, time_limit=time_limit,
         min_relative_gain=min_relative_gain, smoothing=smoothing, edge_removal=edge_removal,
         face_removal=face_removal, multi_face_removal=multi_face_removal, flip22=flip22,
         boundary_edge_removal=boundary_edge_removal, contraction=contraction, insertion=insertion,

@@ -1,0 +1,56 @@
+#pragma once
+// The hausdorff boundary mode's acceptance test (docs/hausdorff.md): an
+// operation may change the boundary only if the new surface S stays within ε
+// of the reference surface S₀ both ways. Used like the spire guard: a
+// snapshot of the boundary faces of the tets an operation replaces or
+// reshapes, taken before it, and a test on the tets it leaves, after it.
+//
+// Invariant: before every operation, every point of S is within ε of S₀ and
+// every point of S₀ within ε of S (it holds at the start, S = S₀). An
+// operation replaces the boundary faces F_old by F_new and keeps every other
+// face. It is accepted only if
+//  (1) every face of F_new is within ε of S₀ (triangle_within with the input
+//      triangles near it as pieces) — the other faces of S did not change;
+//  (2) every point of S₀ within ε of F_old is within ε of F_new ∪ R, R the
+//      unchanged boundary faces around the patch — a point of S₀ farther than
+//      ε from F_old was within ε of a face outside F_old, which is still there.
+// So the invariant holds after it, and at the end of the run the two-sided
+// (Hausdorff) distance between input and output surfaces is at most ε.
+#include "geometry/surface_distance.hpp"
+#include "ops/operation.hpp"
+
+#include <array>
+#include <vector>
+
+namespace remesh {
+
+/// The reference surface and the bound. Not owned by OpContext.
+struct SurfaceBound {
+    const SurfaceDistance* reference = nullptr;
+    /// ε, absolute. The tests use ε·(1 − 1e-6): a margin for the rounding of
+    /// the distances, far above it for any ε above 1e-9 of the mesh's size.
+    double eps = 0.0;
+    /// Levels of subdivision of triangle_within (geometry/triangle_cover.hpp).
+    int max_depth = 3;
+};
+
+/// One boundary face: sorted vertex ids and the corners' positions.
+struct PatchFace {
+    std::array<VertexId, 3> key;
+    Triangle3 corners;
+};
+
+/// The boundary faces of a set of tets before an operation (empty when
+/// ctx.surface_bound is null).
+struct SurfaceSnapshot {
+    std::vector<PatchFace> faces;
+};
+
+SurfaceSnapshot surface_snapshot(const TetMesh& mesh, const std::vector<TetId>& before, const OpContext& ctx);
+
+/// True if the change from the snapshot to the boundary faces of `after`
+/// (alive tets) keeps the invariant above, or if ctx.surface_bound is null.
+bool surface_bound_holds(const TetMesh& mesh, const std::vector<TetId>& after, const SurfaceSnapshot& before,
+                         const OpContext& ctx);
+
+}  // namespace remesh

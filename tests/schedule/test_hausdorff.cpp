@@ -1,0 +1,223 @@
+#include <catch2/catch.hpp>
+
+#include "support/surface_sampling.hpp"
+#include "support/test_support.hpp"
+
+#include <remesh/improve.hpp>
+#include <remesh/mesh_check.hpp>
+#include <remesh/mesh_generators.hpp>
+#include <remesh/mesh_io.hpp>
+#include <remesh/mesh_quality.hpp>
+#include <remesh/error.hpp>
+
+#include <algorithm>
+
+#include <cmath>
+#include <map>
+#include <random>
+#include <set>
+
+using namespace remesh;
+
+namespace {
+
+ImproveOptions hausdorff_options(double eps, int rounds) {
+    ImproveOptions o;
+    o.boundary.mode = BoundaryMode::hausdorff;
+    o.boundary.hausdorff = eps;
+    o.advanced.max_rounds = rounds;
+    o.advanced.resize_escape = false;
+    return o;
+}
+
+double diagonal(const std::vector<test::Tri>& s) {
+    Vec3 lo = s.front()[0], hi = lo;
+    for (const auto& t : s)
+        for (const Vec3& x : t) {
+            lo = lo.cwiseMin(x);
+            hi = hi.cwiseMax(x);
+        }
+    return (hi - lo).norm();
+}
+
+// Feature edges by the classification's rule, as position pairs (sorted).
+using Segment = std::array<Vec3, 2>;
+std::vector<Segment> feature_edges(const TetMesh& m, double angle_deg, bool all_edges = false) {
+    std::map<std::pair<VertexId, VertexId>, std::vector<std::pair<Vec3, int>>> edges;
+    for (TetId t = 0; t < m.tet_capacity(); ++t)
+        if (m.tet_alive(t))
+            for (int f = 0; f < 4; ++f)
+                if (m.is_boundary_face(t, f)) {
+                    const auto v = m.face_vertices(t, f);
+                    const Vec3 n = (m.point(v[1]) - m.point(v[0])).cross(m.point(v[2]) - m.point(v[0])).normalized();
+                    for (int k = 0; k < 3; ++k)
+                        edges[std::minmax(v[k], v[(k + 1) % 3])].push_back({n, m.face_marker(t, f)});
+                }
+    std::vector<Segment> out;
+    const double c = std::cos(angle_deg * M_PI / 180.0);
+    for (const auto& [e, faces] : edges)
+        if (faces.size() == 2 && (all_edges || faces[0].first.dot(faces[1].first) < c || faces[0].second != faces[1].second))
+            out.push_back({m.point(e.first), m.point(e.second)});
+    return out;
+}
+
+double point_segment_distance(const Vec3& p, const Segment& s) {
+    const Vec3 e = s[1] - s[0];
+    const double t = std::clamp((p - s[0]).dot(e) / e.squaredNorm(), 0.0, 1.0);
+    return (p - (s[0] + t * e)).norm();
+}
+
+// Largest distance from samples of the segments `a` to the union of `b`.
+double feature_distance(const std::vector<Segment>& a, const std::vector<Segment>& b) {
+    double worst = 0;
+    for (const Segment& s : a)
+        for (int i = 0; i <= 8; ++i) {
+            const Vec3 p = s[0] + (i / 8.0) * (s[1] - s[0]);
+            double d = 1e300;
+            for (const Segment& t : b) d = std::min(d, point_segment_distance(p, t));
+            worst = std::max(worst, d);
+        }
+    return worst;
+}
+
+// A box whose surface is bent into a dome on top (curved, with sharp edges),
+// boundary markers 1 on the top, 2 elsewhere.
+MeshData domed_box(int n, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> jitter(-0.15, 0.15);
+    MeshData d = kuhn_grid_mesh({n, n, n}, [&](int i, int j, int k) {
+        const double x = double(i) / n, y = double(j) / n, z = double(k) / n;
+        const bool inner_x = i > 0 && i < n, inner_y = j > 0 && j < n, inner_z = k > 0 && k < n;
+        const double jx = inner_x ? jitter(rng) / n : 0, jy = inner_y ? jitter(rng) / n : 0;
+        const double jz = inner_z ? jitter(rng) / n : 0;
+        const double dome = 0.3 * std::sin(M_PI * x) * std::sin(M_PI * y);
+        return Vec3(x + jx, y + jy, (z + jz) * (1.0 + dome));
+    });
+    TetMesh m = TetMesh::from_data(d);
+    for (TetId t = 0; t < m.tet_capacity(); ++t)
+        if (m.tet_alive(t))
+            for (int f = 0; f < 4; ++f)
+                if (m.is_boundary_face(t, f)) {
+                    const auto v = m.face_vertices(t, f);
+                    const double zmin = std::min({m.point(v[0]).z(), m.point(v[1]).z(), m.point(v[2]).z()});
+                    const double x = (m.point(v[0]).x() + m.point(v[1]).x() + m.point(v[2]).x()) / 3;
+                    d.faces.push_back({v, zmin > 0.5 && x < 0.5 ? 1 : 2});
+                }
+    return d;
+}
+
+}  // namespace
+
+TEST_CASE("hausdorff mode: the two-sided distance never exceeds the bound (independent dense sampling)",
+          "[schedule][hausdorff]") {
+    std::mt19937 rng(7);
+    struct Case {
+        std::string name;
+        MeshData data;
+    };
+    std::vector<Case> cases = {{"ball2k", read_mesh(test::data_path("ball2k.node"))},
+                               {"octopus", read_mesh(test::data_path("octopus.node"))},
+                               {"domed_box 4", domed_box(4, 11)},
+                               {"domed_box 5", domed_box(5, 12)}};
+    for (const Case& c : cases) {
+        const double eps = std::uniform_real_distribution<double>(2e-4, 5e-3)(rng);
+        INFO(c.name << ", eps " << eps);
+        TetMesh m = TetMesh::from_data(c.data);
+        const std::vector<test::Tri> input = test::boundary_faces(m);
+        const double bound = eps * diagonal(input);
+        ImproveOptions o = hausdorff_options(eps, 3);
+        o.check_each_pass = true;
+        const ImproveResult r = improve_mesh(m, o);
+        REQUIRE(check_mesh(m).ok());
+        CHECK(r.after.inverted == 0);
+        REQUIRE(r.surface.active);
+        CHECK(r.surface.bound == Approx(bound).epsilon(1e-12));
+        const std::vector<test::Tri> output = test::boundary_faces(m);
+        const double out_in = test::sampled_one_sided(output, input, 6);
+        const double in_out = test::sampled_one_sided(input, output, 6);
+        CHECK(out_in <= bound);
+        CHECK(in_out <= bound);
+        // The library's own measurement agrees with the independent one (both sample).
+        CHECK(r.surface.output_to_input <= bound);
+        CHECK(r.surface.input_to_output <= bound);
+        // The surface really moved (the mode is not the constrained one).
+        CHECK(std::max(out_in, in_out) > 0);
+    }
+}
+
+TEST_CASE("hausdorff mode keeps features, corners and marker borders", "[schedule][hausdorff]") {
+    const MeshData d = domed_box(5, 3);
+    TetMesh m = TetMesh::from_data(d);
+    const double angle = 45.0;
+    const std::vector<test::Tri> input = test::boundary_faces(m);
+    const double eps = 2e-3, bound = eps * diagonal(input);
+    const std::vector<Segment> features_in = feature_edges(m, angle);
+    REQUIRE(features_in.size() > 20);
+    // Corners: vertices on one or three and more feature edges (or a bend:
+    // vertices on two that are not collinear stay too, which is checked
+    // through the feature lines below).
+    std::map<std::array<double, 3>, int> degree;
+    for (const Segment& s : features_in)
+        for (const Vec3& x : s) ++degree[{x.x(), x.y(), x.z()}];
+    std::set<std::array<double, 3>> corners_in;
+    for (const auto& [x, k] : degree)
+        if (k != 2) corners_in.insert(x);
+    REQUIRE(corners_in.size() >= 8);
+
+    ImproveOptions o = hausdorff_options(eps, 3);
+    o.boundary.feature_angle = angle;
+    const ImproveResult r = improve_mesh(m, o);
+    REQUIRE(check_mesh(m).ok());
+    CHECK(r.surface.feature_edges == static_cast<long>(features_in.size()));
+    // Every corner is still a vertex, exactly where it was.
+    std::set<std::array<double, 3>> points;
+    for (VertexId v = 0; v < m.vertex_capacity(); ++v)
+        if (m.vertex_alive(v)) points.insert({m.point(v).x(), m.point(v).y(), m.point(v).z()});
+    for (const auto& x : corners_in) CHECK(points.count(x) == 1);
+    // The feature lines (sharp edges and the marker border) are still there,
+    // exactly, as chains of boundary edges (their vertices move only along
+    // them); and every edge that folds sharply or changes marker in the
+    // output lies on them (no new feature), within the bound. (An input
+    // feature folding by just over the angle may fold by just under it after
+    // its neighbours moved, so the fold is not compared.)
+    const std::vector<Segment> edges_out = feature_edges(m, angle, true);
+    CHECK(feature_distance(features_in, edges_out) <= 1e-12);
+    const std::vector<Segment> features_out = feature_edges(m, angle);
+    REQUIRE(!features_out.empty());
+    CHECK(feature_distance(features_out, features_in) <= bound);
+}
+
+TEST_CASE("hausdorff mode with eps 0 reproduces the exact-boundary (constrained) run bit for bit",
+          "[schedule][hausdorff]") {
+    for (const char* name : {"octopus", "rand1"}) {
+        INFO(name);
+        TetMesh a = load_mesh(test::data_path(std::string(name) + ".node"));
+        TetMesh b = load_mesh(test::data_path(std::string(name) + ".node"));
+        ImproveOptions oa;
+        oa.advanced.max_rounds = 4;
+        ImproveOptions ob = oa;
+        ob.boundary.mode = BoundaryMode::hausdorff;
+        ob.boundary.hausdorff = 0.0;
+        improve_mesh(a, oa);
+        const ImproveResult rb = improve_mesh(b, ob);
+        CHECK_FALSE(rb.surface.active);
+        const MeshData da = a.to_data(), db = b.to_data();
+        REQUIRE(da.points.size() == db.points.size());
+        REQUIRE(da.tets.size() == db.tets.size());
+        CHECK(da.points == db.points);
+        CHECK(da.tets == db.tets);
+    }
+}
+
+TEST_CASE("hausdorff options are validated", "[schedule][hausdorff]") {
+    TetMesh m = load_mesh(test::data_path("rand1.node"));
+    ImproveOptions o;
+    o.boundary.mode = BoundaryMode::hausdorff;
+    o.boundary.hausdorff = -1;
+    CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
+    o.boundary.hausdorff = 1e-3;
+    o.boundary.feature_angle = 0;
+    CHECK_THROWS_AS(improve_mesh(m, o), OptionError);
+    CHECK(parse_boundary_mode("hausdorff") == BoundaryMode::hausdorff);
+    CHECK(std::string(boundary_mode_name(BoundaryMode::hausdorff)) == "hausdorff");
+}
