@@ -89,3 +89,19 @@ def test_option_errors(cube1k):
     with pytest.raises(TypeError):
         remesh.improve(p, t, no_such_option=1)
     assert issubclass(remesh.OptionError, ValueError)
+
+
+def test_improve_hausdorff_matches_the_cli_and_reports_the_surface(cli, tmp_path, data_dir):
+    mesh = remesh.read(data_dir / "octopus.node")
+    cli("improve", data_dir / "octopus.node", "-o", tmp_path / "h.node", "--boundary", "hausdorff",
+        "--hausdorff", 2e-3, "--time-limit", 2, "--seed", 1, "-q", "--stats", tmp_path / "h.json")
+    cli_stats = json.loads((tmp_path / "h.json").read_text())
+    points, tets, stats = remesh.improve(mesh.points, mesh.tets, boundary="hausdorff", hausdorff=2e-3,
+                                         time_limit=2, seed=1)
+    s = stats["surface"]
+    assert s["bound"] == pytest.approx(2e-3 * s["diagonal"])
+    assert 0 < s["hausdorff"] <= s["bound"]
+    assert s["feature_edges"] == cli_stats["surface"]["feature_edges"] > 0
+    # hausdorff=0 is the constrained mode: no surface report.
+    _, _, exact = remesh.improve(mesh.points, mesh.tets, boundary="hausdorff", hausdorff=0.0, time_limit=1)
+    assert "surface" not in exact

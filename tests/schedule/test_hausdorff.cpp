@@ -123,7 +123,7 @@ TEST_CASE("hausdorff mode: the two-sided distance never exceeds the bound (indep
         const double eps = std::uniform_real_distribution<double>(2e-4, 5e-3)(rng);
         INFO(c.name << ", eps " << eps);
         TetMesh m = TetMesh::from_data(c.data);
-        const std::vector<test::Tri> input = test::boundary_faces(m);
+        const std::vector<test::Tri> input = test::surface_triangles(m);
         const double bound = eps * diagonal(input);
         ImproveOptions o = hausdorff_options(eps, 3);
         o.check_each_pass = true;
@@ -132,7 +132,7 @@ TEST_CASE("hausdorff mode: the two-sided distance never exceeds the bound (indep
         CHECK(r.after.inverted == 0);
         REQUIRE(r.surface.active);
         CHECK(r.surface.bound == Approx(bound).epsilon(1e-12));
-        const std::vector<test::Tri> output = test::boundary_faces(m);
+        const std::vector<test::Tri> output = test::surface_triangles(m);
         const double out_in = test::sampled_one_sided(output, input, 6);
         const double in_out = test::sampled_one_sided(input, output, 6);
         CHECK(out_in <= bound);
@@ -149,7 +149,7 @@ TEST_CASE("hausdorff mode keeps features, corners and marker borders", "[schedul
     const MeshData d = domed_box(5, 3);
     TetMesh m = TetMesh::from_data(d);
     const double angle = 45.0;
-    const std::vector<test::Tri> input = test::boundary_faces(m);
+    const std::vector<test::Tri> input = test::surface_triangles(m);
     const double eps = 2e-3, bound = eps * diagonal(input);
     const std::vector<Segment> features_in = feature_edges(m, angle);
     REQUIRE(features_in.size() > 20);

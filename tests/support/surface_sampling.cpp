@@ -6,7 +6,7 @@
 
 namespace remesh::test {
 
-std::vector<Tri> boundary_faces(const TetMesh& mesh) {
+std::vector<Tri> surface_triangles(const TetMesh& mesh) {
     std::vector<Tri> out;
     for (TetId t = 0; t < mesh.tet_capacity(); ++t)
         if (mesh.tet_alive(t))

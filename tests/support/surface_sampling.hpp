@@ -14,7 +14,7 @@ namespace remesh::test {
 using Tri = std::array<Vec3, 3>;
 
 /// The boundary faces of a mesh.
-std::vector<Tri> boundary_faces(const TetMesh& mesh);
+std::vector<Tri> surface_triangles(const TetMesh& mesh);
 /// Distance from p to triangle t.
 double point_triangle_distance(const Vec3& p, const Tri& t);
 /// Largest distance from the samples of `from` (a barycentric grid of level

@@ -157,7 +157,7 @@ int run_deform(const DeformArgs& a) {
     std::ofstream csv(out / "steps.csv");
     if (!csv) throw IoError((out / "steps.csv").string(), 0, "cannot create the file");
     csv << "step,min_dihedral,max_dihedral,inverted,tets,remeshed_volume_step,remeshed_volume_cumulative,seconds,"
-           "substeps,surface_distance,surface_bound\n"
+           "substeps\n"
         << std::setprecision(10);
 
     const bool tty = isatty(2) && !a.quiet;
@@ -223,7 +223,7 @@ int run_deform(const DeformArgs& a) {
         }
         csv << k << ',' << st.min_dihedral << ',' << st.max_dihedral << ',' << st.inverted_after << ',' << st.tets
             << ',' << st.remeshed_volume << ',' << st.cumulative_remeshed_volume << ',' << st.seconds << ','
-            << st.substeps << ',' << st.surface.hausdorff() << ',' << st.surface.bound << std::endl;
+            << st.substeps << std::endl;
         if (k % a.every == 0 || k == total) write_frame(k, &r);
         if (tty)
             std::cerr << "\rstep " << k << "/" << total << std::fixed << std::setprecision(2) << "  dihedral "
