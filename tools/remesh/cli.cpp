@@ -31,6 +31,20 @@ void add_passes_option(CLI::App* sub, std::string& passes, const std::string& wh
         ->capture_default_str();
 }
 
+void add_boundary_options(CLI::App* sub, std::string& boundary, double& hausdorff, bool& hausdorff_abs,
+                          double& feature_angle, const std::string& reference) {
+    sub->add_option("--boundary", boundary, "Boundary vertices: fixed|constrained|quadric|hausdorff")->capture_default_str();
+    sub->add_option("--hausdorff", hausdorff,
+                    "With --boundary hausdorff: the surface stays within this distance of " + reference +
+                        ", both ways; a fraction of that surface's bounding-box diagonal (0 = the constrained mode)")
+        ->capture_default_str();
+    sub->add_flag("--hausdorff-abs", hausdorff_abs, "--hausdorff is a length, not a fraction of the diagonal");
+    sub->add_option("--feature-angle", feature_angle,
+                    "With --boundary hausdorff: boundary edges whose faces fold by more than this (degrees) are kept "
+                    "as features")
+        ->capture_default_str();
+}
+
 PassScheduling pass_scheduling(const std::string& passes) { return parse_pass_scheduling(passes); }
 
 int guarded(const std::function<int()>& fn) {

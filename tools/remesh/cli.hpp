@@ -39,6 +39,11 @@ void check_angle_flags(double min_angle, double max_angle);
 /// Adds --passes auto|sequential|speculative (PassScheduling, remesh/parallel.hpp):
 /// how the subcommand's local passes visit their candidates; `what` names them.
 void add_passes_option(CLI::App* sub, std::string& passes, const std::string& what);
+/// Adds --boundary fixed|constrained|quadric|hausdorff and the hausdorff
+/// mode's --hausdorff, --hausdorff-abs and --feature-angle; `reference`
+/// says which surface the bound is measured from.
+void add_boundary_options(CLI::App* sub, std::string& boundary, double& hausdorff, bool& hausdorff_abs,
+                          double& feature_angle, const std::string& reference);
 /// The PassScheduling of a --passes value (one add_passes_option accepted).
 PassScheduling pass_scheduling(const std::string& passes);
 

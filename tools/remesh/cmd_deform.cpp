@@ -288,15 +288,8 @@ Command register_deform(CLI::App& app) {
     sub->add_option("--min-angle", a->min_angle, "Lower dihedral bound (degrees)")->capture_default_str();
     sub->add_option("--max-angle", a->max_angle, "Upper dihedral bound (degrees)")->capture_default_str();
     sub->add_option("--schedule", a->schedule, "dynamic|static|none")->capture_default_str();
-    sub->add_option("--boundary", a->boundary, "Boundary smoothing: fixed|constrained|quadric|hausdorff")->capture_default_str();
-    sub->add_option("--hausdorff", a->hausdorff,
-                    "With --boundary hausdorff: each repair keeps the surface within this distance of the surface "
-                    "it starts from, both ways; a fraction of that surface's bounding-box diagonal")
-        ->capture_default_str();
-    sub->add_flag("--hausdorff-abs", a->hausdorff_abs, "--hausdorff is a length, not a fraction of the diagonal");
-    sub->add_option("--feature-angle", a->feature_angle,
-                    "With --boundary hausdorff: boundary edges folding by more than this (degrees) are kept as features")
-        ->capture_default_str();
+    add_boundary_options(sub, a->boundary, a->hausdorff, a->hausdorff_abs, a->feature_angle,
+                         "the surface each repair starts from");
     sub->add_option("--axis", a->axis, "Motion axis: x|y|z|auto (longest side)")->capture_default_str();
     sub->add_option("--angle", a->angle, "twist: total rotation of the free end (degrees)")->capture_default_str();
     sub->add_option("--fixed-fraction", a->fixed_fraction, "twist: fraction of the length held fixed at the low end")

@@ -114,16 +114,7 @@ Command register_improve(CLI::App& app) {
                     "On meshes of >= 2000 tets a round must raise the worst quality or the thresholded means by this "
                     "fraction of their rise so far to count as progress (0 = Listing 4.5's absolute test)")
         ->capture_default_str();
-    sub->add_option("--boundary", a->boundary, "Boundary vertices: fixed|constrained|quadric|hausdorff")->capture_default_str();
-    sub->add_option("--hausdorff", a->hausdorff,
-                    "With --boundary hausdorff: the surface stays within this distance of the input surface, both "
-                    "ways; a fraction of the input's bounding-box diagonal (0 = the constrained mode)")
-        ->capture_default_str();
-    sub->add_flag("--hausdorff-abs", a->hausdorff_abs, "--hausdorff is a length, not a fraction of the diagonal");
-    sub->add_option("--feature-angle", a->feature_angle,
-                    "With --boundary hausdorff: boundary edges whose faces fold by more than this (degrees) are kept "
-                    "as features")
-        ->capture_default_str();
+    add_boundary_options(sub, a->boundary, a->hausdorff, a->hausdorff_abs, a->feature_angle, "the input surface");
     sub->add_option("--quadric-offset", a->quadric_offset, "Quadric smoothing alpha")->capture_default_str();
     sub->add_option("--quadric-scale", a->quadric_scale, "Quadric smoothing beta")->capture_default_str();
     sub->add_flag("--no-smoothing", a->no_smoothing, "Disable vertex smoothing");
