@@ -46,8 +46,18 @@ struct Node {
     const std::string& file;
 
     [[noreturn]] void fail(const std::string& problem) const { throw SceneError(file, path, problem); }
-    Node child(const std::string& key) const { return {j.at(key), path.empty() ? key : path + "." + key, file}; }
-    Node item(std::size_t i) const { return {j.at(i), path + "[" + std::to_string(i) + "]", file}; }
+    // Checked here rather than by json::at, whose out_of_range exception
+    // would name neither the file nor the key path.
+    Node child(const std::string& key) const {
+        if (!j.is_object()) fail(std::string("expected an object, got ") + type_name(j));
+        if (!j.contains(key)) fail("missing key \"" + key + "\"");
+        return {j.at(key), path.empty() ? key : path + "." + key, file};
+    }
+    Node item(std::size_t i) const {
+        if (!j.is_array()) fail(std::string("expected an array, got ") + type_name(j));
+        if (i >= j.size()) fail("expected at least " + std::to_string(i + 1) + " items, got " + std::to_string(j.size()));
+        return {j.at(i), path + "[" + std::to_string(i) + "]", file};
+    }
     bool has(const std::string& key) const { return j.contains(key); }
 
     void expect_object(const std::set<std::string>& allowed) const {

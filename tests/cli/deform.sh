@@ -20,7 +20,7 @@ def quality(path):  # remesh quality --json, with its stderr in the failure mess
 rows = list(csv.DictReader(open(os.path.join(out, "steps.csv"))))
 assert len(rows) == 12, "expected 12 steps, got %d" % len(rows)
 assert list(rows[0].keys()) == ["step", "min_dihedral", "max_dihedral", "inverted", "tets", "remeshed_volume_step",
-                                "remeshed_volume_cumulative", "seconds", "substeps"], rows[0].keys()
+                                "remeshed_volume_cumulative", "seconds", "substeps", "repair_work"], rows[0].keys()
 frames = sorted(glob.glob(os.path.join(out, "step_*.vtu")))
 assert len(frames) == 13, "expected 13 frames, got %d" % len(frames)
 pvd = open(os.path.join(out, "deform.pvd")).read()

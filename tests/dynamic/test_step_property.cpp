@@ -8,7 +8,9 @@
 //   no dihedral angle outside the bounds, and a bounds_not_met step no
 //   inverted tet either (the best *valid* mesh); only inverted_input may;
 // - a mesh without inverted tets passes the consistency checker;
-// - every row of the transfer maps sums to 1, with sources in range.
+// - every row of the transfer maps sums to 1, with sources in range;
+// - the step's repair work stays within its cap (DynamicTuning::max_step_work:
+//   a step costs at most linear time in the mesh, however rough the motion).
 #include <catch2/catch.hpp>
 
 #include "support/test_support.hpp"
@@ -120,7 +122,7 @@ void check_maps(const remesh::StepResult& r) {
     REQUIRE(row_sum_error(t.vertex_offsets, t.vertex_weights) <= 1e-12);
 }
 
-void check_step(const remesh::StepResult& r, const remesh::DynamicOptions& o) {
+void check_step(const remesh::StepResult& r, const remesh::DynamicOptions& o, long tets_before) {
     const long inverted = inverted_tets(r.mesh);
     INFO("status " << remesh::step_status_name(r.status) << ", " << inverted << " inverted tets, dihedral "
                    << r.stats.min_dihedral << "-" << r.stats.max_dihedral);
@@ -135,6 +137,10 @@ void check_step(const remesh::StepResult& r, const remesh::DynamicOptions& o) {
         REQUIRE(report.ok());
     }
     check_maps(r);
+    // The cap is checked before each ImproveTet round and topological pass,
+    // so one pass over A (at most the mesh: max_tet_growth) may overshoot it.
+    REQUIRE(static_cast<double>(r.stats.repair_work) <=
+            (o.advanced.max_step_work + o.advanced.max_tet_growth) * static_cast<double>(tets_before));
 }
 
 }  // namespace
@@ -142,8 +148,11 @@ void check_step(const remesh::StepResult& r, const remesh::DynamicOptions& o) {
 TEST_CASE("DynamicMesher property: seeded random motions keep the step guarantees", "[dynamic][property]") {
     // One seed per mesh, and as many steps as keep the test within seconds
     // (once a step ends inverted, the next ones grow the mesh and slow down).
+    // cube1k's steps 6 and 7 are rough: 118 tets left inverted, then per-vertex
+    // noise on top of them (115 s for step 7 before the repair's work cap, 2 s
+    // with it).
     const auto [name, seed, steps] =
-        GENERATE(table<std::string, std::uint64_t, int>({{"cube1k", 1, 4}, {"rand1", 2, 5}, {"octopus", 3, 2}}));
+        GENERATE(table<std::string, std::uint64_t, int>({{"cube1k", 1, 7}, {"rand1", 2, 5}, {"octopus", 3, 2}}));
     INFO(name << ", seed " << seed);
     Rng rng{seed * 0x100000001b3ULL};
     const MeshData input = jittered(remesh::read_mesh(remesh::test::data_path(name + ".node")), rng, 0.1);
@@ -154,7 +163,8 @@ TEST_CASE("DynamicMesher property: seeded random motions keep the step guarantee
     for (int step = 1; step <= steps; ++step) {
         INFO("step " << step);
         remesh::StepResult r;
+        const long tets_before = static_cast<long>(mesher.mesh().tets.size());
         REQUIRE_NOTHROW(r = mesher.step(next_positions(mesher.mesh(), rng, h)));
-        check_step(r, o);
+        check_step(r, o, tets_before);
     }
 }

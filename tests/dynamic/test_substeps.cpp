@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 using namespace remesh;
 
@@ -258,6 +259,11 @@ TEST_CASE("DynamicMesher: sub-step options are validated", "[dynamic][substeps]"
     REQUIRE_THROWS_AS(validate_dynamic_options(o), OptionError);
     o = DynamicOptions{};
     o.advanced.max_tet_growth = 0.5;
+    REQUIRE_THROWS_AS(validate_dynamic_options(o), OptionError);
+    o = DynamicOptions{};
+    o.advanced.max_step_work = 0.0;
+    REQUIRE_THROWS_WITH(validate_dynamic_options(o), Catch::Contains("max_step_work"));
+    o.advanced.max_step_work = std::numeric_limits<double>::infinity();
     REQUIRE_THROWS_AS(validate_dynamic_options(o), OptionError);
     o = DynamicOptions{};
     o.boundary.flip_angle = 95;

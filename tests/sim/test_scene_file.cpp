@@ -81,6 +81,10 @@ TEST_CASE("scene file errors name the key and the problem", "[sim]") {
     CHECK_THAT(error_of(with(R"("planes": [{"point": [0, 0, 0], "normal": [0, 0, 0]}])")),
                Catch::Contains("planes[0].normal: must be a nonzero vector"));
     CHECK_THAT(error_of(with(R"("planes": [{"normal": [0, 0, 1]}])")), Catch::Contains("planes[0]: missing key \"point\""));
+    // A fallback mesh is a generated one: its kind is required (a fuzz finding:
+    // json::at's own exception escaped).
+    CHECK_THAT(error_of(R"({"mesh": {"file": "no-such-mesh", "fallback": {"radius": 1}}, "time": {"dt": 0.01, "duration": 1}})"),
+               Catch::Contains("mesh.fallback: missing key \"generate\""));
     CHECK_THAT(error_of(with(R"("planes": [{"normal": [0, 0, 1], "motion": [[0, [0, 0, 1]], [0, [0, 0, 2]]]}])")),
                Catch::Contains("planes[0].motion[1][0]: keyframe times must increase strictly"));
     CHECK_THAT(error_of(with(R"("planes": [{"normal": [0, 0, 1], "point": [0, 0, 0], "active": [1, 0.5]}])")),

@@ -172,7 +172,7 @@ int run_deform(const DeformArgs& a) {
     std::ofstream csv(out / "steps.csv");
     if (!csv) throw IoError((out / "steps.csv").string(), 0, "cannot create the file");
     csv << "step,min_dihedral,max_dihedral,inverted,tets,remeshed_volume_step,remeshed_volume_cumulative,seconds,"
-           "substeps\n"
+           "substeps,repair_work\n"
         << std::setprecision(10);
 
     const bool tty = isatty(2) && !a.quiet;
@@ -238,7 +238,7 @@ int run_deform(const DeformArgs& a) {
         }
         csv << k << ',' << st.min_dihedral << ',' << st.max_dihedral << ',' << st.inverted_after << ',' << st.tets
             << ',' << st.remeshed_volume << ',' << st.cumulative_remeshed_volume << ',' << st.seconds << ','
-            << st.substeps << std::endl;
+            << st.substeps << ',' << st.repair_work << std::endl;
         if (k % a.every == 0 || k == total) write_frame(k, &r);
         if (tty)
             std::cerr << "\rstep " << k << "/" << total << std::fixed << std::setprecision(2) << "  dihedral "

@@ -34,6 +34,7 @@ DynamicOptions read_dynamic_options(Keywords& k, const MeshData& data, const std
     k.get("min_volume_length", a.min_volume_length);
     k.get("substep_margin", a.substep_margin);
     k.get("max_tet_growth", a.max_tet_growth);
+    k.get("max_step_work", a.max_step_work);
     o.quality.tensor = read_tensor(k, data, errors);
     // Size specs ("2x", ramps over the extent) are read off the mesh.
     if (k.has("size") || k.has("size_field") || k.has("size_ramp") || k.has("size_point")) {
@@ -75,6 +76,7 @@ py::dict stats_dict(const StepStats& s) {
     d["seconds"] = s.seconds;
     d["operations"] = s.operations;
     d["substeps"] = s.substeps;
+    d["repair_work"] = s.repair_work;
     if (s.surface.active) {
         py::dict surface;
         surface["bound"] = s.surface.bound;

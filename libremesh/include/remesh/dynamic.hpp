@@ -75,6 +75,15 @@ struct DynamicTuning {
     /// its sub-steps (the step reports what stays out of bounds instead of
     /// growing the mesh). Finite, >= 1.
     double max_tet_growth = 1.5;
+    /// Work cap of a step, against a motion that the repair cannot keep up
+    /// with (rough per-vertex noise, tets inverted step after step): once the
+    /// step's repairs have done max_step_work × (tets when the step started)
+    /// work, no further bad tet is attempted in any of its sub-steps. Work:
+    /// the tets of ImproveTet's set A (Listing 8.1) summed over the passes
+    /// it runs, counted for the calls that changed the mesh; a step of a
+    /// smooth motion does less than 2 per tet (docs/api.md, "Bounded work").
+    /// Keeps a step's cost linear in the mesh. Finite, > 0.
+    double max_step_work = 20.0;
 };
 
 /// Options of DynamicMesher. The defaults follow the reference's dynamic
@@ -201,6 +210,7 @@ struct StepStats {
     double seconds = 0.0;        ///< wall time of the step
     long operations = 0;         ///< successful local operations
     long substeps = 0;           ///< sub-steps taken (1 if the move was safe as given; DynamicOptions::max_substeps)
+    long repair_work = 0;        ///< ImproveTet work of the step's repairs (DynamicTuning::max_step_work)
     /// Hausdorff boundary mode: the last repair's surface against the surface
     /// at its start (inactive if no repair ran).
     SurfaceReport surface;

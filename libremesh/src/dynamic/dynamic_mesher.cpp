@@ -83,6 +83,8 @@ void validate_dynamic_options(const DynamicOptions& o) {
         throw OptionError("advanced.substep_margin must be in (0, 1), got " + std::to_string(a.substep_margin));
     if (!(a.max_tet_growth >= 1.0) || !std::isfinite(a.max_tet_growth))
         throw OptionError("advanced.max_tet_growth must be a finite number >= 1, got " + std::to_string(a.max_tet_growth));
+    if (!(a.max_step_work > 0.0) || !std::isfinite(a.max_step_work))
+        throw OptionError("advanced.max_step_work must be a finite number > 0, got " + std::to_string(a.max_step_work));
     if (!(a.topological_mean_gain >= 0))
         throw OptionError("advanced.topological_mean_gain must be >= 0, got " + std::to_string(a.topological_mean_gain));
 }
@@ -149,7 +151,8 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
     Numbering numbering;
     QualityBound bound;
     long steps = 0;
-    long step_start_tets = 0;  // the work cap's reference: tets when the step started (all its sub-steps)
+    long step_start_tets = 0;  // the work caps' reference: tets when the step started (all its sub-steps)
+    long step_work = 0;        // ImproveTet work of the step so far (DynamicTuning::max_step_work)
     double cumulative = 0.0, cumulative_topological = 0.0;
     std::unique_ptr<SizeLimits> size_limits;  // null: no size control
     SpeculativeRounds rounds;                 // per-thread copies of the repair's speculative rounds
@@ -218,8 +221,13 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
         s.passes = pass_settings(effective_boundary(opt.boundary), opt.operations);
         s.max_rounds = opt.advanced.max_rounds;
         s.max_tets = static_cast<long>(std::ceil(opt.advanced.max_tet_growth * step_start_tets));
+        s.work_budget = std::max(0L, step_work_budget() - step_work);
         s.topological_mean_gain = opt.advanced.topological_mean_gain;
         return s;
+    }
+
+    long step_work_budget() const {
+        return static_cast<long>(std::min(std::ceil(opt.advanced.max_step_work * static_cast<double>(step_start_tets)), 9e18));
     }
 
     long repair(OpStatistics& stats) {
@@ -247,14 +255,19 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
         long previous_bad = -1;
         for (int sweep = 0; sweep < kRepairSweeps; ++sweep) {
             r = dynamic_improve_mesh(mesh, schedule_options(), ctx, speculative ? &rounds : nullptr);
+            step_work += r.work;
             if (previous_bad >= 0 && r.bad_before >= previous_bad) break;
             if (r.capped > 0 || r.failed == 0) break;
             previous_bad = r.bad_before;
         }
-        if (r.capped > 0)
-            log.warning("dynamic repair stopped at the work cap (" + std::to_string(mesh.num_tets()) +
-                        " tets, max_tet_growth " + std::to_string(opt.advanced.max_tet_growth) + "): " +
-                        std::to_string(r.capped) + " bad tets not repaired");
+        if (r.capped > 0) {
+            const bool work_cap = step_work >= step_work_budget();
+            log.warning("dynamic repair stopped at the work cap (" +
+                        (work_cap ? std::to_string(step_work) + " work, max_step_work " + std::to_string(opt.advanced.max_step_work)
+                                  : std::to_string(mesh.num_tets()) + " tets, max_tet_growth " +
+                                        std::to_string(opt.advanced.max_tet_growth)) +
+                        "): " + std::to_string(r.capped) + " bad tets not repaired");
+        }
         long ops = 0;
         for (const auto& c : stats.ops) ops += c.successes;
         return ops;
@@ -407,6 +420,7 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
         StepStats& st = res.stats;
         st.step = ++steps;
         step_start_tets = mesh.num_tets();
+        step_work = 0;
         std::vector<Vec3> target = target_in ? *target_in : std::vector<Vec3>{};
         TransferMaps maps = identity_transfer(numbering.tets, numbering.vertices);
         std::vector<std::uint8_t> changed_handle, created_handle;  // by tet handle, over all sub-steps
@@ -491,6 +505,7 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
         st.cumulative_remeshed_volume_topological = cumulative_topological;
         st.tets = mesh.num_tets();
         st.vertices = mesh.num_vertices();
+        st.repair_work = step_work;
         res.status = after.inverted > 0 ? StepStatus::inverted_input
                      : after.bad > 0    ? StepStatus::bounds_not_met
                      : !changed         ? StepStatus::unchanged

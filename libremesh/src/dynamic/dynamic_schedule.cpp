@@ -7,6 +7,7 @@
 #include <remesh/mesh_quality.hpp>
 
 #include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -44,12 +45,15 @@ std::vector<double> set_means(const TetMesh& mesh, const std::vector<TetId>& tet
 
 class ImproveTet {
 public:
-    ImproveTet(TetMesh& mesh, const DynamicScheduleOptions& opt, const OpContext& ctx)
-        : m_mesh(mesh), m_opt(opt), m_ctx(ctx), m_smoother(opt.passes.smooth) {}
+    /// `work_left`: what the step's work budget leaves this call (< 0: no budget).
+    ImproveTet(TetMesh& mesh, const DynamicScheduleOptions& opt, const OpContext& ctx, long work_left)
+        : m_mesh(mesh), m_opt(opt), m_ctx(ctx), m_smoother(opt.passes.smooth), m_work_left(work_left) {}
 
     bool operator()(TetId t) {
-        std::vector<TetId> A{t};
+        m_A = {t};
+        std::vector<TetId>& A = m_A;
         for (int round = 0; round < m_opt.max_rounds; ++round) {
+            m_work += static_cast<long>(A.size());
             if (over_cap()) {
                 m_capped = true;
                 break;
@@ -84,9 +88,15 @@ public:
     }
 
     bool capped() const { return m_capped; }
+    /// The sizes of A summed over the passes run: the work of this call.
+    long work() const { return m_work; }
+    /// A's bad tets once operator() returned (what a failed repair left).
+    std::vector<TetId> left_bad() const { return bad(m_A); }
 
 private:
-    bool over_cap() const { return m_opt.max_tets > 0 && m_mesh.num_tets() > m_opt.max_tets; }
+    bool over_cap() const {
+        return (m_opt.max_tets > 0 && m_mesh.num_tets() > m_opt.max_tets) || (m_work_left >= 0 && m_work > m_work_left);
+    }
     std::vector<TetId> bad(const std::vector<TetId>& A) const { return m_opt.bound.bad_tets(m_mesh, A); }
     bool good(const std::vector<TetId>& A) const { return m_opt.bound.all_good(m_mesh, A); }
     /// The tets of A within two vertex rings of A's bad tets: those sharing
@@ -116,6 +126,7 @@ private:
         for (;;) {
             const double w0 = worst_quality(m_mesh, A, m_ctx.quality);
             const std::vector<double> means0 = set_means(m_mesh, A, m_ctx.quality);
+            m_work += static_cast<long>(A.size());
             const Checkpoint cp = m_mesh.checkpoint();
             std::vector<TetId> K = alive_unique(m_mesh, topological_pass(m_mesh, A, m_ctx, m_opt.passes.topo));
             const double w1 = worst_quality(m_mesh, K, m_ctx.quality);
@@ -130,7 +141,7 @@ private:
                 progress = means1[i] >= means0[i] + m_opt.topological_mean_gain;
             A = std::move(K);
             if (good(A)) return true;
-            if (!progress) return false;
+            if (!progress || over_cap()) return false;
         }
     }
 
@@ -138,6 +149,9 @@ private:
     const DynamicScheduleOptions& m_opt;
     const OpContext& m_ctx;
     SmoothingPass m_smoother;
+    std::vector<TetId> m_A;  // the growing set of Listing 8.1
+    long m_work_left;
+    long m_work = 0;
     bool m_capped = false;
 };
 
@@ -155,9 +169,42 @@ DynamicScheduleResult dynamic_improve_mesh(TetMesh& mesh, const DynamicScheduleO
     // Per bad tet, what its last ImproveTet did: written by the attempt itself
     // (test or commit), and the last attempt of an item is the one whose
     // outcome the mesh keeps — the same for any thread count.
-    enum class Fate : char { skipped, repaired, failed, abandoned, capped };
+    enum class Fate : char { skipped, repaired, failed, abandoned, capped, covered };
     std::vector<Fate> fate(B.size(), Fate::skipped);
     std::vector<std::string> abandon_reason(B.size());
+    // Bounded work: a failed ImproveTet worked on every tet of its set A
+    // for all its rounds, so the bad tets of B it left in A are not attempted
+    // again in this sweep. Without this, each bad tet of one cluster (a
+    // region of inverted or collapsed tets) reruns the whole cluster's
+    // repair: 189 bad tets of a roughly shaken cube1k, each failing with
+    // |A| ≈ 570 after 10 rounds, took 2 minutes for one step. A later sweep
+    // (the caller's) tries them again. Items name B's tets by index; a tet of
+    // A is B[j] if it sits at B[j]'s handle with B[j]'s corners (handles of
+    // pre-existing tets are the same on every thread's copy). covers[i]
+    // is written by item i's attempt, covered[] only at its commit, in item
+    // order: the same for any thread count.
+    std::vector<std::int32_t> index_in_B(static_cast<std::size_t>(mesh.tet_capacity()), -1);
+    std::vector<TetVertices> corners_in_B(B.size());
+    for (std::size_t k = 0; k < B.size(); ++k) {
+        index_in_B[static_cast<std::size_t>(B[k])] = static_cast<std::int32_t>(k);
+        corners_in_B[k] = mesh.tet(B[k]);
+    }
+    std::vector<std::vector<std::int32_t>> covers(B.size());
+    // The step's work budget, spent in commit order (work_of[i] is written
+    // by item i's attempt): every attempt sees the sum of the commits before
+    // its round, whatever the thread count.
+    std::vector<long> work_of(B.size(), 0);
+    long work = 0;
+    auto work_left = [&] { return opt.work_budget < 0 ? -1L : std::max(0L, opt.work_budget - work); };
+    std::vector<char> covered(B.size(), 0);
+    auto left_in_B = [&](const TetMesh& m, const std::vector<TetId>& left, std::vector<std::int32_t>& out) {
+        out.clear();
+        for (TetId x : left)
+            if (x >= 0 && static_cast<std::size_t>(x) < index_in_B.size()) {
+                const std::int32_t j = index_in_B[static_cast<std::size_t>(x)];
+                if (j >= 0 && m.tet(x) == corners_in_B[static_cast<std::size_t>(j)]) out.push_back(j);
+            }
+    };
     const bool rounds = spec && static_cast<long>(B.size()) >= kInsertionSpeculativeMin;
     // One ImproveTet call as an operation: its own transaction; an operation
     // that meets a configuration it cannot retriangulate (replace_tets
@@ -167,21 +214,29 @@ DynamicScheduleResult dynamic_improve_mesh(TetMesh& mesh, const DynamicScheduleO
     auto op = [&](TetMesh& m, long i, const OpContext& c) {
         const auto k = static_cast<std::size_t>(i);
         fate[k] = Fate::skipped;
+        covers[k].clear();
+        work_of[k] = 0;
         const TetId t = B[k];
         if (!m.tet_alive(t) || !opt.bound.bad(m, t)) return OpOutcome{};
+        if (covered[k]) {
+            fate[k] = Fate::covered;
+            return OpOutcome{};
+        }
         // Bounded work: a repair that keeps growing the mesh (insertions
         // around inverted or collapsing input) stops here, and the step
         // reports the tets it left out of bounds.
-        if (opt.max_tets > 0 && m.num_tets() > opt.max_tets) {
+        if ((opt.max_tets > 0 && m.num_tets() > opt.max_tets) || work_left() == 0) {
             fate[k] = Fate::capped;
             return OpOutcome{};
         }
         const Checkpoint cp = m.checkpoint();
         bool ok = false;
         try {
-            ImproveTet improve(m, opt, c);
+            ImproveTet improve(m, opt, c, work_left());
             ok = improve(t);
+            work_of[k] = improve.work();
             if (improve.capped()) fate[k] = Fate::capped;
+            if (!ok) left_in_B(m, improve.left_bad(), covers[k]);
         } catch (const std::logic_error& e) {
             m.rollback_nested(cp);
             fate[k] = Fate::abandoned;
@@ -222,14 +277,19 @@ DynamicScheduleResult dynamic_improve_mesh(TetMesh& mesh, const DynamicScheduleO
     // ImproveTet costs about what an insertion attempt does: the same round
     // size and threshold as the insertion pass (a heuristic region, as there:
     // A grows beyond the tet).
-    run_operations(mesh, static_cast<long>(B.size()), ctx, spec, op, region, [](const OpOutcome&) {},
-                   kInsertionSpeculativeMin, 64);
+    auto on_commit = [&](long i, const OpOutcome&) {
+        for (std::int32_t j : covers[static_cast<std::size_t>(i)]) covered[static_cast<std::size_t>(j)] = 1;
+        work += work_of[static_cast<std::size_t>(i)];
+    };
+    run_operations(mesh, static_cast<long>(B.size()), ctx, spec, op, region, on_commit, kInsertionSpeculativeMin, 64);
+    r.work = work;
     for (std::size_t k = 0; k < B.size(); ++k) {
         switch (fate[k]) {
             case Fate::skipped: break;
             case Fate::repaired: ++r.attempted, ++r.repaired; break;
             case Fate::failed: ++r.attempted, ++r.failed; break;
             case Fate::capped: ++r.capped; break;
+            case Fate::covered: ++r.failed, ++r.covered; break;
             case Fate::abandoned:
                 ++r.attempted, ++r.failed, ++r.abandoned;
                 if (ctx.logger) ctx.logger->warning("dynamic repair of one tet abandoned: " + abandon_reason[k]);

@@ -54,6 +54,7 @@
 #include <exception>
 #include <functional>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 namespace remesh {
@@ -203,9 +204,19 @@ struct SpeculativeTest {
 /// the caller re-runs the operation.
 bool apply_speculative_test(TetMesh& mesh, SpeculativeRounds& spec, SpeculativeTest& t, bool stale, OpOutcome& out);
 
+/// Calls a commit callback of run_operations with the candidate's index if
+/// it takes one (on_commit(i, outcome)), else with the outcome alone.
+template <class OnCommit>
+void notify_commit(OnCommit& on_commit, long i, const OpOutcome& out) {
+    if constexpr (std::is_invocable_v<OnCommit&, long, const OpOutcome&>)
+        on_commit(i, out);
+    else
+        on_commit(out);
+}
+
 /// A pass over items 0..n-1 whose operation is op(mesh, item, ctx) ->
 /// OpOutcome (it must leave the mesh unchanged when it fails), with
-/// on_commit(outcome) called for every change: sequentially in item order
+/// on_commit(outcome), or on_commit(item, outcome), called for every change: sequentially in item order
 /// without `spec` or below min_candidates items, else in speculative rounds.
 /// region_of(m, item, region) names the item's own vertices (an edge's two,
 /// a face's three, a tet's four): whatever changes a tet or a position the
@@ -225,7 +236,7 @@ void run_operations(TetMesh& mesh, long n, const OpContext& ctx, SpeculativeRoun
         for (long i = 0; i < n; ++i) {
             if (stop_requested(ctx, i)) break;
             const OpOutcome out = op(mesh, i, ctx);
-            if (out.changed) on_commit(out);
+            if (out.changed) notify_commit(on_commit, i, out);
         }
         return;
     }
@@ -253,7 +264,7 @@ void run_operations(TetMesh& mesh, long n, const OpContext& ctx, SpeculativeRoun
             if (!out.changed) return false;
         }
         append_created_vertices(mesh, out, changed);
-        on_commit(out);
+        notify_commit(on_commit, i, out);
         return true;
     };
     spec->run(mesh, n, test, commit, round);

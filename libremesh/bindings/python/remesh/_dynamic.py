@@ -105,7 +105,7 @@ class DynamicMesher:
     passes: auto | sequential | speculative; threads: 0 = all cores (the
     result does not depend on it). check: consistency check after every step.
     max_rounds, topological_mean_gain, min_volume_length, substep_margin,
-    max_tet_growth: the repair's tuning knobs (None: the library's defaults,
+    max_tet_growth, max_step_work: the repair's tuning knobs (None: the library's defaults,
     DynamicTuning in dynamic.hpp).
     logger: logger(level, message) for the library's messages of at least
     log_level.
@@ -132,7 +132,7 @@ class DynamicMesher:
                  transfer_maps: bool = True, passes: str = "auto", threads: int = 0, check: bool = False,
                  keep_fixed_tets: bool = False, max_rounds: Optional[int] = None, topological_mean_gain: Optional[float] = None,
                  min_volume_length: Optional[float] = None, substep_margin: Optional[float] = None,
-                 max_tet_growth: Optional[float] = None,
+                 max_tet_growth: Optional[float] = None, max_step_work: Optional[float] = None,
                  logger: Optional[Callable[[str, str], None]] = None, log_level: str = "info"):
         points = as_points(points)
         tets = as_tets(tets, len(points))
@@ -153,7 +153,8 @@ class DynamicMesher:
             size_range=None if size_range is None else tuple(float(x) for x in size_range), tensor=tensor,
             schedule=schedule, max_substeps=max_substeps, transfer_maps=transfer_maps, passes=passes,
             threads=threads, check=check, keep_fixed_tets=keep_fixed_tets, max_rounds=max_rounds, topological_mean_gain=topological_mean_gain,
-            min_volume_length=min_volume_length, substep_margin=substep_margin, max_tet_growth=max_tet_growth)
+            min_volume_length=min_volume_length, substep_margin=substep_margin, max_tet_growth=max_tet_growth,
+            max_step_work=max_step_work)
         self._m = _remesh.DynamicMesher(points, tets, fixed, options, logger, log_level)
         self._vertices = len(points)
 
