@@ -12,15 +12,21 @@ from conftest import rss_bytes, twisted
 def test_step_runs_while_another_thread_runs(data_dir):
     mesh = remesh.read(data_dir / "ball2k.node")
     m = remesh.DynamicMesher(mesh.points, mesh.tets)
-    pos = twisted(mesh.points, 180.0)  # a step of a few sub-steps, ~0.1 s
     done = threading.Event()
     seconds = {}
 
     def work():
+        # Twisted back and forth (steps of a few sub-steps, 0.04-0.1 s each)
+        # until the library has run long enough to tell.
         t0 = time.perf_counter()
-        m.step(pos)
-        seconds["step"] = time.perf_counter() - t0
-        done.set()
+        try:
+            for k in range(40):
+                m.step(twisted(m.points, 180.0 if k % 2 == 0 else -180.0))
+                if time.perf_counter() - t0 > 0.3:
+                    break
+            seconds["step"] = time.perf_counter() - t0
+        finally:
+            done.set()
 
     worker = threading.Thread(target=work)
     ticks = 0
@@ -29,7 +35,7 @@ def test_step_runs_while_another_thread_runs(data_dir):
         ticks += 1
         time.sleep(0)
     worker.join()
-    assert seconds["step"] > 0.05, "the step is too short to tell"
+    assert seconds["step"] > 0.05, "the steps are too short to tell"
     # With the GIL held through the step, the loop would get only the few
     # ticks of the interpreter's switch interval (5 ms) around it.
     assert ticks > 1000 * seconds["step"], (ticks, seconds)

@@ -116,6 +116,40 @@ TEST_CASE("angle goals stop the schedule early", "[schedule][improve]") {
     CHECK(r.passes.size() < full.passes.size());
 }
 
+TEST_CASE("goal-driven runs work on the tets that miss the goal (ImproveTuning::goal_focus)", "[schedule][improve]") {
+    auto attempts = [](const ImproveResult& r) {
+        long n = 0;
+        for (const auto& op : r.operations) n += op.attempts;
+        return n;
+    };
+    auto run = [](double lo, double hi, bool focus) {
+        TetMesh m = load_mesh(test::data_path("cube1k.node"));
+        ImproveOptions o;
+        o.min_angle_goal = lo;
+        o.max_angle_goal = hi;
+        o.advanced.goal_focus = focus;
+        ImproveResult r = improve_mesh(m, o);
+        REQUIRE(check_mesh(m).ok());
+        return std::make_pair(r, m);
+    };
+    // 15°/150°: 33 of cube1k's 1350 tets miss it. Focused: 201 attempts;
+    // the whole-mesh schedule's first passes alone visit every vertex and
+    // edge (4476).
+    const auto [focused, fm] = run(15, 150, true);
+    const auto [whole, wm] = run(15, 150, false);
+    CHECK(focused.status == ImproveStatus::goal_met);
+    CHECK(whole.status == ImproveStatus::goal_met);
+    CHECK(focused.after.min_dihedral_deg >= 15);
+    CHECK(focused.after.max_dihedral_deg <= 150);
+    CHECK(5 * attempts(focused) < attempts(whole));
+    // 30°/130°: 167 tets (12 %) miss it, beyond the focus's tenth: the
+    // whole-mesh schedule from the start, bit for bit.
+    const auto [ambitious, am] = run(30, 130, true);
+    const auto [ambitious_whole, awm] = run(30, 130, false);
+    CHECK(attempts(ambitious) == attempts(ambitious_whole));
+    CHECK(am.bit_identical(awm));
+}
+
 TEST_CASE("improvement is deterministic", "[schedule][improve]") {
     TetMesh a = load_mesh(test::data_path("rand1.node"));
     TetMesh b = load_mesh(test::data_path("rand1.node"));

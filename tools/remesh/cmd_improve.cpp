@@ -36,7 +36,8 @@ struct ImproveArgs {
     bool hausdorff_abs = false;
     bool no_smoothing = false, no_edge_removal = false, no_face_removal = false, no_multiface = false;
     bool no_flip22 = false, no_boundary_edge_removal = false, quiet = false, check = false;
-    bool no_contraction = false, no_insertion = false, no_boundary_insertion = false, no_resize_escape = false;
+    bool no_contraction = false, no_insertion = false, no_boundary_insertion = false, no_resize_escape = false,
+         no_goal_focus = false;
     // size control
     std::string size, size_field, size_array, size_ramp, size_point;
     std::vector<double> size_range;  // s,l
@@ -128,6 +129,9 @@ Command register_improve(CLI::App& app) {
     sub->add_flag("--no-boundary-insertion", a->no_boundary_insertion, "Insert vertices only inside the domain");
     sub->add_flag("--no-resize-escape", a->no_resize_escape,
                   "At a plateau below 40 / above 140 degrees, do not retry from a size-regularized mesh");
+    sub->add_flag("--no-goal-focus", a->no_goal_focus,
+                  "With --min-angle/--max-angle, run the whole-mesh schedule from the start instead of working first "
+                  "on the tets that miss the goal");
     sub->add_option("--size", a->size,
                     "Size control: ideal edge length L everywhere, or Fx = F times the median input edge length");
     sub->add_option("--size-field", a->size_field,
@@ -199,6 +203,7 @@ Command register_improve(CLI::App& app) {
                 o.operations.insertion = !a->no_insertion;
                 o.operations.boundary_insertion = !a->no_boundary_insertion;
                 o.advanced.resize_escape = !a->no_resize_escape;
+                o.advanced.goal_focus = !a->no_goal_focus;
                 check_size_options(*a);
                 if (!a->size_range.empty()) {
                     o.sizes.shortest = a->size_range[0];

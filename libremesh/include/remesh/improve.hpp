@@ -44,6 +44,14 @@ struct ImproveTuning {
     /// is restored exactly. Never with size limits of the user's
     /// (ImproveOptions::sizes). Off: Listing 4.5 alone.
     bool resize_escape = true;
+    /// Goal-driven runs: with an angle goal (ImproveOptions::min_angle_goal,
+    /// max_angle_goal) that at most a tenth of the tets miss, the passes
+    /// first work only on those tets (contraction and insertion worst first),
+    /// so that the run costs in proportion to what misses the goal; once
+    /// max_failed_rounds rounds of these fail, or a tenth of the mesh misses
+    /// the goal, the whole-mesh schedule takes over. Off: the whole-mesh
+    /// schedule from the start.
+    bool goal_focus = true;
     /// The escape costs about a second run; meshes with more tets at the
     /// plateau keep it. >= 0.
     long resize_escape_max_tets = 10000;

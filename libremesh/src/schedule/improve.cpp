@@ -18,6 +18,7 @@
 #include "passes/surface_reference.hpp"
 #include "passes/topological_pass.hpp"
 #include "passes/vertex_insertion.hpp"
+#include "schedule/goal_region.hpp"
 #include "schedule/seeded_renumbering.hpp"
 #include "size/size_limits.hpp"
 
@@ -209,12 +210,14 @@ private:
     // ended by themselves (failures or the round limit, m_plateau_reason).
     std::string main_loop(ImproveResult& r) {
         // Lines 1-3: the easy repairs, once each over the whole mesh.
+        refresh_goal_focus();
         run_pass(r, Pass::smoothing, std::nullopt);
         run_pass(r, Pass::topological, std::nullopt);
         run_pass(r, Pass::contraction, std::nullopt);
         int failed = 0, smoothing_chain = 0;
         for (int round = 0; round < m_opt.advanced.max_rounds && failed < m_opt.advanced.max_failed_rounds; ++round) {
             if (auto why = stop_reason(); !why.empty()) return why;
+            refresh_goal_focus();
             // Progress is measured against the best value each indicator has
             // reached so far, not against the start of the round: thresholded
             // means can fall and rise again (smoothing trades good tets for the
@@ -255,6 +258,16 @@ private:
                 run_pass(r, Pass::insertion, target_tets(desperate));
             }
             failed = productive() ? 0 : failed + 1;
+            if (m_goal_focus && failed >= m_opt.advanced.max_failed_rounds) {
+                // The focused passes stalled: the goal needs more of the
+                // mesh than the tets that miss it and their neighbours. The
+                // whole-mesh schedule takes over with its own failure
+                // budget (and desperation pass).
+                m_goal_focus = false;
+                failed = 0;
+                m_desperation_passes = 0;
+                m_log.info("goal-focused passes stalled: whole-mesh passes from here");
+            }
         }
         if (auto why = stop_reason(); !why.empty()) return why;
         m_plateau_reason = failed >= m_opt.advanced.max_failed_rounds ? "no progress in " + std::to_string(failed) + " rounds"
@@ -400,8 +413,20 @@ private:
     // The qualities come from the whole-mesh parallel loop and the list is
     // sorted by (quality, handle), a strict total order: the same list for
     // any thread count (outputs must not depend on it).
+    // Focused on an angle goal (m_goal_focus): the tets that miss it, worst
+    // first, at most as many as the worst fraction unless desperate.
     std::vector<TetId> target_tets(bool desperate) const {
         const std::vector<double> quality = tet_qualities(m_mesh, m_opt.quality, m_opt.parallel.threads);
+        if (m_goal_focus) {
+            std::vector<std::pair<double, TetId>> q;
+            for (TetId t : goal_missing()) q.emplace_back(quality[static_cast<std::size_t>(t)], t);
+            std::sort(q.begin(), q.end());
+            size_t n = q.size();
+            if (!desperate) n = std::min(n, static_cast<size_t>(std::ceil(m_opt.advanced.worst_fraction * m_mesh.num_tets())));
+            std::vector<TetId> k(n);
+            for (size_t i = 0; i < n; ++i) k[i] = q[i].second;
+            return k;
+        }
         std::vector<std::pair<double, TetId>> q;
         q.reserve(m_mesh.num_tets());
         const double lo = 40.0 * M_PI / 180.0, hi = 140.0 * M_PI / 180.0;
@@ -451,13 +476,31 @@ private:
     // measures (§4.3: thresholded means cap them, the worst is below), so a
     // pass that only touched them could never count as progress. This is the
     // main saving over visiting every tet each pass, as Listing 4.5 does.
+    // Focused on an angle goal (m_goal_focus): the tets that miss it (their
+    // vertices' stars are what smoothing judges anyway).
     std::vector<TetId> improvable_tets() const {
+        if (m_goal_focus) return goal_missing();
         const double cap = thresholded_mean_thresholds(m_opt.quality.measure).back();
         const std::vector<double> quality = tet_qualities(m_mesh, m_opt.quality, m_opt.parallel.threads);  // whole mesh, in parallel
         std::vector<TetId> k;
         for (TetId t = 0; t < m_mesh.tet_capacity(); ++t)
             if (m_mesh.tet_alive(t) && quality[static_cast<std::size_t>(t)] < cap) k.push_back(t);
         return k;
+    }
+
+    // Focusing pays while few tets miss the goal (TetGen's and Gmsh's results
+    // as goals on cube10k, bar_delaunay: 2-3 %); once a tenth of the mesh
+    // misses it (an ambitious goal: cube1k to 50°/110°, 72 %), the focused
+    // passes cover much of the mesh and, run first, only add to the
+    // whole-mesh ones (23 s instead of 4.3 s, measured with their vertex
+    // neighbours included).
+    void refresh_goal_focus() {
+        if (m_goal_focus && 10 * static_cast<long>(goal_missing().size()) > m_mesh.num_tets()) m_goal_focus = false;
+    }
+
+    std::vector<TetId> goal_missing() const {
+        return tets_missing_angle_goal(m_mesh, m_opt.quality, m_opt.min_angle_goal, m_opt.max_angle_goal,
+                                       m_opt.parallel.threads);
     }
 
     Progress progress() const { return progress_of(m_current); }
@@ -654,6 +697,13 @@ private:
     std::string m_running_pass = "size control";
     std::string m_plateau_reason;  // why the rounds ended by themselves (main_loop)
     int m_desperation_passes = 0;  // desperation passes so far (once per run on large meshes)
+    // Goal-driven runs cost what the goal needs: with an angle goal, the
+    // passes first work on the tets that miss it (improvable_tets,
+    // target_tets) instead of the whole mesh, until a round stalls
+    // (main_loop). cube10k to TetGen's 17.49°/147.30°: 0.85 s with the
+    // whole-mesh passes (the first smoothing visited every vertex, the
+    // contraction every edge), 0.06 s focused (docs/performance.md).
+    bool m_goal_focus = m_opt.advanced.goal_focus && goal_requested(m_opt);
     double m_abandon_ratio = 0.0;  // InsertionOptions' default, used on large meshes
     int m_attempts = 8;            // InsertionOptions' default, used on small meshes
     std::unordered_set<std::uint64_t> m_failed_insertions;

@@ -1,0 +1,35 @@
+#include "schedule/goal_region.hpp"
+
+#include "core/parallel_util.hpp"
+
+#include <remesh/parallel.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace remesh {
+
+std::vector<TetId> tets_missing_angle_goal(const TetMesh& mesh, const QualityOptions& quality, double min_deg,
+                                           double max_deg, int threads) {
+    const double lo = min_deg * M_PI / 180.0, hi = max_deg * M_PI / 180.0;
+    const long n = mesh.tet_capacity();
+    // One flag per slot, each written by one chunk: no dependence on threads.
+    std::vector<std::uint8_t> missing(static_cast<std::size_t>(n), 0);
+    par::for_chunks(n, resolve_threads(threads), [&](long begin, long end, long) {
+        for (long t = begin; t < end; ++t) {
+            if (!mesh.tet_alive(static_cast<TetId>(t))) continue;
+            const TetVertices& v = mesh.tet(static_cast<TetId>(t));
+            const auto angles =
+                dihedral_angles(quality, mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
+            const auto [mn, mx] = std::minmax_element(angles.begin(), angles.end());
+            missing[static_cast<std::size_t>(t)] = *mn < lo || *mx > hi;
+        }
+    });
+    std::vector<TetId> out;
+    for (long t = 0; t < n; ++t)
+        if (missing[static_cast<std::size_t>(t)]) out.push_back(static_cast<TetId>(t));
+    return out;
+}
+
+}  // namespace remesh
