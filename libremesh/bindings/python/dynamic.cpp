@@ -77,6 +77,13 @@ py::dict stats_dict(const StepStats& s) {
     d["operations"] = s.operations;
     d["substeps"] = s.substeps;
     d["repair_work"] = s.repair_work;
+    py::dict times;
+    times["motion"] = s.times.motion;
+    times["scan"] = s.times.scan;
+    times["boundary"] = s.times.boundary;
+    times["repair"] = s.times.repair;
+    times["output"] = s.times.output;
+    d["times"] = times;
     if (s.surface.active) {
         py::dict surface;
         surface["bound"] = s.surface.bound;

@@ -211,6 +211,16 @@ struct StepStats {
     long operations = 0;         ///< successful local operations
     long substeps = 0;           ///< sub-steps taken (1 if the move was safe as given; DynamicOptions::max_substeps)
     long repair_work = 0;        ///< ImproveTet work of the step's repairs (DynamicTuning::max_step_work)
+    /// Where the step's wall time went, summed over its sub-steps. On a large
+    /// mesh with few bad tets, scan and boundary are the step's O(mesh) part
+    /// (docs/performance.md, "The dynamic step at scale").
+    struct Times {
+        double motion = 0.0;    ///< safe fractions (the cubic per tet) and moving the vertices
+        double scan = 0.0;      ///< the quality scan of every tet (per sub-step), and of what a repair touched
+        double boundary = 0.0;  ///< re-reading the boundary at its current shape before a repair
+        double repair = 0.0;    ///< the repair itself
+        double output = 0.0;    ///< numbering, transfer maps, the result mesh
+    } times;
     /// Hausdorff boundary mode: the last repair's surface against the surface
     /// at its start (inactive if no repair ran).
     SurfaceReport surface;

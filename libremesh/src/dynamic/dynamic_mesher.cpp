@@ -23,6 +23,8 @@
 #include <remesh/size_field.hpp>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -91,38 +93,47 @@ void validate_dynamic_options(const DynamicOptions& o) {
 
 namespace {
 
-/// Whole-mesh figures of a step: bad and inverted counts, dihedral extremes, volume.
+/// Whole-mesh figures of a step: bad and inverted counts, dihedral extremes,
+/// volume; with the figures of each fixed chunk of tet handles they were
+/// merged from (par::kChunk), so that a rescan after a local repair
+/// recomputes only the chunks it touched.
 struct Scan {
     long bad = 0, inverted = 0;
     double min_dihedral = 180.0, max_dihedral = 0.0, volume = 0.0;
+    std::vector<TetId> bad_tets;  ///< in handle order
+    std::vector<Scan> chunks;
 };
 
-Scan scan(const TetMesh& mesh, const QualityBound& bound, int threads) {
-    // Parallel over fixed chunks of tet handles, partials merged in chunk
-    // order: the volume sum associates the same way for any thread count.
-    const long capacity = mesh.tet_capacity();
-    std::vector<Scan> partial(static_cast<size_t>(par::chunk_count(capacity)));
-    par::for_chunks(capacity, resolve_threads(threads), [&](long begin, long end, long chunk) {
-        Scan s;
-        for (long i = begin; i < end; ++i) {
-            const auto t = static_cast<TetId>(i);
-            if (!mesh.tet_alive(t)) continue;
-            const TetVertices& v = mesh.tet(t);
-            const bool positive = positively_oriented(mesh, v);
-            s.inverted += !positive;
-            // One angle evaluation per tet serves both the bound and the extremes
-            // (this scan is the whole cost of a step without bad tets).
-            const auto a = dihedral_angles(bound.quality, mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
-            const auto [lo, hi] = std::minmax_element(a.begin(), a.end());
-            s.bad += bound.min_quality > 0.0 ? bound.bad(mesh, t) : !positive || *lo < bound.min_angle || *hi > bound.max_angle;
-            s.min_dihedral = std::min(s.min_dihedral, *lo / kDeg);
-            s.max_dihedral = std::max(s.max_dihedral, *hi / kDeg);
-            s.volume += mesh.volume(t);
-        }
-        partial[static_cast<size_t>(chunk)] = s;
-    });
+Scan scan_chunk(const TetMesh& mesh, const QualityBound& bound, long begin, long end) {
     Scan s;
-    for (const Scan& p : partial) {
+    for (long i = begin; i < end; ++i) {
+        const auto t = static_cast<TetId>(i);
+        if (!mesh.tet_alive(t)) continue;
+        const TetVertices& v = mesh.tet(t);
+        const bool positive = positively_oriented(mesh, v);
+        s.inverted += !positive;
+        // One angle evaluation per tet serves both the bound and the extremes
+        // (this scan is the whole cost of a step without bad tets).
+        const auto a = dihedral_angles(bound.quality, mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
+        const auto [lo, hi] = std::minmax_element(a.begin(), a.end());
+        const bool bad = bound.min_quality > 0.0 ? bound.bad(mesh, t) : !positive || *lo < bound.min_angle || *hi > bound.max_angle;
+        if (bad) s.bad_tets.push_back(t);
+        s.bad += bad;
+        s.min_dihedral = std::min(s.min_dihedral, *lo / kDeg);
+        s.max_dihedral = std::max(s.max_dihedral, *hi / kDeg);
+        s.volume += mesh.volume(t);
+    }
+    return s;
+}
+
+/// Merges the chunks in chunk order: the volume sum associates the same way
+/// whichever chunks were recomputed, and for any thread count.
+void merge_chunks(const TetMesh& mesh, Scan& s) {
+    s.bad = s.inverted = 0;
+    s.min_dihedral = 180.0, s.max_dihedral = 0.0, s.volume = 0.0;
+    s.bad_tets.clear();
+    for (const Scan& p : s.chunks) {
+        s.bad_tets.insert(s.bad_tets.end(), p.bad_tets.begin(), p.bad_tets.end());
         s.bad += p.bad;
         s.inverted += p.inverted;
         s.min_dihedral = std::min(s.min_dihedral, p.min_dihedral);
@@ -130,6 +141,57 @@ Scan scan(const TetMesh& mesh, const QualityBound& bound, int threads) {
         s.volume += p.volume;
     }
     if (mesh.num_tets() == 0) s.min_dihedral = s.max_dihedral = 0.0;
+}
+
+Scan scan(const TetMesh& mesh, const QualityBound& bound, int threads) {
+    const long capacity = mesh.tet_capacity();
+    Scan s;
+    s.chunks.resize(static_cast<size_t>(par::chunk_count(capacity)));
+    par::for_chunks(capacity, resolve_threads(threads), [&](long begin, long end, long chunk) {
+        s.chunks[static_cast<size_t>(chunk)] = scan_chunk(mesh, bound, begin, end);
+    });
+    merge_chunks(mesh, s);
+    return s;
+}
+
+/// Adds the wall time of its scope to one figure of StepStats::Times.
+class PhaseTimer {
+public:
+    explicit PhaseTimer(double& total) : m_total(total), m_start(std::chrono::steady_clock::now()) {}
+    ~PhaseTimer() { m_total += std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count(); }
+    PhaseTimer(const PhaseTimer&) = delete;
+    PhaseTimer& operator=(const PhaseTimer&) = delete;
+
+private:
+    double& m_total;
+    std::chrono::steady_clock::time_point m_start;
+};
+
+/// The scan of the mesh after a repair whose journal is `changes`, from the
+/// scan before it: only the chunks holding a tet it removed, created or
+/// reshaped (a star of a moved vertex) are recomputed. Equal to a full scan.
+Scan rescan(const TetMesh& mesh, const QualityBound& bound, const Scan& before, const JournalChanges& changes) {
+    const long capacity = mesh.tet_capacity();
+    const auto chunks = static_cast<size_t>(par::chunk_count(capacity));
+    std::vector<char> dirty(chunks, 0);
+    for (size_t c = before.chunks.size(); c < chunks; ++c) dirty[c] = 1;  // the mesh grew
+    auto mark = [&](TetId t) {
+        if (t >= 0 && t < capacity) dirty[static_cast<size_t>(t / par::kChunk)] = 1;
+    };
+    for (const auto& e : changes.tets) mark(e.tet);
+    std::vector<TetId> star;
+    for (const auto& v : changes.vertices)
+        if (mesh.vertex_alive(v.vertex)) {
+            mesh.vertex_star(v.vertex, star);
+            for (TetId t : star) mark(t);
+        }
+    Scan s;
+    s.chunks.resize(chunks);
+    for (size_t c = 0; c < chunks; ++c) {
+        const long begin = static_cast<long>(c) * par::kChunk, end = std::min(capacity, begin + par::kChunk);
+        s.chunks[c] = dirty[c] || c >= before.chunks.size() ? scan_chunk(mesh, bound, begin, end) : before.chunks[c];
+    }
+    merge_chunks(mesh, s);
     return s;
 }
 
@@ -230,7 +292,9 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
         return static_cast<long>(std::min(std::ceil(opt.advanced.max_step_work * static_cast<double>(step_start_tets)), 9e18));
     }
 
-    long repair(OpStatistics& stats) {
+    /// `bad_tets`: the bad tets at the repair's start (the scan's), which
+    /// spares the first sweep a whole-mesh pass.
+    long repair(OpStatistics& stats, const std::vector<TetId>& bad_tets) {
         if (opt.schedule == DynamicSchedule::static_until_bounds) {
             ImproveOptions io;
             io.quality = opt.quality;
@@ -254,7 +318,8 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
         DynamicScheduleResult r;
         long previous_bad = -1;
         for (int sweep = 0; sweep < kRepairSweeps; ++sweep) {
-            r = dynamic_improve_mesh(mesh, schedule_options(), ctx, speculative ? &rounds : nullptr);
+            r = dynamic_improve_mesh(mesh, schedule_options(), ctx, speculative ? &rounds : nullptr,
+                                     sweep == 0 ? &bad_tets : nullptr);
             step_work += r.work;
             if (previous_bad >= 0 && r.bad_before >= previous_bad) break;
             if (r.capped > 0 || r.failed == 0) break;
@@ -279,13 +344,17 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
         RemeshedRegion region;
         long operations = 0;
         SurfaceReport surface;  // hausdorff mode: against the surface at the repair's start
+        StepStats::Times times;
     };
 
     /// Scans, repairs the out-of-bounds tets inside one transaction and scans
     /// again (the body of a step or of one of its sub-steps).
     Substep repair_here() {
         Substep s;
-        s.before = scan(mesh, bound, opt.parallel.threads);
+        {
+            PhaseTimer timer(s.times.scan);
+            s.before = scan(mesh, bound, opt.parallel.threads);
+        }
         const bool act = s.before.bad > 0 && opt.schedule != DynamicSchedule::none;
         if (!act) {
             s.after = s.before;
@@ -293,44 +362,62 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
         }
         // A deforming body's boundary is re-read at its current shape:
         // facets where it is still flat, quadrics of its current faces (§3.2.5).
-        ClassificationOptions boundary;
-        boundary.threads = opt.parallel.threads;
-        classify_boundary(mesh, boundary);
-        // Hausdorff mode: the repair's bound is relative to the surface it
-        // starts from (features re-read there too). The static schedule
-        // (static_until_bounds) sets up its own.
-        surface.reset();
-        const BoundaryOptions effective = effective_boundary(opt.boundary);
-        if (effective.mode == BoundaryMode::hausdorff && opt.schedule != DynamicSchedule::static_until_bounds)
-            surface.emplace(mesh, effective, opt.parallel.threads);
-        TetMeshInternals::set_protect_fixed(mesh, true, opt.keep_fixed_tets);
-        const Checkpoint cp = mesh.checkpoint();
-        OpStatistics stats;
-        bool repaired = true;
-        try {
-            s.operations = repair(stats);
-        } catch (const std::logic_error& e) {
-            // The operations assume a valid mesh; around tets the caller
-            // inverted they can meet configurations they cannot handle.
-            // Then the step keeps the given mesh (failed, input intact);
-            // with valid input this is a library bug and is rethrown.
-            mesh.rollback_nested(cp);
-            TetMeshInternals::set_protect_fixed(mesh, false, false);
-            if (s.before.inverted == 0) throw;
-            log.warning(std::string("repair around inverted tets abandoned: ") + e.what());
-            repaired = false;
-        } catch (...) {
-            mesh.rollback_nested(cp);  // the step's input state, then the caller sees the error
-            TetMeshInternals::set_protect_fixed(mesh, false, false);
-            throw;
+        {
+            PhaseTimer timer(s.times.boundary);
+            ClassificationOptions boundary;
+            boundary.threads = opt.parallel.threads;
+            classify_boundary(mesh, boundary);
+            // Hausdorff mode: the repair's bound is relative to the surface it
+            // starts from (features re-read there too). The static schedule
+            // (static_until_bounds) sets up its own.
+            surface.reset();
+            const BoundaryOptions effective = effective_boundary(opt.boundary);
+            if (effective.mode == BoundaryMode::hausdorff && opt.schedule != DynamicSchedule::static_until_bounds)
+                surface.emplace(mesh, effective, opt.parallel.threads);
         }
-        if (repaired) {
-            s.region = find_remeshed_region(mesh, mesh.changes_since(cp));
-            mesh.commit(cp);
+        JournalChanges changes;
+        {
+            PhaseTimer timer(s.times.repair);
+            TetMeshInternals::set_protect_fixed(mesh, true, opt.keep_fixed_tets);
+            const Checkpoint cp = mesh.checkpoint();
+            OpStatistics stats;
+            bool repaired = true;
+            try {
+                s.operations = repair(stats, s.before.bad_tets);
+            } catch (const std::logic_error& e) {
+                // The operations assume a valid mesh; around tets the caller
+                // inverted they can meet configurations they cannot handle.
+                // Then the step keeps the given mesh (failed, input intact);
+                // with valid input this is a library bug and is rethrown.
+                mesh.rollback_nested(cp);
+                TetMeshInternals::set_protect_fixed(mesh, false, false);
+                if (s.before.inverted == 0) throw;
+                log.warning(std::string("repair around inverted tets abandoned: ") + e.what());
+                repaired = false;
+            } catch (...) {
+                mesh.rollback_nested(cp);  // the step's input state, then the caller sees the error
+                TetMeshInternals::set_protect_fixed(mesh, false, false);
+                throw;
+            }
+            if (repaired) {
+                changes = mesh.changes_since(cp);
+                s.region = find_remeshed_region(mesh, changes);
+                mesh.commit(cp);
+            }
+            if (surface) s.surface = surface->report(mesh);
+            TetMeshInternals::set_protect_fixed(mesh, false, false);
         }
-        if (surface) s.surface = surface->report(mesh);
-        TetMeshInternals::set_protect_fixed(mesh, false, false);
-        s.after = scan(mesh, bound, opt.parallel.threads);
+        // Only what the repair touched is scanned again (the whole-mesh scan
+        // is the cost of a step that needs no repair: on 10^6 tets a repair
+        // of a few tets cost two of them).
+        PhaseTimer timer(s.times.scan);
+        s.after = rescan(mesh, bound, s.before, changes);
+        if (opt.check_each_step) {
+            const Scan full = scan(mesh, bound, opt.parallel.threads);
+            if (full.bad != s.after.bad || full.inverted != s.after.inverted || full.min_dihedral != s.after.min_dihedral ||
+                full.max_dihedral != s.after.max_dihedral || full.volume != s.after.volume)
+                throw std::logic_error("dynamic step: the scan of the repaired region differs from a whole-mesh scan");
+        }
         return s;
     }
 
@@ -429,13 +516,21 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
         for (int sub = 1;; ++sub) {
             // Without a repair (schedule none) sub-steps could not change anything.
             const bool last = sub >= opt.max_substeps || opt.schedule == DynamicSchedule::none;
-            const double t = target_in ? move_toward(target, last) : 1.0;
+            double t = 1.0;
+            if (target_in) {
+                PhaseTimer timer(st.times.motion);
+                t = move_toward(target, last);
+            }
             std::vector<Vec3> moved;  // positions before the repair (compact, old numbering)
             if (t < 1.0) {
                 moved.resize(vertex_handle.size());
                 for (size_t i = 0; i < moved.size(); ++i) moved[i] = mesh.point(vertex_handle[i]);
             }
             Substep s = repair_here();
+            st.times.scan += s.times.scan;
+            st.times.boundary += s.times.boundary;
+            st.times.repair += s.times.repair;
+            PhaseTimer output_timer(st.times.output);
             st.substeps = sub;
             st.operations += s.operations;
             if (s.surface.active) st.surface = s.surface;
@@ -469,49 +564,52 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
             }
             if (t >= 1.0) break;
         }
-        st.bad_tets_after = after.bad;
-        st.inverted_after = after.inverted;
-        st.min_dihedral = after.min_dihedral;
-        st.max_dihedral = after.max_dihedral;
-        st.domain_volume = after.volume;
-        if (opt.check_each_step && after.inverted == 0) {
-            // (Inverted tets left by the cap are reported by the status.)
-            const CheckReport rep = check_mesh(mesh);
-            if (!rep.ok()) throw std::logic_error("dynamic step left an invalid mesh: " + rep.problems.front());
-        }
-        res.changed_tets.assign(data.tets.size(), 0);
-        if (changed) {
-            double vol = 0.0, vol_topo = 0.0;
-            for (TetId t = 0; t < mesh.tet_capacity(); ++t) {
-                if (!mesh.tet_alive(t) || t >= static_cast<TetId>(changed_handle.size()) || !changed_handle[t]) continue;
-                res.changed_tets[numbering.tet_index[t]] = 1;
-                const double v = std::abs(mesh.volume(t));
-                vol += v;
-                if (created_handle[t]) vol_topo += v;
-                ++st.tets_changed;
+        {
+            PhaseTimer output(st.times.output);
+            st.bad_tets_after = after.bad;
+            st.inverted_after = after.inverted;
+            st.min_dihedral = after.min_dihedral;
+            st.max_dihedral = after.max_dihedral;
+            st.domain_volume = after.volume;
+            if (opt.check_each_step && after.inverted == 0) {
+                // (Inverted tets left by the cap are reported by the status.)
+                const CheckReport rep = check_mesh(mesh);
+                if (!rep.ok()) throw std::logic_error("dynamic step left an invalid mesh: " + rep.problems.front());
             }
-            if (after.volume > 0) {
-                st.remeshed_volume = vol / after.volume;
-                st.remeshed_volume_topological = vol_topo / after.volume;
+            res.changed_tets.assign(data.tets.size(), 0);
+            if (changed) {
+                double vol = 0.0, vol_topo = 0.0;
+                for (TetId t = 0; t < mesh.tet_capacity(); ++t) {
+                    if (!mesh.tet_alive(t) || t >= static_cast<TetId>(changed_handle.size()) || !changed_handle[t]) continue;
+                    res.changed_tets[numbering.tet_index[t]] = 1;
+                    const double v = std::abs(mesh.volume(t));
+                    vol += v;
+                    if (created_handle[t]) vol_topo += v;
+                    ++st.tets_changed;
+                }
+                if (after.volume > 0) {
+                    st.remeshed_volume = vol / after.volume;
+                    st.remeshed_volume_topological = vol_topo / after.volume;
+                }
             }
+            // Maps that were not asked for are left empty, not "identity": a
+            // caller cannot mistake them for a 1:1 numbering.
+            if (opt.transfer_maps) res.transfer = std::move(maps);
+            else res.transfer = TransferMaps{}, res.transfer.identity = !changed;
+            cumulative += st.remeshed_volume;
+            cumulative_topological += st.remeshed_volume_topological;
+            st.cumulative_remeshed_volume = cumulative;
+            st.cumulative_remeshed_volume_topological = cumulative_topological;
+            st.tets = mesh.num_tets();
+            st.vertices = mesh.num_vertices();
+            st.repair_work = step_work;
+            res.status = after.inverted > 0 ? StepStatus::inverted_input
+                         : after.bad > 0    ? StepStatus::bounds_not_met
+                         : !changed         ? StepStatus::unchanged
+                                            : StepStatus::repaired;
+            res.mesh = data;
+            res.fixed = fixed;
         }
-        // Maps that were not asked for are left empty, not "identity": a
-        // caller cannot mistake them for a 1:1 numbering.
-        if (opt.transfer_maps) res.transfer = std::move(maps);
-        else res.transfer = TransferMaps{}, res.transfer.identity = !changed;
-        cumulative += st.remeshed_volume;
-        cumulative_topological += st.remeshed_volume_topological;
-        st.cumulative_remeshed_volume = cumulative;
-        st.cumulative_remeshed_volume_topological = cumulative_topological;
-        st.tets = mesh.num_tets();
-        st.vertices = mesh.num_vertices();
-        st.repair_work = step_work;
-        res.status = after.inverted > 0 ? StepStatus::inverted_input
-                     : after.bad > 0    ? StepStatus::bounds_not_met
-                     : !changed         ? StepStatus::unchanged
-                                        : StepStatus::repaired;
-        res.mesh = data;
-        res.fixed = fixed;
         st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (st.bad_tets_before > 0 || st.substeps > 1) {
             std::ostringstream m;

@@ -158,13 +158,15 @@ private:
 }  // namespace
 
 DynamicScheduleResult dynamic_improve_mesh(TetMesh& mesh, const DynamicScheduleOptions& opt, const OpContext& ctx,
-                                           SpeculativeRounds* spec) {
+                                           SpeculativeRounds* spec, const std::vector<TetId>* candidates) {
     DynamicScheduleResult r;
     std::vector<TetId> all;
-    all.reserve(mesh.num_tets());
-    for (TetId t = 0; t < mesh.tet_capacity(); ++t)
-        if (mesh.tet_alive(t)) all.push_back(t);
-    const std::vector<TetId> B = opt.bound.bad_tets(mesh, all);
+    if (!candidates) {
+        all.reserve(mesh.num_tets());
+        for (TetId t = 0; t < mesh.tet_capacity(); ++t)
+            if (mesh.tet_alive(t)) all.push_back(t);
+    }
+    const std::vector<TetId> B = opt.bound.bad_tets(mesh, candidates ? *candidates : all);
     r.bad_before = static_cast<long>(B.size());
     // Per bad tet, what its last ImproveTet did: written by the attempt itself
     // (test or commit), and the last attempt of an item is the one whose

@@ -45,7 +45,10 @@ struct DynamicScheduleResult {
 /// With `spec` and at least kInsertionSpeculativeMin bad tets, the ImproveTet
 /// calls run in speculative rounds (ops/speculative_rounds.hpp): the result
 /// is the same for any thread count (another path than without `spec`).
+/// `candidates`, if given: a superset of the bad tets (a scan's list),
+/// which spares the whole-mesh pass that otherwise finds them.
 DynamicScheduleResult dynamic_improve_mesh(TetMesh& mesh, const DynamicScheduleOptions& opt, const OpContext& ctx,
-                                           SpeculativeRounds* spec = nullptr);
+                                           SpeculativeRounds* spec = nullptr,
+                                           const std::vector<TetId>* candidates = nullptr);
 
 }  // namespace remesh

@@ -41,7 +41,8 @@ class StepResult:
     stats: the step's figures (StepStats: bad_tets_before/after,
     inverted_before/after, tets_changed, tets, vertices, min_dihedral,
     max_dihedral, remeshed_volume, cumulative_remeshed_volume, ...,
-    seconds, operations, substeps)."""
+    seconds, operations, substeps, repair_work; times: the split of seconds
+    into motion, scan, boundary, repair and output)."""
 
     status: StepStatus
     points: np.ndarray
