@@ -700,9 +700,10 @@ private:
     // Goal-driven runs cost what the goal needs: with an angle goal, the
     // passes first work on the tets that miss it (improvable_tets,
     // target_tets) instead of the whole mesh, until a round stalls
-    // (main_loop). cube10k to TetGen's 17.49°/147.30°: 0.85 s with the
-    // whole-mesh passes (the first smoothing visited every vertex, the
-    // contraction every edge), 0.06 s focused (docs/performance.md).
+    // (main_loop). cube10k to TetGen's 17.49°/147.30°: 1.15 s (whole
+    // process) with the whole-mesh passes (the first smoothing visited every
+    // vertex, the contraction every edge), 0.12 s focused
+    // (docs/performance.md, "Goal-driven runs").
     bool m_goal_focus = m_opt.advanced.goal_focus && goal_requested(m_opt);
     double m_abandon_ratio = 0.0;  // InsertionOptions' default, used on large meshes
     int m_attempts = 8;            // InsertionOptions' default, used on small meshes
