@@ -129,7 +129,10 @@ TetLocator::TetLocator(const std::vector<Entry>& tets) {
     }
     for (int k = 0; k < 3; ++k) {
         cell_size_[k] = extent[k] / dims_[k];
-        inv_cell_size_[k] = extent[k] > 0 ? dims_[k] / extent[k] : 0.0;
+        // A denormal extent overflows the inverse (inf, and 0 * inf = NaN in
+        // cell_of): such an axis gets one cell.
+        const double inv = extent[k] > 0 ? dims_[k] / extent[k] : 0.0;
+        inv_cell_size_[k] = std::isfinite(inv) ? inv : 0.0;
     }
 
     // Bin each tet into every cell its box meets (counting pass, then fill),
@@ -153,7 +156,8 @@ std::array<int, 3> TetLocator::cell_of(const Vec3& p) const {
     std::array<int, 3> c{};
     for (int k = 0; k < 3; ++k) {
         const double x = std::floor((p[k] - bounds_.lo[k]) * inv_cell_size_[k]);
-        c[k] = static_cast<int>(std::clamp(x, 0.0, static_cast<double>(dims_[k] - 1)));
+        // (NaN fails both comparisons of clamp and would reach the cast.)
+        c[k] = x >= 0.0 ? static_cast<int>(std::min(x, static_cast<double>(dims_[k] - 1))) : 0;
     }
     return c;
 }
