@@ -260,7 +260,7 @@ private:
             failed = productive() ? 0 : failed + 1;
             if (m_goal_focus && failed >= m_opt.advanced.max_failed_rounds) {
                 // The focused passes stalled: the goal needs more of the
-                // mesh than the tets that miss it and their neighbours. The
+                // mesh than the tets that miss it. The
                 // whole-mesh schedule takes over with its own failure
                 // budget (and desperation pass).
                 m_goal_focus = false;
