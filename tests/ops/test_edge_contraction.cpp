@@ -10,6 +10,7 @@
 #include <remesh/mesh_io.hpp>
 #include <remesh/mesh_quality.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace remesh;
@@ -100,4 +101,74 @@ TEST_CASE("edge contraction pass improves bad meshes without changing the domain
         m.rollback(outer);
         CHECK(m.bit_identical(input));
     }
+}
+
+TEST_CASE("quadric mode merges boundary vertices of one patch as far as their quadrics allow", "[ops][contraction]") {
+    // A cube whose z = 1 face is bent by a small bump at one facet vertex:
+    // the constrained mode may not remove that vertex (it is off every
+    // plane its neighbours span), the quadric mode may, into a neighbour on
+    // the same face, changing the volume by about the bump's.
+    MeshData d = test::kuhn_cube(3);
+    VertexId bump = kNone;
+    for (size_t i = 0; i < d.points.size(); ++i) {
+        const Vec3& p = d.points[i];
+        if (std::abs(p.z() - 1.0) < 1e-12 && std::abs(p.x() - 1.0 / 3.0) < 1e-12 && std::abs(p.y() - 1.0 / 3.0) < 1e-12)
+            bump = static_cast<VertexId>(i);
+    }
+    REQUIRE(bump != kNone);
+    d.points[static_cast<size_t>(bump)].z() += 1e-3;
+    const TetMesh input = TetMesh::from_data(d);
+    const double vol = test::mesh_volume(input);
+    std::vector<TetId> star;
+    input.vertex_star(bump, star);
+    std::vector<VertexId> face_neighbours;
+    for (TetId t : star)
+        for (VertexId w : input.tet(t))
+            if (w != bump && input.vertex_data(w).kind != VertexKind::interior && std::abs(input.point(w).z() - 1.0) < 1e-12)
+                face_neighbours.push_back(w);
+    std::sort(face_neighbours.begin(), face_neighbours.end());
+    face_neighbours.erase(std::unique(face_neighbours.begin(), face_neighbours.end()), face_neighbours.end());
+    REQUIRE(!face_neighbours.empty());
+    // The bump's cone: the area its boundary faces cover of z = 1, times its height / 3.
+    double area = 0.0;
+    for (TetId t : star)
+        for (int f = 0; f < 4; ++f)
+            if (f != input.local_index(t, bump) && input.is_boundary_face(t, f)) {
+                const auto v = input.face_vertices(t, f);
+                const Vec3 a = input.point(v[1]) - input.point(v[0]), b = input.point(v[2]) - input.point(v[0]);
+                area += 0.5 * std::abs(a.x() * b.y() - a.y() * b.x());
+            }
+    const double cone = area * 1e-3 / 3.0;
+    OpContext ctx;
+    ctx.require_improvement = false;
+    ContractionOptions constrained;
+    constrained.smooth_merged_vertex = false;
+    ContractionOptions quadric = constrained;
+    quadric.smoothing.boundary = BoundaryMode::quadric;
+    int merged = 0;
+    for (VertexId s : face_neighbours) {
+        TetMesh m = input;
+        CHECK_FALSE(contract_edge_onto(m, s, bump, constrained, ctx).changed);
+        const Checkpoint cp = m.checkpoint();
+        if (!contract_edge_onto(m, s, bump, quadric, ctx).changed) continue;
+        ++merged;
+        CHECK_FALSE(m.vertex_alive(bump));
+        const auto rep = check_mesh(m);
+        INFO(rep.to_string());
+        CHECK(rep.ok());
+        const double change = std::abs(test::mesh_volume(m) - vol);
+        CHECK(change > 1e-9);  // the surface moved ...
+        CHECK(change == Approx(cone).epsilon(1e-9));  // ... by the bump's cone, whichever neighbour keeps it
+        m.rollback(cp);
+        CHECK(m.bit_identical(input));
+    }
+    CHECK(merged > 0);
+
+    // Across a fold the merged quadric forbids it: a cube corner never goes
+    // into its neighbour along an edge, in any mode.
+    TetMesh cube = TetMesh::from_data(test::kuhn_cube(2));
+    CHECK(cube.vertex_data(0).kind == VertexKind::corner);
+    for (VertexId s = 0; s < cube.vertex_capacity(); ++s)
+        if (s != 0 && cube.find_edge_tet(0, s) != kNone && cube.vertex_data(s).kind != VertexKind::interior)
+            CHECK_FALSE(contract_edge_onto(cube, s, 0, quadric, ctx).changed);
 }

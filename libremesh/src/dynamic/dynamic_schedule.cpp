@@ -101,14 +101,31 @@ private:
     bool good(const std::vector<TetId>& A) const { return m_opt.bound.all_good(m_mesh, A); }
     /// The tets of A within two vertex rings of A's bad tets: those sharing
     /// a vertex with a bad tet, and those sharing a vertex with one of these.
+    /// If A holds nothing but its bad tets (every pass failed, so A did not
+    /// grow), the rings are taken from the mesh: a bad tet whose only free
+    /// vertex is pinned by its other tets (three corners in a clamp) needs
+    /// that vertex's neighbours moved. Otherwise from A only: taking them
+    /// from the mesh every round grows A faster, and a large-motion twist
+    /// of cube1k then ran into the step's work cap.
     std::vector<TetId> near_bad(const std::vector<TetId>& A) const {
-        std::vector<TetId> near = bad(A);
+        const std::vector<TetId> bad_tets = bad(A);
+        const bool stuck = alive_unique(m_mesh, A).size() <= bad_tets.size();
+        std::vector<TetId> near = bad_tets, star;
         for (int ring = 0; ring < 2; ++ring) {
             std::vector<VertexId> corners;
             for (TetId t : near)
                 for (VertexId v : m_mesh.tet(t)) corners.push_back(v);
             std::sort(corners.begin(), corners.end());
+            corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
             near.clear();
+            if (stuck) {
+                for (VertexId v : corners) {
+                    m_mesh.vertex_star(v, star);
+                    near.insert(near.end(), star.begin(), star.end());
+                }
+                near = alive_unique(m_mesh, std::move(near));
+                continue;
+            }
             for (TetId t : A) {
                 if (!m_mesh.tet_alive(t)) continue;
                 const TetVertices& v = m_mesh.tet(t);

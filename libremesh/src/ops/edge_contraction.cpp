@@ -15,13 +15,38 @@ namespace remesh {
 
 namespace {
 
-// Does removing r into s keep the domain? (§3.3 boundary rules)
-bool domain_preserved(const TetMesh& m, VertexId s, VertexId r, BoundaryMode mode) {
+// All boundary faces at r carry one marker: merging r then moves no border
+// between surface patches.
+bool on_one_patch(const TetMesh& m, VertexId r) {
+    std::vector<TetId> star;
+    m.vertex_star(r, star);
+    int marker = 0;
+    bool seen = false;
+    for (TetId t : star)
+        for (int f = 0; f < 4; ++f) {
+            if (f == m.local_index(t, r) || !m.is_boundary_face(t, f)) continue;
+            if (seen && m.face_marker(t, f) != marker) return false;
+            marker = m.face_marker(t, f);
+            seen = true;
+        }
+    return true;
+}
+
+// May r be removed into s? §3.3's boundary rules keep the domain exactly
+// (the constrained mode). Under quadric smoothing §3.3 forbids contracting
+// two boundary vertices; we allow it on one surface patch and let the
+// merged vertex's quadric decide, as it decides a quadric move
+// (quadric_merge_acceptable): a thin tip whose faces fold by nearly 180°
+// can be neither smoothed (every direction leaves a face plane) nor
+// flipped, and its tets stay out of bounds for ever otherwise.
+bool boundary_rules_allow(const TetMesh& m, VertexId s, VertexId r, BoundaryMode mode) {
     const VertexData& dr = m.vertex_data(r);
     const VertexData& ds = m.vertex_data(s);
-    if (dr.fixed || dr.kind == VertexKind::corner) return false;
+    if (dr.fixed) return false;
     if (dr.kind == VertexKind::interior) return true;
-    if (ds.kind == VertexKind::interior || mode == BoundaryMode::quadric || mode == BoundaryMode::fixed) return false;
+    if (ds.kind == VertexKind::interior || mode == BoundaryMode::fixed) return false;
+    if (mode == BoundaryMode::quadric) return on_one_patch(m, r);
+    if (dr.kind == VertexKind::corner) return false;
     // Hausdorff mode: a facet vertex of a curved patch (on no feature edge)
     // may go into any boundary neighbour; the surface bound decides.
     if (mode == BoundaryMode::hausdorff && dr.kind == VertexKind::facet) return true;
@@ -80,7 +105,10 @@ OpOutcome try_contract(TetMesh& m, VertexId s, VertexId r, const ContractionOpti
         m.rollback(cp);
         return out;
     }
-    if (m.is_boundary_vertex(r) && !ctx.surface_bound) {
+    // A quadric merge (boundary_rules_allow) changes the surface; its
+    // quadric error below bounds the change instead of this guard.
+    const bool quadric_merge = m.is_boundary_vertex(r) && opt.smoothing.boundary == BoundaryMode::quadric;
+    if (m.is_boundary_vertex(r) && !ctx.surface_bound && !quadric_merge) {
         // Guard: the region covered must not change (flat boundary rules;
         // in the hausdorff mode the surface bound replaces it).
         if (std::abs(total_volume(m, created) - vol_before) > 1e-12 * std::abs(vol_before)) {
@@ -108,7 +136,13 @@ OpOutcome try_contract(TetMesh& m, VertexId s, VertexId r, const ContractionOpti
         smooth_vertex(m, s, opt.smoothing, inner);
     }
     m.vertex_star(s, star_s);
-    const double q_after = worst_quality(m, star_s, ctx.quality);
+    double q_after = worst_quality(m, star_s, ctx.quality);
+    // §3.2.5's trade-off: the merged vertex, with the sum of both quadrics,
+    // counts as one more element of the max-min, with its vertex quality
+    // α − β·Q(x)/l² — the term quadric smoothing weighs a move by. Merging a
+    // vertex across a fold (a cube's corner into its neighbour) costs far
+    // more than any tet gains.
+    if (quadric_merge) q_after = std::min(q_after, quadric_vertex_quality(m, s, m.point(s), opt.smoothing));
     // Quality-insensitive contraction (size control, §6.3) still refuses
     // tets that are degenerate in floating point.
     bool ok = ctx.require_improvement ? q_after > q_before
@@ -138,7 +172,7 @@ OpOutcome contract_edge(TetMesh& mesh, VertexId a, VertexId b, const Contraction
         const BoundaryMode mode = opt.smoothing.boundary;
         // Try keeping a (removing b), then keeping b.
         for (auto [s, r] : {std::pair{a, b}, std::pair{b, a}}) {
-            if (!domain_preserved(mesh, s, r, mode)) continue;
+            if (!boundary_rules_allow(mesh, s, r, mode)) continue;
             out = try_contract(mesh, s, r, opt, ctx);
             if (out.changed) break;
         }
@@ -157,7 +191,7 @@ OpOutcome contract_edge_onto(TetMesh& mesh, VertexId keep, VertexId remove, cons
     const auto t0 = std::chrono::steady_clock::now();
     OpOutcome out;
     if (keep != remove && mesh.vertex_alive(keep) && mesh.vertex_alive(remove) &&
-        mesh.find_edge_tet(keep, remove) != kNone && domain_preserved(mesh, keep, remove, opt.smoothing.boundary))
+        mesh.find_edge_tet(keep, remove) != kNone && boundary_rules_allow(mesh, keep, remove, opt.smoothing.boundary))
         out = try_contract(mesh, keep, remove, opt, ctx);
     if (ctx.stats) {
         auto& c = (*ctx.stats)[OpKind::contraction];
