@@ -3,10 +3,11 @@
 (tools/jittered_grid.py N: 6 N^3 tets) poked by a Gaussian bump at its centre,
 in and out, through the Python package; per step the wall time and its split
 (StepStats::Times: motion, scan, boundary, repair, output), the bad tets and
-the sub-steps. A small bump makes a few tets bad; a steep one (larger
---amplitude) would invert tets at the targets and takes safe sub-steps.
+the sub-steps. A low, narrow bump makes a few tets bad, a wider one (--width
+0.1) hundreds; a steep one (larger --amplitudes) would invert tets at the
+targets and takes safe sub-steps.
 
-    PYTHONPATH=build/release/python /usr/bin/python3 bench/dynamic_step_scale.py [--n 55] [--amplitudes 1,2] [--threads 0]
+    PYTHONPATH=build/release/python /usr/bin/python3 bench/dynamic_step_scale.py [--n 55] [--amplitudes 1,2] [--width 0.03] [--threads 0]
 """
 import argparse
 import os
@@ -26,7 +27,8 @@ ROOT = Path(__file__).resolve().parents[1]
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--n", type=int, default=55, help="grid cells per side (55: about 10^6 tets)")
-    ap.add_argument("--amplitudes", default="1,2", help="bump heights in units of its width (0.03), comma-separated")
+    ap.add_argument("--amplitudes", default="1,2", help="bump heights in units of its width, comma-separated")
+    ap.add_argument("--width", type=float, default=0.03, help="the bump's width (standard deviation; the cube is 1 wide)")
     ap.add_argument("--threads", type=int, default=0)
     a = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
@@ -40,7 +42,7 @@ def main():
     print()
     print("| step | bump | status | bad tets | sub-steps | step s | motion | scan | boundary | repair | output |")
     print("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
-    width, centre = 0.03, np.array([0.5, 0.5, 0.5])
+    width, centre = a.width, np.array([0.5, 0.5, 0.5])
     k = 0
     for amp in (float(x) for x in a.amplitudes.split(",")):
         for sign in (1.0, -1.0):  # in, then back

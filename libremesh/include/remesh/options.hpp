@@ -18,7 +18,9 @@ namespace remesh {
 struct BoundaryOptions {
     /// fixed, constrained (along flat facets and straight segments; the
     /// domain is kept exactly), quadric (§3.2.5: along the surface's
-    /// quadric, the domain may change slightly) or hausdorff (the surface
+    /// quadric, the domain may change slightly; a boundary vertex may also
+    /// merge into a boundary neighbour of the same marker when the merged
+    /// quadric allows, as a quadric move would) or hausdorff (the surface
     /// may move and be re-triangulated within `hausdorff` of the input
     /// surface, both ways; docs/hausdorff.md). improve_mesh's default is
     /// constrained, DynamicOptions' quadric (a deforming body's faces are not flat).
