@@ -15,7 +15,7 @@ import vtk
 here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.dirname(here)
 args = [a for a in sys.argv[1:] if not a.startswith("--")]
-binary = args[0] if args else os.path.join(root, "build/rel/elastic_sim/elastic-sim")
+binary = args[0] if args else os.path.join(root, "build/release/elastic_sim/elastic-sim")
 quick = "--quick" in sys.argv
 only = None
 for a in sys.argv[1:]:
