@@ -184,3 +184,23 @@ TEST_CASE("short hard bounce with dynamic remeshing: bounds held through the imp
     CHECK(rebound);
     CHECK(r.max_newton_iterations <= 40);  // no stall after remeshing
 }
+
+TEST_CASE("the twist scene with boundary insertion keeps a valid mesh through the release", "[sim][dynamic][long]") {
+    // scenes/twist.json (2.5 turns, released at step 500) with the mesher's
+    // boundary insertion on. At step 544 a boundary insertion's cavity
+    // touched itself at one vertex: every face was matched, but that
+    // vertex's tets formed two fans, and the simulation refused to read the
+    // mesh ("non-manifold vertex"). Insertion now rejects such a cavity.
+    Scene s = load_scene(std::string(ELASTIC_SIM_SCENE_DIR) + "/twist.json");
+    s.remesh.boundary_insertion = true;
+    RunOptions opt;
+    opt.write_files = false;
+    opt.steps = 560;
+    const RunSummary r = run_scene(s, opt);
+    REQUIRE(static_cast<long>(r.history.size()) >= 560);
+    for (const StepStats& st : r.history) {
+        CAPTURE(st.step);
+        REQUIRE(st.inverted == 0);
+    }
+    require_bounds(r, 10, 170);
+}

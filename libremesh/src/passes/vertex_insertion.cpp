@@ -95,6 +95,41 @@ double improve_cavity(TetMesh& m, VertexId p, std::vector<TetId>& K, double q_ta
 
 namespace {
 
+// The number of tets each cavity vertex has once the cavity is replaced:
+// its star now, less the cavity's tets at it, plus the new tets at it.
+std::vector<long> star_sizes_after(const TetMesh& m, const std::vector<VertexId>& vertices,
+                                   const std::vector<TetId>& cavity, const std::vector<TetVertices>& fresh) {
+    std::vector<long> sizes(vertices.size());
+    std::vector<TetId> star;
+    for (std::size_t i = 0; i < vertices.size(); ++i) {
+        const VertexId x = vertices[i];
+        m.vertex_star(x, star);
+        long n = static_cast<long>(star.size());
+        for (TetId t : cavity) n -= m.local_index(t, x) >= 0;
+        for (const TetVertices& t : fresh) n += std::find(t.begin(), t.end(), x) != t.end();
+        sizes[i] = n;
+    }
+    return sizes;
+}
+
+// A cavity that touches itself at a vertex passes replace_tets' face checks
+// (every face is covered twice or lies on the boundary) yet leaves that
+// vertex's tets in two fans joined only at the vertex: a non-manifold mesh
+// (a twisted bar's boundary insertion made one, which the simulation then
+// refused to read). Each vertex's star, walked through faces, must reach
+// every tet that uses it.
+bool stars_are_single_fans(const TetMesh& m, const std::vector<VertexId>& vertices, const std::vector<long>& sizes,
+                           VertexId inserted, const std::vector<TetId>& created) {
+    std::vector<TetId> star;
+    for (std::size_t i = 0; i < vertices.size(); ++i) {
+        if (sizes[i] == 0) continue;  // swallowed by the cavity: leaves the mesh
+        m.vertex_star(vertices[i], star);
+        if (static_cast<long>(star.size()) != sizes[i]) return false;
+    }
+    m.vertex_star(inserted, star);
+    return star.size() == created.size();
+}
+
 // AttemptInsert; if (forbid_a, forbid_b) is given, the insertion also fails
 // when that edge exists afterwards (Listing 6.2: the long edge must go).
 OpOutcome insert_impl(TetMesh& m, const Vec3& p, const Vec3& home, const std::vector<TetId>& roots,
@@ -147,15 +182,16 @@ OpOutcome insert_impl(TetMesh& m, const Vec3& p, const Vec3& home, const std::ve
     std::vector<VertexId> cavity_vertices;  // (the cavity's slots are reused by the new tets)
     for (TetId t : cav.tets)
         for (VertexId x : m.tet(t)) cavity_vertices.push_back(x);
-    if (!try_replace_tets(m, cav.tets, fresh, K, ctx)) {
+    std::sort(cavity_vertices.begin(), cavity_vertices.end());
+    cavity_vertices.erase(std::unique(cavity_vertices.begin(), cavity_vertices.end()), cavity_vertices.end());
+    const std::vector<long> star_sizes = star_sizes_after(m, cavity_vertices, cav.tets, fresh);
+    if (!try_replace_tets(m, cav.tets, fresh, K, ctx) || !stars_are_single_fans(m, cavity_vertices, star_sizes, v, K)) {
         m.rollback(cp);
         return record(), out;
     }
     // Vertices strictly inside the cavity (none with keep_vertices) lost
     // every tet: they leave the mesh, or they would stay in its output as
     // points of no tet (a simulator gives them no mass).
-    std::sort(cavity_vertices.begin(), cavity_vertices.end());
-    cavity_vertices.erase(std::unique(cavity_vertices.begin(), cavity_vertices.end()), cavity_vertices.end());
     for (VertexId x : cavity_vertices)
         if (m.vertex_alive(x) && m.vertex_tet(x) == kNone) m.remove_vertex(x);
     // The insertion's own change of the surface (a split face is the same
