@@ -26,6 +26,25 @@ option(REMESH_SHARED "Build libremesh as a shared library" ON)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP)
 
+# Distributed improvement (libremesh_mpi, remesh-mpi, tests/distributed): on
+# when MPI and PT-Scotch are found (Debian libopenmpi-dev, libptscotch-dev);
+# nothing else needs them.
+find_package(MPI COMPONENTS CXX QUIET)
+find_path(PTSCOTCH_INCLUDE_DIR ptscotch.h PATH_SUFFIXES scotch)
+find_library(PTSCOTCH_LIBRARY ptscotch)
+find_library(PTSCOTCHERR_LIBRARY ptscotcherr)
+find_library(SCOTCH_LIBRARY scotch)
+set(PTSCOTCH_LIBRARIES ${PTSCOTCH_LIBRARY} ${SCOTCH_LIBRARY} ${PTSCOTCHERR_LIBRARY})
+if(MPI_CXX_FOUND AND PTSCOTCH_INCLUDE_DIR AND PTSCOTCH_LIBRARY AND PTSCOTCHERR_LIBRARY AND SCOTCH_LIBRARY)
+  set(REMESH_MPI_DEFAULT ON)
+else()
+  set(REMESH_MPI_DEFAULT OFF)
+endif()
+option(REMESH_MPI "Build the distributed driver on MPI and PT-Scotch (libremesh_mpi, remesh-mpi)" ${REMESH_MPI_DEFAULT})
+if(REMESH_MPI AND NOT REMESH_MPI_DEFAULT)
+  message(FATAL_ERROR "REMESH_MPI needs MPI and PT-Scotch (Debian: libopenmpi-dev openmpi-bin libptscotch-dev)")
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(RemeshInstall)  # cmake --install: library, headers, remesh:: package, programs
 include(RemeshFuzz)     # REMESH_FUZZ: sanitizer coverage for tests/fuzz

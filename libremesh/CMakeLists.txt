@@ -5,6 +5,9 @@ set(REMESH_VTK_COMPONENTS CommonCore CommonDataModel IOXML IOLegacy)
 find_package(VTK REQUIRED COMPONENTS ${REMESH_VTK_COMPONENTS})
 
 file(GLOB_RECURSE REMESH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# src/distributed/mpi/ is the MPI driver: its own library (below), so that
+# libremesh itself never needs MPI.
+list(FILTER REMESH_SOURCES EXCLUDE REGEX "/src/distributed/mpi/")
 
 # The sources compile once, into an object library that both the library and
 # the tests' internal archive are made of.
@@ -82,6 +85,21 @@ if(REMESH_IPO)
   # The fat objects' regular code: without -fno-lto GCC's linker plugin would
   # run link-time optimization of the whole library at every test link.
   target_link_options(remesh_internal INTERFACE -fno-lto)
+endif()
+
+# REMESH_MPI (top-level CMakeLists.txt): libremesh_mpi, the distributed
+# driver (include/remesh/distributed.hpp) on MPI and PT-Scotch, over the
+# public API of libremesh only.
+if(REMESH_MPI)
+  file(GLOB REMESH_MPI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/distributed/mpi/*.cpp)
+  add_library(remesh_mpi ${REMESH_LIBRARY_TYPE} ${REMESH_MPI_SOURCES})
+  add_library(remesh::remesh_mpi ALIAS remesh_mpi)
+  target_include_directories(remesh_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${PTSCOTCH_INCLUDE_DIR})
+  target_link_libraries(remesh_mpi PUBLIC remesh MPI::MPI_CXX PRIVATE ${PTSCOTCH_LIBRARIES})
+  target_compile_options(remesh_mpi PRIVATE -Wall -Wextra -Wno-unused-parameter)
+  set_target_properties(remesh_mpi PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  install(TARGETS remesh_mpi LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endif()
 
 remesh_install_package()  # cmake/RemeshInstall.cmake

@@ -19,6 +19,7 @@
 #include "passes/topological_pass.hpp"
 #include "passes/vertex_insertion.hpp"
 #include "schedule/goal_region.hpp"
+#include "schedule/improve_hooks.hpp"
 #include "schedule/seeded_renumbering.hpp"
 #include "size/size_limits.hpp"
 
@@ -125,7 +126,8 @@ private:
 
 class Schedule {
 public:
-    Schedule(TetMesh& mesh, const ImproveOptions& o, const Logger& log, const ProgressCallback& progress)
+    Schedule(TetMesh& mesh, const ImproveOptions& o, const Logger& log, const ProgressCallback& progress,
+             const OperationFilter& accept = {})
         : m_mesh(mesh), m_opt(o), m_log(log), m_progress(progress), m_start(Clock::now()) {
         m_speculative = uses_speculative_rounds(o.parallel.scheduling, mesh.num_tets(), o.parallel.speculative_min_tets);
         if (m_speculative)
@@ -136,6 +138,7 @@ public:
         m_ctx.stats = &m_stats;
         m_ctx.logger = &m_log;
         m_ctx.stop = [this] { return stop_within_pass(); };
+        m_ctx.accept = accept;  // improve_hooks.hpp (none from improve_mesh)
         if (boundary.mode == BoundaryMode::hausdorff) {
             // The input surface's AABB tree, once per run; every boundary
             // change is tested against it (ops/surface_bound.hpp).
@@ -780,6 +783,11 @@ double max_anisotropy(const TetMesh& mesh, const TensorField& e) {
 
 ImproveResult improve_mesh(TetMesh& mesh, const ImproveOptions& options, const Logger& logger,
                            const ProgressCallback& progress) {
+    return improve_mesh_filtered(mesh, options, {}, logger, progress);
+}
+
+ImproveResult improve_mesh_filtered(TetMesh& mesh, const ImproveOptions& options, const OperationFilter& accept,
+                                    const Logger& logger, const ProgressCallback& progress) {
     validate_improve_options(options);
     if (options.seed != 0) mesh = seeded_renumbering(mesh, options.seed, options.parallel.threads);
     // Anisotropy with size control (ch. 7), optionally in stages: approach E
@@ -800,7 +808,7 @@ ImproveResult improve_mesh(TetMesh& mesh, const ImproveOptions& options, const L
         }
     }
     if (stages <= 1) {
-        Schedule s(mesh, options, logger, progress);
+        Schedule s(mesh, options, logger, progress, accept);
         ImproveResult r = s.run();
         r.tensor_stages = options.quality.tensor ? 1 : 0;
         return r;
@@ -852,7 +860,7 @@ ImproveResult improve_mesh(TetMesh& mesh, const ImproveOptions& options, const L
         logger.info("anisotropy stage " + std::to_string(k) + "/" + std::to_string(stages) + ": tensor " +
                     o.quality.tensor.description());
         const double offset = since();
-        Schedule sk(mesh, o, logger, progress);
+        Schedule sk(mesh, o, logger, progress, accept);
         const ImproveResult rk = sk.run();
         regressions += rk.quality_regressions;
         merge(rk, "stage " + std::to_string(k) + "/" + std::to_string(stages) + " ", offset);
@@ -861,7 +869,7 @@ ImproveResult improve_mesh(TetMesh& mesh, const ImproveOptions& options, const L
     ImproveOptions o = base;
     if (options.time_limit > 0) o.time_limit = std::max(1e-9, options.time_limit - since());
     const double offset = since();
-    Schedule last(mesh, o, logger, progress);
+    Schedule last(mesh, o, logger, progress, accept);
     ImproveResult r = last.run();
     std::vector<PassRecord> own = std::move(r.passes);
     std::vector<OperationCount> own_ops = std::move(r.operations);

@@ -1,0 +1,74 @@
+#pragma once
+// The driver's use of MPI (internal header): typed all-to-all exchanges of
+// plain records, reductions, and the agreement on errors that keeps every
+// rank from hanging when one of them fails.
+//
+// Every step that can fail on one rank (reading, building a part, improving
+// it) runs locally inside agree_on_errors(), which is collective: if any
+// rank failed, every rank throws the same DistributedError (the lowest
+// failing rank's message). Collective exchanges run only between such steps,
+// on data every rank has validated, so no rank waits on one that left.
+#include <remesh/distributed.hpp>
+
+#include <mpi.h>
+
+#include <cstdint>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace remesh::mpi {
+
+struct Comm {
+    MPI_Comm comm;
+    int rank = 0, size = 1;
+    explicit Comm(MPI_Comm c);
+};
+
+/// Runs `step` on this rank; collective: rethrows on every rank as
+/// DistributedError if it threw on any.
+void agree_on_errors(const Comm& c, const std::function<void()>& step);
+
+/// Collective: throws DistributedError on every rank if `problem` is not
+/// empty on some rank (the lowest such rank's text).
+void agree_on_problem(const Comm& c, const std::string& problem);
+
+long long sum(const Comm& c, long long x);
+double sum(const Comm& c, double x);
+long long max(const Comm& c, long long x);
+double min(const Comm& c, double x);
+double max(const Comm& c, double x);
+/// Sum of x over the ranks before this one.
+long long exclusive_sum(const Comm& c, long long x);
+/// x of every rank, by rank.
+std::vector<double> all_values(const Comm& c, double x);
+std::vector<long long> all_values(const Comm& c, long long x);
+
+/// Sends send[r] to rank r and returns what each rank sent here, by source
+/// rank. Adds the bytes this rank sent to *bytes.
+std::vector<std::vector<char>> exchange_bytes(const Comm& c, const std::vector<std::vector<char>>& send, double* bytes);
+
+template <class T>
+std::vector<std::vector<T>> exchange(const Comm& c, const std::vector<std::vector<T>>& send, double* bytes) {
+    static_assert(std::is_trivially_copyable_v<T>, "exchanged records are plain data");
+    std::vector<std::vector<char>> raw(send.size());
+    for (std::size_t r = 0; r < send.size(); ++r) {
+        raw[r].resize(send[r].size() * sizeof(T));
+        if (!raw[r].empty()) std::memcpy(raw[r].data(), send[r].data(), raw[r].size());
+    }
+    std::vector<std::vector<char>> got = exchange_bytes(c, raw, bytes);
+    std::vector<std::vector<T>> out(got.size());
+    for (std::size_t r = 0; r < got.size(); ++r) {
+        out[r].resize(got[r].size() / sizeof(T));
+        if (!got[r].empty()) std::memcpy(out[r].data(), got[r].data(), got[r].size());
+    }
+    return out;
+}
+
+/// Rank that owns a key in the rendezvous exchanges (faces, vertices):
+/// a fixed hash, so the same for every run.
+int home_rank(std::uint64_t a, std::uint64_t b, std::uint64_t c, int size);
+
+}  // namespace remesh::mpi

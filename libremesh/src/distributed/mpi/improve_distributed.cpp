@@ -1,0 +1,119 @@
+// improve_distributed (distributed.hpp): the rounds of ParMmg's scheme.
+//
+//   partition the dual graph (unit weights), migrate
+//   round 1..K: improve every part with its interfaces frozen (improve_part)
+//               number the new vertices
+//               unless the last round (or the stopping rule holds):
+//                 weigh the dual graph's edges in the band around the
+//                 interfaces just frozen, partition again, rename parts to
+//                 keep tets in place, migrate
+//   check the global mesh (check_distributed)
+//
+// The band's edges weigh band_weight, so the new cut runs outside it: the
+// tets that the last round froze (those at an interface vertex) lie two
+// rings inside a part in the next one and get improved there.
+#include "distributed/mpi/comm.hpp"
+#include "distributed/mpi/face_links.hpp"
+#include "distributed/mpi/part_state.hpp"
+#include "distributed/mpi/partition.hpp"
+
+#include <remesh/distributed.hpp>
+
+#include <chrono>
+#include <cmath>
+
+namespace remesh {
+
+namespace {
+
+void validate(const DistributedOptions& o) {
+    validate_improve_options(o.improve);
+    if (o.iterations < 1) throw OptionError("iterations: need at least 1, got " + std::to_string(o.iterations));
+    if (!(o.min_gain >= 0)) throw OptionError("min_gain: need >= 0, got " + std::to_string(o.min_gain));
+    if (o.band_layers < 1) throw OptionError("band_layers: need at least 1, got " + std::to_string(o.band_layers));
+    if (o.band_weight < 1) throw OptionError("band_weight: need at least 1, got " + std::to_string(o.band_weight));
+    if (!(o.imbalance > 0 && o.imbalance < 1))
+        throw OptionError("imbalance: need a ratio in (0, 1), got " + std::to_string(o.imbalance));
+}
+
+// Partition (band-weighted unless `band` is empty) and migrate; returns the
+// tets that changed rank (global) and adds the bytes sent to *bytes.
+long repartition(const mpi::Comm& c, MeshPart& part, const std::vector<std::uint8_t>& band,
+                 const DistributedOptions& o, double* bytes) {
+    std::string problem;
+    const mpi::FaceLinks links = mpi::link_faces(c, part, band, bytes, &problem);
+    mpi::agree_on_problem(c, problem);
+    const std::vector<int> parts = mpi::partition_tets(c, links, part.mesh.tets.size(), band, o.band_weight, o.imbalance, &problem);
+    mpi::agree_on_problem(c, problem);
+    const std::vector<int> destination = mpi::parts_to_ranks(c, parts);
+    long moved = 0;
+    for (int d : destination) moved += d != c.rank;
+    *bytes += migrate(c.comm, part, destination);
+    return static_cast<long>(mpi::sum(c, static_cast<long long>(moved)));
+}
+
+std::string angles(const DistributedQuality& q) {
+    return std::to_string(q.min_dihedral_deg) + "-" + std::to_string(q.max_dihedral_deg) + " deg, " +
+           std::to_string(q.tets) + " tets";
+}
+
+}  // namespace
+
+DistributedResult improve_distributed(MPI_Comm comm, MeshPart& part, const DistributedOptions& o, const Logger& log) {
+    const mpi::Comm c(comm);
+    mpi::agree_on_errors(c, [&] { validate(o); });
+    const int threads = o.improve.parallel.threads;
+    DistributedResult result;
+    double bytes = 0;
+    mpi::agree_on_errors(c, [&] { result.before = mpi::global_quality(c, part, o.improve.quality, threads); });
+    log.info("distributed: " + std::to_string(c.size) + " ranks, before: " + angles(result.before));
+    auto t0 = std::chrono::steady_clock::now();
+    long moved = repartition(c, part, {}, o, &bytes);
+    for (int round = 1; round <= o.iterations; ++round) {
+        DistributedRound r;
+        r.migrated_tets = moved;
+        r.interface_faces = static_cast<long>(mpi::sum(c, static_cast<long long>(part.interface_faces.size())) / 2);
+        r.rank_tets.clear();
+        for (long long n : mpi::all_values(c, static_cast<long long>(part.mesh.tets.size()))) r.rank_tets.push_back(static_cast<long>(n));
+        const std::vector<std::array<VertexId, 3>> frozen_before = part.interface_faces;
+        const double cpu0 = mpi::process_cpu_seconds();
+        mpi::agree_on_errors(c, [&] {
+            if (!part.mesh.tets.empty()) improve_part(part, o.improve, log);
+        });
+        r.improve_cpu_seconds = mpi::all_values(c, mpi::process_cpu_seconds() - cpu0);
+        mpi::number_new_vertices(c, part);
+        mpi::agree_on_errors(c, [&] { r.after = mpi::global_quality(c, part, o.improve.quality, threads); });
+        const double previous = result.rounds.empty() ? result.before.worst_quality : result.rounds.back().after.worst_quality;
+        const double gain = r.after.worst_quality - previous;
+        log.info("distributed round " + std::to_string(round) + ": " + angles(r.after) + ", " +
+                 std::to_string(r.interface_faces) + " interface faces, " + std::to_string(moved) + " tets migrated");
+        const bool last = round == o.iterations;
+        const bool stalled = round >= 2 && o.min_gain > 0 && gain < o.min_gain;
+        if (!last && !stalled) {
+            // The band around the interfaces this round froze.
+            const std::vector<std::uint8_t> band = mpi::interface_band(part, o.band_layers);
+            moved = repartition(c, part, band, o, &bytes);
+        }
+        r.bytes_sent = mpi::sum(c, bytes);
+        bytes = 0;
+        r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        t0 = std::chrono::steady_clock::now();
+        result.rounds.push_back(r);
+        if (last) result.stop_reason = std::to_string(o.iterations) + " rounds";
+        if (stalled) {
+            result.stop_reason = "round " + std::to_string(round) + " raised the worst quality by less than min_gain";
+            break;
+        }
+        (void)frozen_before;
+    }
+    result.after = result.rounds.back().after;
+    if (o.final_check) {
+        const DistributedCheck check = check_distributed(comm, part);
+        std::string problem;
+        if (!check.ok()) problem = "final check: " + check.problems.front();
+        mpi::agree_on_problem(c, problem);
+    }
+    return result;
+}
+
+}  // namespace remesh

@@ -1,0 +1,70 @@
+// Per-rank steps of the driver (part_state.hpp).
+#include "distributed/mpi/part_state.hpp"
+
+#include <remesh/mesh_quality.hpp>
+#include <remesh/tet_mesh.hpp>
+
+#include <sys/resource.h>
+
+#include <algorithm>
+
+namespace remesh::mpi {
+
+std::vector<std::uint8_t> interface_band(const MeshPart& part, int layers) {
+    const MeshData& m = part.mesh;
+    std::vector<std::uint8_t> seed(m.points.size(), 0), band(m.tets.size(), 0);
+    for (const auto& f : part.interface_faces)
+        for (VertexId v : f) seed[static_cast<std::size_t>(v)] = 1;
+    for (int ring = 0; ring < layers; ++ring) {
+        for (std::size_t t = 0; t < m.tets.size(); ++t)
+            for (VertexId v : m.tets[t])
+                if (seed[static_cast<std::size_t>(v)]) band[t] = 1;
+        for (std::size_t t = 0; t < m.tets.size(); ++t)
+            if (band[t])
+                for (VertexId v : m.tets[t]) seed[static_cast<std::size_t>(v)] = 1;
+    }
+    return band;
+}
+
+void number_new_vertices(const Comm& c, MeshPart& part) {
+    long long highest = -1, fresh = 0;
+    for (std::int64_t id : part.global_ids) {
+        highest = std::max<long long>(highest, id);
+        fresh += id == kNoGlobalId;
+    }
+    long long next = max(c, highest) + 1 + exclusive_sum(c, fresh);
+    for (std::int64_t& id : part.global_ids)
+        if (id == kNoGlobalId) id = next++;
+}
+
+DistributedQuality global_quality(const Comm& c, const MeshPart& part, const QualityOptions& quality, int threads) {
+    DistributedQuality q;
+    double lo = 180, hi = 0, worst = 1;
+    if (!part.mesh.tets.empty()) {
+        const TetMesh mesh = TetMesh::from_data(part.mesh, nullptr, threads);
+        const QualitySummary s = summarize_quality(mesh, quality, threads);
+        lo = s.min_dihedral_deg;
+        hi = s.max_dihedral_deg;
+        switch (quality.measure) {
+            case Measure::min_sine: worst = s.worst_min_sine; break;
+            case Measure::biased_min_sine: worst = s.worst_biased_min_sine; break;
+            case Measure::volume_length: worst = s.worst_volume_length; break;
+            case Measure::radius_ratio: worst = s.worst_radius_ratio; break;
+            case Measure::sqrt_radius_ratio: worst = s.worst_sqrt_radius_ratio; break;
+        }
+    }
+    q.tets = sum(c, static_cast<long long>(part.mesh.tets.size()));
+    q.min_dihedral_deg = min(c, lo);
+    q.max_dihedral_deg = max(c, hi);
+    q.worst_quality = min(c, worst);
+    return q;
+}
+
+double process_cpu_seconds() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+           1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+}  // namespace remesh::mpi
