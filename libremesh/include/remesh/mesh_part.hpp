@@ -9,6 +9,8 @@
 #include <remesh/improve.hpp>
 #include <remesh/log.hpp>
 #include <remesh/mesh_data.hpp>
+#include <remesh/mesh_quality.hpp>
+#include <remesh/tet_mesh.hpp>
 
 #include <array>
 #include <cstdint>
@@ -50,5 +52,14 @@ struct MeshPart {
 ///         boundary face of the part.
 REMESH_API ImproveResult improve_part(MeshPart& part, const ImproveOptions& options = {}, const Logger& logger = {},
                                       const ProgressCallback& progress = {});
+
+/// The part as a TetMesh. A part may touch itself at a vertex (the vertex's
+/// tets in the part form several fans); such a vertex gets one copy per fan,
+/// appended after the part's points (vertex i < points.size() is point i).
+/// @throws InvalidMeshError as TetMesh::from_data.
+REMESH_API TetMesh part_tet_mesh(const MeshPart& part, int threads = 0);
+
+/// The quality of the part's tets (summarize_quality; all zero without tets).
+REMESH_API QualitySummary part_quality(const MeshPart& part, const QualityOptions& quality = {}, int threads = 0);
 
 }  // namespace remesh

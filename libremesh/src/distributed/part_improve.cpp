@@ -2,8 +2,10 @@
 // interface faces frozen (distributed/frozen_interface.hpp).
 #include <remesh/error.hpp>
 #include <remesh/mesh_part.hpp>
+#include <remesh/mesh_quality.hpp>
 
 #include "distributed/frozen_interface.hpp"
+#include "distributed/pinched_vertices.hpp"
 #include "schedule/improve_hooks.hpp"
 
 #include <algorithm>
@@ -56,6 +58,44 @@ MeshData frozen_input(const MeshPart& part, FrozenInterface& frozen) {
     return d;
 }
 
+// The copies of a pinched vertex (pinched_vertices.hpp) are frozen, so they
+// come back with their vertex's global id: one vertex again.
+void merge_copies(MeshData& out, std::vector<std::int64_t>& ids, std::vector<std::uint8_t>& fixed,
+                  std::vector<std::array<VertexId, 3>>& interface_faces) {
+    std::map<std::int64_t, VertexId> first;
+    std::vector<VertexId> renumber(out.points.size());
+    VertexId next = 0;
+    bool merged = false;
+    for (std::size_t v = 0; v < out.points.size(); ++v) {
+        if (ids[v] != kNoGlobalId) {
+            const auto [it, added] = first.emplace(ids[v], next);
+            if (!added) {
+                renumber[v] = it->second;
+                merged = true;
+                continue;
+            }
+        }
+        renumber[v] = next;
+        out.points[static_cast<std::size_t>(next)] = out.points[v];
+        if (!out.point_markers.empty()) out.point_markers[static_cast<std::size_t>(next)] = out.point_markers[v];
+        ids[static_cast<std::size_t>(next)] = ids[v];
+        fixed[static_cast<std::size_t>(next)] = fixed[v];
+        ++next;
+    }
+    if (!merged) return;
+    const auto n = static_cast<std::size_t>(next);
+    out.points.resize(n);
+    if (!out.point_markers.empty()) out.point_markers.resize(n);
+    ids.resize(n);
+    fixed.resize(n);
+    for (TetVertices& t : out.tets)
+        for (VertexId& v : t) v = renumber[static_cast<std::size_t>(v)];
+    for (MarkedFace& f : out.faces)
+        for (VertexId& v : f.v) v = renumber[static_cast<std::size_t>(v)];
+    for (auto& f : interface_faces)
+        for (VertexId& v : f) v = renumber[static_cast<std::size_t>(v)];
+}
+
 // The improved mesh back into the part. Frozen vertices never move, so their
 // exact coordinates find their old local index (a seeded renumbering may have
 // reordered the handles).
@@ -83,6 +123,7 @@ void store_result(MeshPart& part, const TetMesh& mesh, const FrozenInterface& fr
     }
     for (std::size_t k = 0; k < faces.size(); ++k)
         for (int i = 0; i < 3; ++i) part.interface_faces[k][i] = map[faces[k][i]];
+    merge_copies(out, ids, fixed, part.interface_faces);
     const bool any_fixed = !part.fixed.empty();
     part.mesh = std::move(out);
     part.global_ids = std::move(ids);
@@ -99,16 +140,27 @@ ImproveResult improve_part(MeshPart& part, const ImproveOptions& options, const 
                           "parts support fixed, constrained and quadric");
     check_sizes(part);
     FrozenInterface frozen;
-    const MeshData input = frozen_input(part, frozen);
-    TetMesh mesh = TetMesh::from_data(input, nullptr, options.parallel.threads);
-    for (const auto& f : part.interface_faces)
+    const UnpinchedMesh input = unpinch(frozen_input(part, frozen));
+    TetMesh mesh = TetMesh::from_data(input.mesh, nullptr, options.parallel.threads);
+    // Interface vertices (every copy of a pinched vertex among them) and the
+    // prescribed ones are fixed.
+    for (const auto& f : find_interface_faces(mesh, frozen))  // each one a boundary face, before any work
         for (VertexId v : f) mesh.set_fixed(v, true);
-    for (std::size_t i = 0; i < part.fixed.size(); ++i)
-        if (part.fixed[i]) mesh.set_fixed(static_cast<VertexId>(i), true);
-    find_interface_faces(mesh, frozen);  // each one a boundary face, before any work
+    for (std::size_t i = 0; i < input.original.size(); ++i)
+        if (!part.fixed.empty() && part.fixed[static_cast<std::size_t>(input.original[i])])
+            mesh.set_fixed(static_cast<VertexId>(i), true);
     ImproveResult r = improve_mesh_filtered(mesh, options, frozen_interface_filter(frozen), logger, progress);
     store_result(part, mesh, frozen);
     return r;
+}
+
+TetMesh part_tet_mesh(const MeshPart& part, int threads) {
+    return TetMesh::from_data(unpinch(part.mesh).mesh, nullptr, threads);
+}
+
+QualitySummary part_quality(const MeshPart& part, const QualityOptions& quality, int threads) {
+    if (part.mesh.tets.empty()) return {};
+    return summarize_quality(part_tet_mesh(part, threads), quality, threads);
 }
 
 }  // namespace remesh

@@ -24,7 +24,7 @@ struct SharedVertex {  // an interface vertex, sent to its id's home rank
 void check_part(const MeshPart& part, DistributedCheck& local, std::vector<std::string>& problems) {
     if (part.mesh.tets.empty()) return;
     try {
-        const TetMesh mesh = TetMesh::from_data(part.mesh);
+        const TetMesh mesh = part_tet_mesh(part);
         const CheckReport r = check_mesh(mesh);
         problems.insert(problems.end(), r.problems.begin(), r.problems.end());
         for (TetId t = 0; t < mesh.tet_capacity(); ++t) {

@@ -16,6 +16,7 @@
 #include "distributed/mpi/face_links.hpp"
 #include "distributed/mpi/part_state.hpp"
 #include "distributed/mpi/partition.hpp"
+#include "distributed/mpi/pinch_repair.hpp"
 
 #include <remesh/distributed.hpp>
 
@@ -49,7 +50,9 @@ long repartition(const mpi::Comm& c, MeshPart& part, const std::vector<std::uint
     long moved = 0;
     for (int d : destination) moved += d != c.rank;
     *bytes += migrate(c.comm, part, destination);
-    return static_cast<long>(mpi::sum(c, static_cast<long long>(moved)));
+    // Parts must not pinch along an edge (pinch_repair.hpp); pinched
+    // vertices are improve_part's business.
+    return static_cast<long>(mpi::sum(c, static_cast<long long>(moved))) + mpi::repair_edge_pinches(c, part, 20, bytes);
 }
 
 std::string angles(const DistributedQuality& q) {
@@ -65,17 +68,17 @@ DistributedResult improve_distributed(MPI_Comm comm, MeshPart& part, const Distr
     const int threads = o.improve.parallel.threads;
     DistributedResult result;
     double bytes = 0;
-    mpi::agree_on_errors(c, [&] { result.before = mpi::global_quality(c, part, o.improve.quality, threads); });
-    log.info("distributed: " + std::to_string(c.size) + " ranks, before: " + angles(result.before));
     auto t0 = std::chrono::steady_clock::now();
     long moved = repartition(c, part, {}, o, &bytes);
+    // After the first partition: the input's own distribution may pinch.
+    mpi::agree_on_errors(c, [&] { result.before = mpi::global_quality(c, part, o.improve.quality, threads); });
+    log.info("distributed: " + std::to_string(c.size) + " ranks, before: " + angles(result.before));
     for (int round = 1; round <= o.iterations; ++round) {
         DistributedRound r;
         r.migrated_tets = moved;
         r.interface_faces = static_cast<long>(mpi::sum(c, static_cast<long long>(part.interface_faces.size())) / 2);
         r.rank_tets.clear();
         for (long long n : mpi::all_values(c, static_cast<long long>(part.mesh.tets.size()))) r.rank_tets.push_back(static_cast<long>(n));
-        const std::vector<std::array<VertexId, 3>> frozen_before = part.interface_faces;
         const double cpu0 = mpi::process_cpu_seconds();
         mpi::agree_on_errors(c, [&] {
             if (!part.mesh.tets.empty()) improve_part(part, o.improve, log);
@@ -104,7 +107,6 @@ DistributedResult improve_distributed(MPI_Comm comm, MeshPart& part, const Distr
             result.stop_reason = "round " + std::to_string(round) + " raised the worst quality by less than min_gain";
             break;
         }
-        (void)frozen_before;
     }
     result.after = result.rounds.back().after;
     if (o.final_check) {

@@ -41,8 +41,7 @@ DistributedQuality global_quality(const Comm& c, const MeshPart& part, const Qua
     DistributedQuality q;
     double lo = 180, hi = 0, worst = 1;
     if (!part.mesh.tets.empty()) {
-        const TetMesh mesh = TetMesh::from_data(part.mesh, nullptr, threads);
-        const QualitySummary s = summarize_quality(mesh, quality, threads);
+        const QualitySummary s = part_quality(part, quality, threads);
         lo = s.min_dihedral_deg;
         hi = s.max_dihedral_deg;
         switch (quality.measure) {
