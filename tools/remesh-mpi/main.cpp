@@ -73,6 +73,9 @@ void add_distributed_flags(CLI::App* sub, DistributedOptions& d) {
         ->capture_default_str();
     sub->add_option("--band-weight", d.band_weight, "Dual-graph edge weight inside that band (1 elsewhere)")
         ->capture_default_str();
+    sub->add_flag("--interior-goal", d.interior_goal,
+                  "Rounds after the first aim at the angles round 1 reached away from the interfaces (cheaper, "
+                  "lower quality; default: every round runs the whole schedule)");
     sub->add_option("--imbalance", d.imbalance, "The partitioner's load imbalance ratio")->capture_default_str();
 }
 

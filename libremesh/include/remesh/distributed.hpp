@@ -60,6 +60,15 @@ struct DistributedOptions {
     int band_layers = 2;
     int band_weight = 1000;  ///< >= 1
     double imbalance = 0.05;  ///< the partitioner's load imbalance ratio, in (0, 1)
+    /// Rounds after the first get an angle goal: the dihedral range round 1
+    /// reached on the tets with no interface vertex (a stricter goal of
+    /// ImproveOptions stays). With the schedule's goal focus
+    /// (ImproveTuning::goal_focus) a later round then works on the tets that
+    /// miss it — mostly those the previous round froze — at a fraction of
+    /// the first round's cost. Off by default: round 1's interior is not as
+    /// good as a whole-mesh run (the frozen worst tets end its schedule
+    /// early), so the goal stops later rounds short (docs/distributed.md).
+    bool interior_goal = false;
     bool final_check = true;  ///< end with check_distributed (throws if it fails)
 };
 
@@ -75,7 +84,7 @@ struct DistributedRound {
     DistributedQuality after;  ///< after this round's improvement
     long interface_faces = 0;  ///< faces shared by two parts during the round (global count)
     long migrated_tets = 0;    ///< tets that changed rank before the round (global)
-    double bytes_sent = 0;     ///< bytes sent by all ranks during the round (migration, matching, graph)
+    double bytes_sent = 0;     ///< bytes all ranks sent to make this round's parts (face matching, graph, migration)
     double seconds = 0;        ///< wall time of the round (rank 0's clock)
     /// Per rank (index = rank): CPU seconds of the improvement and tets.
     std::vector<double> improve_cpu_seconds;

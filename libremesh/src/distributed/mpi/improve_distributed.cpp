@@ -21,7 +21,9 @@
 #include <remesh/distributed.hpp>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace remesh {
 
@@ -55,6 +57,17 @@ long repartition(const mpi::Comm& c, MeshPart& part, const std::vector<std::uint
     return static_cast<long>(mpi::sum(c, static_cast<long long>(moved))) + mpi::repair_edge_pinches(c, part, 20, bytes);
 }
 
+// Rounds after the first aim at what the first reached away from frozen
+// borders (DistributedOptions::interior_goal): with the schedule's goal
+// focus they work on the tets that miss it, mostly those the last round
+// froze, instead of redoing the whole part. A user's goal stays if stricter.
+void later_round_goal(ImproveOptions& o, const std::pair<double, double>& interior) {
+    o.min_angle_goal = std::max(o.min_angle_goal, interior.first);
+    o.max_angle_goal = std::min(o.max_angle_goal, interior.second);
+    if (o.min_angle_goal >= 70.5) o.min_angle_goal = 70.0;  // validate_improve_options' range
+    if (o.max_angle_goal <= 70.5) o.max_angle_goal = 71.0;
+}
+
 std::string angles(const DistributedQuality& q) {
     return std::to_string(q.min_dihedral_deg) + "-" + std::to_string(q.max_dihedral_deg) + " deg, " +
            std::to_string(q.tets) + " tets";
@@ -73,18 +86,24 @@ DistributedResult improve_distributed(MPI_Comm comm, MeshPart& part, const Distr
     // After the first partition: the input's own distribution may pinch.
     mpi::agree_on_errors(c, [&] { result.before = mpi::global_quality(c, part, o.improve.quality, threads); });
     log.info("distributed: " + std::to_string(c.size) + " ranks, before: " + angles(result.before));
+    std::pair<double, double> goal{0.0, 180.0};  // round 1's interior angles
     for (int round = 1; round <= o.iterations; ++round) {
         DistributedRound r;
         r.migrated_tets = moved;
         r.interface_faces = static_cast<long>(mpi::sum(c, static_cast<long long>(part.interface_faces.size())) / 2);
         r.rank_tets.clear();
         for (long long n : mpi::all_values(c, static_cast<long long>(part.mesh.tets.size()))) r.rank_tets.push_back(static_cast<long>(n));
+        r.bytes_sent = mpi::sum(c, bytes);  // the migration that made this round's parts
+        bytes = 0;
         const double cpu0 = mpi::process_cpu_seconds();
+        ImproveOptions options = o.improve;
+        if (round > 1 && o.interior_goal) later_round_goal(options, goal);
         mpi::agree_on_errors(c, [&] {
-            if (!part.mesh.tets.empty()) improve_part(part, o.improve, log);
+            if (!part.mesh.tets.empty()) improve_part(part, options, log);
         });
         r.improve_cpu_seconds = mpi::all_values(c, mpi::process_cpu_seconds() - cpu0);
         mpi::number_new_vertices(c, part);
+        if (round == 1) goal = mpi::interior_angles(c, part, o.improve.quality);
         mpi::agree_on_errors(c, [&] { r.after = mpi::global_quality(c, part, o.improve.quality, threads); });
         const double previous = result.rounds.empty() ? result.before.worst_quality : result.rounds.back().after.worst_quality;
         const double gain = r.after.worst_quality - previous;
@@ -97,8 +116,6 @@ DistributedResult improve_distributed(MPI_Comm comm, MeshPart& part, const Distr
             const std::vector<std::uint8_t> band = mpi::interface_band(part, o.band_layers);
             moved = repartition(c, part, band, o, &bytes);
         }
-        r.bytes_sent = mpi::sum(c, bytes);
-        bytes = 0;
         r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         t0 = std::chrono::steady_clock::now();
         result.rounds.push_back(r);

@@ -6,7 +6,10 @@
 
 #include <sys/resource.h>
 
+#include <remesh/quality.hpp>
+
 #include <algorithm>
+#include <cmath>
 
 namespace remesh::mpi {
 
@@ -57,6 +60,22 @@ DistributedQuality global_quality(const Comm& c, const MeshPart& part, const Qua
     q.max_dihedral_deg = max(c, hi);
     q.worst_quality = min(c, worst);
     return q;
+}
+
+std::pair<double, double> interior_angles(const Comm& c, const MeshPart& part, const QualityOptions& quality) {
+    const std::vector<std::uint8_t> frozen = interface_band(part, 1);
+    double lo = 180, hi = 0;
+    const auto& p = part.mesh.points;
+    for (std::size_t t = 0; t < part.mesh.tets.size(); ++t) {
+        if (frozen[t]) continue;
+        const TetVertices& v = part.mesh.tets[t];
+        for (double a : dihedral_angles(quality, p[static_cast<std::size_t>(v[0])], p[static_cast<std::size_t>(v[1])],
+                                        p[static_cast<std::size_t>(v[2])], p[static_cast<std::size_t>(v[3])])) {
+            lo = std::min(lo, a * 180.0 / M_PI);
+            hi = std::max(hi, a * 180.0 / M_PI);
+        }
+    }
+    return {min(c, lo), max(c, hi)};
 }
 
 double process_cpu_seconds() {

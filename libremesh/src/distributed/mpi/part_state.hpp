@@ -5,6 +5,7 @@
 #include <remesh/distributed.hpp>
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace remesh::mpi {
@@ -21,6 +22,10 @@ void number_new_vertices(const Comm& c, MeshPart& part);
 
 /// The global tet count, dihedral range and worst quality. Collective.
 DistributedQuality global_quality(const Comm& c, const MeshPart& part, const QualityOptions& quality, int threads);
+
+/// The global dihedral range (degrees) of the tets with no interface
+/// vertex: what the round reached away from frozen borders. Collective.
+std::pair<double, double> interior_angles(const Comm& c, const MeshPart& part, const QualityOptions& quality);
 
 /// CPU seconds of this process so far (every thread), for the per-rank work.
 double process_cpu_seconds();

@@ -43,22 +43,31 @@ std::vector<int> partition_tets(const Comm& c, const FaceLinks& links, std::size
     if (c.size == 1) return parts;
     DualGraph g = dual_graph(links, tets, band, heavy);
     std::vector<SCOTCH_Num> result(std::max<std::size_t>(tets, 1), 0);
-    SCOTCH_Dgraph graph;
+    // A context of one thread with a fixed seed: PT-Scotch otherwise seeds
+    // its generator from the clock and partitions differently every run.
+    SCOTCH_Context context;
+    SCOTCH_Dgraph graph, bound;
     SCOTCH_Strat strat;
-    int rc = SCOTCH_dgraphInit(&graph, c.comm);
+    SCOTCH_stratInit(&strat);
+    int rc = SCOTCH_contextInit(&context);
+    if (rc == 0) rc = SCOTCH_contextOptionSetNum(&context, SCOTCH_OPTIONNUMDETERMINISTIC, 1);
+    if (rc == 0) rc = SCOTCH_contextOptionSetNum(&context, SCOTCH_OPTIONNUMRANDOMFIXEDSEED, 1);
+    if (rc == 0) rc = SCOTCH_contextThreadSpawn(&context, 1, nullptr);
+    if (rc == 0) rc = SCOTCH_dgraphInit(&graph, c.comm);
     if (rc == 0) {
         const auto n = static_cast<SCOTCH_Num>(tets);
         const auto m = static_cast<SCOTCH_Num>(g.edge.size());
         rc = SCOTCH_dgraphBuild(&graph, 0, n, n, g.vert.data(), g.vert.data() + 1, nullptr, nullptr, m, m,
                                 g.edge.data(), nullptr, g.weight.data());
-        SCOTCH_stratInit(&strat);
+        if (rc == 0) rc = SCOTCH_dgraphInit(&bound, c.comm);
+        if (rc == 0) rc = SCOTCH_contextBindDgraph(&context, &graph, &bound);
         if (rc == 0) rc = SCOTCH_stratDgraphMapBuild(&strat, SCOTCH_STRATQUALITY, c.size, c.size, imbalance);
-        // The same seed before every call: the same parts for the same graph.
-        SCOTCH_randomReset();
-        if (rc == 0) rc = SCOTCH_dgraphPart(&graph, c.size, &strat, result.data());
-        SCOTCH_stratExit(&strat);
+        if (rc == 0) rc = SCOTCH_dgraphPart(&bound, c.size, &strat, result.data());
+        SCOTCH_dgraphExit(&bound);
         SCOTCH_dgraphExit(&graph);
     }
+    SCOTCH_stratExit(&strat);
+    SCOTCH_contextExit(&context);
     if (rc != 0 && problem && problem->empty()) *problem = "PT-Scotch could not partition the dual graph (code " + std::to_string(rc) + ")";
     for (std::size_t t = 0; t < tets; ++t) parts[t] = static_cast<int>(result[t]);
     return parts;
