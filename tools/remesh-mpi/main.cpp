@@ -55,7 +55,7 @@ std::string stats_json(const DistributedResult& r, int ranks, const std::vector<
         std::vector<double> tets(d.rank_tets.begin(), d.rank_tets.end());
         o << (i ? ", " : "") << "{\"min_dihedral\": " << d.after.min_dihedral_deg << ", \"max_dihedral\": "
           << d.after.max_dihedral_deg << ", \"tets\": " << d.after.tets << ", \"interface_faces\": " << d.interface_faces
-          << ", \"migrated_tets\": " << d.migrated_tets << ", \"bytes_sent\": " << d.bytes_sent
+          << ", \"migrated_tets\": " << d.migrated_tets << ", \"improved_tets\": " << d.improved_tets << ", \"bytes_sent\": " << d.bytes_sent
           << ", \"seconds\": " << d.seconds << ", \"improve_cpu_seconds\": " << json_list(d.improve_cpu_seconds)
           << ", \"rank_tets\": " << json_list(tets) << "}";
     }
@@ -73,9 +73,9 @@ void add_distributed_flags(CLI::App* sub, DistributedOptions& d) {
         ->capture_default_str();
     sub->add_option("--band-weight", d.band_weight, "Dual-graph edge weight inside that band (1 elsewhere)")
         ->capture_default_str();
-    sub->add_flag("--interior-goal", d.interior_goal,
-                  "Rounds after the first aim at the angles round 1 reached away from the interfaces (cheaper, "
-                  "lower quality; default: every round runs the whole schedule)");
+    sub->add_flag("--band-rounds", [&d](std::int64_t) { d.whole_rounds = false; },
+                  "Rounds after the first improve only the band around the interfaces the previous round froze "
+                  "(less work, lower quality; default: every round improves the whole part)");
     sub->add_option("--imbalance", d.imbalance, "The partitioner's load imbalance ratio")->capture_default_str();
 }
 

@@ -47,10 +47,13 @@ private:
 struct DistributedOptions {
     ImproveOptions improve{};  ///< what each rank's improvement does (improve_part)
     /// Improvement rounds; every round after the first starts by moving the
-    /// interfaces. 2 already improves every tet away from a frozen border;
-    /// the third catches what the second round's interfaces froze. >= 1.
+    /// interfaces. Two rounds improve every tet away from a frozen border
+    /// (round 1 the parts' interiors, round 2 the band around round 1's
+    /// interfaces, which the repartition keeps away from the new ones); the
+    /// third brings the quality within 1° of a single process on the test
+    /// meshes (docs/distributed.md). >= 1.
     int iterations = 3;
-    /// Stopping rule: after the second round, stop when a round raised the
+    /// Stopping rule: from the second round on, stop when a round raised the
     /// global worst quality by less than this (the moved interfaces freed
     /// nothing worth another migration). 0 = always run `iterations` rounds.
     double min_gain = 1e-4;
@@ -60,15 +63,13 @@ struct DistributedOptions {
     int band_layers = 2;
     int band_weight = 1000;  ///< >= 1
     double imbalance = 0.05;  ///< the partitioner's load imbalance ratio, in (0, 1)
-    /// Rounds after the first get an angle goal: the dihedral range round 1
-    /// reached on the tets with no interface vertex (a stricter goal of
-    /// ImproveOptions stays). With the schedule's goal focus
-    /// (ImproveTuning::goal_focus) a later round then works on the tets that
-    /// miss it — mostly those the previous round froze — at a fraction of
-    /// the first round's cost. Off by default: round 1's interior is not as
-    /// good as a whole-mesh run (the frozen worst tets end its schedule
-    /// early), so the goal stops later rounds short (docs/distributed.md).
-    bool interior_goal = false;
+    /// Every round improves the whole part (a restart of the schedule on
+    /// each part). false: rounds after the first improve only the tets
+    /// within band_layers + 1 vertex rings of the interfaces the previous
+    /// round froze — a fraction of the work, but 1-4° short of a single
+    /// process on cube10k, since round 1's parts stop short of a whole-mesh
+    /// run in their interiors (docs/distributed.md).
+    bool whole_rounds = true;
     bool final_check = true;  ///< end with check_distributed (throws if it fails)
 };
 
@@ -84,6 +85,7 @@ struct DistributedRound {
     DistributedQuality after;  ///< after this round's improvement
     long interface_faces = 0;  ///< faces shared by two parts during the round (global count)
     long migrated_tets = 0;    ///< tets that changed rank before the round (global)
+    long improved_tets = 0;    ///< tets the round's improvement worked on (whole parts, or the bands)
     double bytes_sent = 0;     ///< bytes all ranks sent to make this round's parts (face matching, graph, migration)
     double seconds = 0;        ///< wall time of the round (rank 0's clock)
     /// Per rank (index = rank): CPU seconds of the improvement and tets.

@@ -1,8 +1,10 @@
 // improve_distributed (distributed.hpp): the rounds of ParMmg's scheme.
 //
 //   partition the dual graph (unit weights), migrate
-//   round 1..K: improve every part with its interfaces frozen (improve_part)
-//               number the new vertices
+//   round 1:    improve every part with its interfaces frozen (improve_part)
+//   round 2..K: improve the band around the last round's interfaces, now
+//               inside the parts (band_improve.hpp)
+//   each round: number the new vertices
 //               unless the last round (or the stopping rule holds):
 //                 weigh the dual graph's edges in the band around the
 //                 interfaces just frozen, partition again, rename parts to
@@ -13,7 +15,9 @@
 // tets that the last round froze (those at an interface vertex) lie two
 // rings inside a part in the next one and get improved there.
 #include "distributed/mpi/comm.hpp"
+#include "distributed/mpi/band_improve.hpp"
 #include "distributed/mpi/face_links.hpp"
+#include "distributed/mpi/migration.hpp"
 #include "distributed/mpi/part_state.hpp"
 #include "distributed/mpi/partition.hpp"
 #include "distributed/mpi/pinch_repair.hpp"
@@ -42,7 +46,7 @@ void validate(const DistributedOptions& o) {
 // Partition (band-weighted unless `band` is empty) and migrate; returns the
 // tets that changed rank (global) and adds the bytes sent to *bytes.
 long repartition(const mpi::Comm& c, MeshPart& part, const std::vector<std::uint8_t>& band,
-                 const DistributedOptions& o, double* bytes) {
+                 const DistributedOptions& o, double* bytes, std::vector<std::uint8_t>* tags) {
     std::string problem;
     const mpi::FaceLinks links = mpi::link_faces(c, part, band, bytes, &problem);
     mpi::agree_on_problem(c, problem);
@@ -51,21 +55,20 @@ long repartition(const mpi::Comm& c, MeshPart& part, const std::vector<std::uint
     const std::vector<int> destination = mpi::parts_to_ranks(c, parts);
     long moved = 0;
     for (int d : destination) moved += d != c.rank;
-    *bytes += migrate(c.comm, part, destination);
+    *bytes += mpi::migrate_tagged(c, part, destination, tags);
     // Parts must not pinch along an edge (pinch_repair.hpp); pinched
     // vertices are improve_part's business.
-    return static_cast<long>(mpi::sum(c, static_cast<long long>(moved))) + mpi::repair_edge_pinches(c, part, 20, bytes);
+    return static_cast<long>(mpi::sum(c, static_cast<long long>(moved))) + mpi::repair_edge_pinches(c, part, 20, bytes, tags);
 }
 
-// Rounds after the first aim at what the first reached away from frozen
-// borders (DistributedOptions::interior_goal): with the schedule's goal
-// focus they work on the tets that miss it, mostly those the last round
-// froze, instead of redoing the whole part. A user's goal stays if stricter.
-void later_round_goal(ImproveOptions& o, const std::pair<double, double>& interior) {
-    o.min_angle_goal = std::max(o.min_angle_goal, interior.first);
-    o.max_angle_goal = std::min(o.max_angle_goal, interior.second);
-    if (o.min_angle_goal >= 70.5) o.min_angle_goal = 70.0;  // validate_improve_options' range
-    if (o.max_angle_goal <= 70.5) o.max_angle_goal = 71.0;
+// Automatic pass scheduling decides from the global mesh's size, as a
+// single process would (speculative rounds from 10^5 tets). The resize
+// escape's size test stays the part's: it asks how many tets a restart
+// would cost, and a part's restart costs a part.
+ImproveOptions global_choices(ImproveOptions o, long long tets) {
+    if (o.parallel.scheduling == PassScheduling::automatic)
+        o.parallel.scheduling = tets >= o.parallel.speculative_min_tets ? PassScheduling::speculative : PassScheduling::sequential;
+    return o;
 }
 
 std::string angles(const DistributedQuality& q) {
@@ -78,43 +81,52 @@ std::string angles(const DistributedQuality& q) {
 DistributedResult improve_distributed(MPI_Comm comm, MeshPart& part, const DistributedOptions& o, const Logger& log) {
     const mpi::Comm c(comm);
     mpi::agree_on_errors(c, [&] { validate(o); });
-    const int threads = o.improve.parallel.threads;
     DistributedResult result;
     double bytes = 0;
     auto t0 = std::chrono::steady_clock::now();
-    long moved = repartition(c, part, {}, o, &bytes);
+    std::vector<std::uint8_t> tags;  // per point: a vertex of the interfaces the last round froze
+    long moved = repartition(c, part, {}, o, &bytes, nullptr);
     // After the first partition: the input's own distribution may pinch.
-    mpi::agree_on_errors(c, [&] { result.before = mpi::global_quality(c, part, o.improve.quality, threads); });
+    const ImproveOptions options = global_choices(o.improve, mpi::sum(c, static_cast<long long>(part.mesh.tets.size())));
+    const int threads = options.parallel.threads;
+    mpi::agree_on_errors(c, [&] { result.before = mpi::global_quality(c, part, options.quality, threads); });
     log.info("distributed: " + std::to_string(c.size) + " ranks, before: " + angles(result.before));
-    std::pair<double, double> goal{0.0, 180.0};  // round 1's interior angles
     for (int round = 1; round <= o.iterations; ++round) {
         DistributedRound r;
         r.migrated_tets = moved;
         r.interface_faces = static_cast<long>(mpi::sum(c, static_cast<long long>(part.interface_faces.size())) / 2);
-        r.rank_tets.clear();
         for (long long n : mpi::all_values(c, static_cast<long long>(part.mesh.tets.size()))) r.rank_tets.push_back(static_cast<long>(n));
-        r.bytes_sent = mpi::sum(c, bytes);  // the migration that made this round's parts
+        r.bytes_sent = mpi::sum(c, bytes);  // what made this round's parts
         bytes = 0;
         const double cpu0 = mpi::process_cpu_seconds();
-        ImproveOptions options = o.improve;
-        if (round > 1 && o.interior_goal) later_round_goal(options, goal);
+        long worked = 0;
         mpi::agree_on_errors(c, [&] {
-            if (!part.mesh.tets.empty()) improve_part(part, options, log);
+            if (part.mesh.tets.empty()) return;
+            if (round == 1 || o.whole_rounds) {
+                improve_part(part, options, log);
+                worked = static_cast<long>(part.mesh.tets.size());
+            } else {
+                worked = mpi::improve_band(part, tags, o.band_layers + 1, options, log);
+            }
         });
         r.improve_cpu_seconds = mpi::all_values(c, mpi::process_cpu_seconds() - cpu0);
+        r.improved_tets = static_cast<long>(mpi::sum(c, static_cast<long long>(worked)));
         mpi::number_new_vertices(c, part);
-        if (round == 1) goal = mpi::interior_angles(c, part, o.improve.quality);
-        mpi::agree_on_errors(c, [&] { r.after = mpi::global_quality(c, part, o.improve.quality, threads); });
+        find_interfaces(comm, part);  // a band round leaves the list stale
+        mpi::agree_on_errors(c, [&] { r.after = mpi::global_quality(c, part, options.quality, threads); });
         const double previous = result.rounds.empty() ? result.before.worst_quality : result.rounds.back().after.worst_quality;
-        const double gain = r.after.worst_quality - previous;
-        log.info("distributed round " + std::to_string(round) + ": " + angles(r.after) + ", " +
-                 std::to_string(r.interface_faces) + " interface faces, " + std::to_string(moved) + " tets migrated");
         const bool last = round == o.iterations;
-        const bool stalled = round >= 2 && o.min_gain > 0 && gain < o.min_gain;
+        const bool stalled = round >= 2 && o.min_gain > 0 && r.after.worst_quality - previous < o.min_gain;
+        log.info("distributed round " + std::to_string(round) + ": " + angles(r.after) + ", " +
+                 std::to_string(r.interface_faces) + " interface faces, " + std::to_string(moved) + " tets migrated, " +
+                 std::to_string(r.improved_tets) + " tets improved");
         if (!last && !stalled) {
-            // The band around the interfaces this round froze.
-            const std::vector<std::uint8_t> band = mpi::interface_band(part, o.band_layers);
-            moved = repartition(c, part, band, o, &bytes);
+            // The band around the interfaces this round froze: kept inside
+            // the next parts, and improved by the next round.
+            tags.assign(part.mesh.points.size(), 0);
+            for (const auto& f : part.interface_faces)
+                for (VertexId v : f) tags[static_cast<std::size_t>(v)] = 1;
+            moved = repartition(c, part, mpi::interface_band(part, o.band_layers), o, &bytes, &tags);
         }
         r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         t0 = std::chrono::steady_clock::now();
@@ -128,9 +140,7 @@ DistributedResult improve_distributed(MPI_Comm comm, MeshPart& part, const Distr
     result.after = result.rounds.back().after;
     if (o.final_check) {
         const DistributedCheck check = check_distributed(comm, part);
-        std::string problem;
-        if (!check.ok()) problem = "final check: " + check.problems.front();
-        mpi::agree_on_problem(c, problem);
+        mpi::agree_on_problem(c, check.ok() ? "" : "final check: " + check.problems.front());
     }
     return result;
 }

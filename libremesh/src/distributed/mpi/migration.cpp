@@ -4,6 +4,7 @@
 // parts for the same destinations, whatever the message timing.
 #include "distributed/mpi/comm.hpp"
 #include "distributed/mpi/face_links.hpp"
+#include "distributed/mpi/migration.hpp"
 
 #include <remesh/distributed.hpp>
 
@@ -26,6 +27,7 @@ struct VertexRecord {
     double x, y, z;
     std::int32_t marker;
     std::uint8_t fixed;
+    std::uint8_t tag;  // migrate_tagged's
 };
 
 using FaceKey = std::array<VertexId, 3>;
@@ -50,7 +52,7 @@ std::vector<int> listed_faces(const MeshData& m) {
     return slot;
 }
 
-void pack(const MeshPart& part, const std::vector<int>& destination, int size,
+void pack(const MeshPart& part, const std::vector<std::uint8_t>* tags, const std::vector<int>& destination, int size,
           std::vector<std::vector<TetRecord>>& tets, std::vector<std::vector<VertexRecord>>& vertices) {
     const MeshData& m = part.mesh;
     const std::vector<int> listed = listed_faces(m);
@@ -72,7 +74,8 @@ void pack(const MeshPart& part, const std::vector<int>& destination, int size,
                     vertices[static_cast<std::size_t>(d)].push_back(
                         VertexRecord{part.global_ids[v], p.x(), p.y(), p.z(),
                                      m.point_markers.empty() ? 0 : m.point_markers[v],
-                                     static_cast<std::uint8_t>(part.fixed.empty() ? 0 : part.fixed[v])});
+                                     static_cast<std::uint8_t>(part.fixed.empty() ? 0 : part.fixed[v]),
+                                     static_cast<std::uint8_t>(tags ? (*tags)[v] : 0)});
                 }
                 const int face = listed[4 * t + static_cast<std::size_t>(i)];
                 if (face >= 0) {
@@ -86,7 +89,7 @@ void pack(const MeshPart& part, const std::vector<int>& destination, int size,
 }
 
 MeshPart unpack(const std::vector<std::vector<TetRecord>>& tets, const std::vector<std::vector<VertexRecord>>& vertices,
-                bool labels, bool markers, bool fixed) {
+                bool labels, bool markers, bool fixed, std::vector<std::uint8_t>* tags) {
     std::vector<VertexRecord> all;
     for (const auto& from : vertices) all.insert(all.end(), from.begin(), from.end());
     std::sort(all.begin(), all.end(), [](const VertexRecord& a, const VertexRecord& b) { return a.id < b.id; });
@@ -99,6 +102,7 @@ MeshPart unpack(const std::vector<std::vector<TetRecord>>& tets, const std::vect
         part.global_ids.push_back(v.id);
         if (markers) m.point_markers.push_back(v.marker);
         if (fixed) part.fixed.push_back(v.fixed);
+        if (tags) tags->push_back(v.tag);
     }
     auto local = [&](std::int64_t id) {
         return static_cast<VertexId>(std::lower_bound(part.global_ids.begin(), part.global_ids.end(), id) -
@@ -118,8 +122,10 @@ MeshPart unpack(const std::vector<std::vector<TetRecord>>& tets, const std::vect
 
 }  // namespace
 
-double migrate(MPI_Comm comm, MeshPart& part, const std::vector<int>& destination) {
-    const mpi::Comm c(comm);
+namespace mpi {
+
+double migrate_tagged(const Comm& c, MeshPart& part, const std::vector<int>& destination,
+                      std::vector<std::uint8_t>* tags) {
     mpi::agree_on_errors(c, [&] {
         if (destination.size() != part.mesh.tets.size())
             throw InvalidMeshError("migrate: " + std::to_string(destination.size()) + " destinations for " +
@@ -137,7 +143,8 @@ double migrate(MPI_Comm comm, MeshPart& part, const std::vector<int>& destinatio
     const bool fixed = mpi::max(c, static_cast<long long>(!part.fixed.empty())) != 0;
     std::vector<std::vector<TetRecord>> tets;
     std::vector<std::vector<VertexRecord>> vertices;
-    pack(part, destination, c.size, tets, vertices);
+    pack(part, tags, destination, c.size, tets, vertices);
+    if (tags) tags->clear();
     part = MeshPart{};  // the old part's memory goes before the new one arrives
     double bytes = 0;
     const auto got_tets = mpi::exchange(c, tets, &bytes);
@@ -146,12 +153,18 @@ double migrate(MPI_Comm comm, MeshPart& part, const std::vector<int>& destinatio
     const auto got_vertices = mpi::exchange(c, vertices, &bytes);
     vertices.clear();
     vertices.shrink_to_fit();
-    part = unpack(got_tets, got_vertices, labels, markers, fixed);
+    part = unpack(got_tets, got_vertices, labels, markers, fixed, tags);
     std::string problem;
     const mpi::FaceLinks links = mpi::link_faces(c, part, {}, &bytes, &problem);
     mpi::agree_on_problem(c, problem);
     mpi::store_interfaces(c, part, links);
     return bytes;
+}
+
+}  // namespace mpi
+
+double migrate(MPI_Comm comm, MeshPart& part, const std::vector<int>& destination) {
+    return mpi::migrate_tagged(mpi::Comm(comm), part, destination, nullptr);
 }
 
 void find_interfaces(MPI_Comm comm, MeshPart& part) {

@@ -2,6 +2,7 @@
 #include "distributed/mpi/pinch_repair.hpp"
 
 #include "distributed/mpi/face_links.hpp"
+#include "distributed/mpi/migration.hpp"
 
 #include <remesh/distributed.hpp>
 
@@ -43,7 +44,9 @@ struct Arcs {  // union-find over tet edges (slot 6t+e)
 // Per edge of the part, its arcs: the groups of its tets joined by faces
 // that contain the edge. Returns the tets of every arc but the largest
 // (ties: the one with the lowest tet) of each pinched edge, by arc.
-std::vector<std::vector<std::size_t>> arcs_to_move(const MeshData& m) {
+}  // namespace
+
+std::vector<std::vector<std::size_t>> edge_pinched_arcs(const MeshData& m) {
     const std::size_t nt = m.tets.size();
     Arcs arcs(nt);
     std::map<FaceKey, std::size_t> seen;
@@ -79,6 +82,8 @@ std::vector<std::vector<std::size_t>> arcs_to_move(const MeshData& m) {
     return out;
 }
 
+namespace {
+
 // The rank across most of the arc's interface faces (ties: the lowest).
 int arc_destination(const Comm& c, const FaceLinks& links, const std::vector<std::size_t>& arc) {
     std::map<int, int> votes;
@@ -93,7 +98,7 @@ int arc_destination(const Comm& c, const FaceLinks& links, const std::vector<std
 
 }  // namespace
 
-long repair_edge_pinches(const Comm& c, MeshPart& part, int passes, double* bytes) {
+long repair_edge_pinches(const Comm& c, MeshPart& part, int passes, double* bytes, std::vector<std::uint8_t>* tags) {
     long moved = 0;
     for (int pass = 0;; ++pass) {
         std::string problem;
@@ -101,7 +106,7 @@ long repair_edge_pinches(const Comm& c, MeshPart& part, int passes, double* byte
         agree_on_problem(c, problem);
         std::vector<int> destination(part.mesh.tets.size(), c.rank);
         long mine = 0;
-        for (const auto& arc : arcs_to_move(part.mesh)) {
+        for (const auto& arc : edge_pinched_arcs(part.mesh)) {
             const int d = arc_destination(c, links, arc);
             for (std::size_t t : arc)
                 if (destination[t] == c.rank && d != c.rank) {
@@ -114,7 +119,7 @@ long repair_edge_pinches(const Comm& c, MeshPart& part, int passes, double* byte
         agree_on_problem(c, pass < passes ? "" : "parts still pinch along an edge after " + std::to_string(passes) +
                                                      " repairs of the partition");
         moved += total;
-        *bytes += migrate(c.comm, part, destination);
+        *bytes += migrate_tagged(c, part, destination, tags);
     }
 }
 

@@ -11,11 +11,19 @@
 
 #include <remesh/mesh_part.hpp>
 
+#include <cstdint>
+#include <vector>
+
 namespace remesh::mpi {
+
+/// The tets of every arc but the largest (ties: the one with the lowest
+/// tet) of each edge of `mesh` whose tets form several arcs, by arc.
+std::vector<std::vector<std::size_t>> edge_pinched_arcs(const MeshData& mesh);
 
 /// Collective. Moves tets until no part pinches along an edge (at most
 /// `passes` migrations). Returns the tets moved (global); adds the bytes
 /// sent to *bytes. @throws DistributedError if pinches remain.
-long repair_edge_pinches(const Comm& c, MeshPart& part, int passes, double* bytes);
+/// `tags` (per point, or null) travel as in migrate_tagged.
+long repair_edge_pinches(const Comm& c, MeshPart& part, int passes, double* bytes, std::vector<std::uint8_t>* tags);
 
 }  // namespace remesh::mpi
