@@ -91,3 +91,10 @@ add_test(NAME package.install_package
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/install_package.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set_tests_properties(package.install_package PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# Distributed improvement on MPI (REMESH_MPI): tests/distributed, under
+# mpirun. Not in sanitizer trees: Open MPI's own allocations fill the leak
+# reports.
+if(TARGET remesh_mpi_cli AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_subdirectory(distributed)
+endif()

@@ -4,7 +4,7 @@
 #   layering.sh LIBREMESH_SRC_DIR
 set -euo pipefail
 src=$1
-order=(core geometry io quality size ops passes schedule dynamic)
+order=(core geometry io quality size ops passes schedule dynamic distributed)
 bad=0
 for ((i = 0; i < ${#order[@]}; i++)); do
     folder=${order[$i]}
@@ -17,7 +17,8 @@ for ((i = 0; i < ${#order[@]}; i++)); do
             echo "$file includes $dep/ (above $folder/ in the stack)"
             bad=1
         fi
-    done < <(grep -H '#include "[a-z_]*/' "$src/$folder"/*.cpp "$src/$folder"/*.hpp 2>/dev/null || true)
+    done < <(grep -H '#include "[a-z_]*/' "$src/$folder"/*.cpp "$src/$folder"/*.hpp "$src/$folder"/*/*.cpp \
+                 "$src/$folder"/*/*.hpp 2>/dev/null || true)
 done
 for d in "$src"/*/; do
     name=$(basename "$d")

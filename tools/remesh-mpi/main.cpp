@@ -10,6 +10,7 @@
 
 #include <remesh/distributed.hpp>
 #include <remesh/error.hpp>
+#include <remesh/mesh_io.hpp>
 
 #include <mpi.h>
 #include <sys/resource.h>
@@ -85,6 +86,8 @@ int run(const MpiArgs& a, int rank, int ranks) {
     o.improve = improve_options(a.improve);
     if (has_mesh_options(a.improve))
         throw OptionError("remesh-mpi: size control and --tensor need the whole mesh; not supported yet");
+    const std::string& out = a.improve.output;
+    if (out.size() < 5 || out.compare(out.size() - 5, 5, ".pvtu") != 0) mesh_format(out);  // before the work
     const auto t0 = MPI_Wtime();
     Logger log;
     if (rank == 0 && !a.improve.quiet)

@@ -125,6 +125,8 @@ REMESH_API void find_interfaces(MPI_Comm comm, MeshPart& part);
 /// (check_mesh), every face on a part's boundary is either shared with
 /// exactly one other part or on the global boundary, and shared vertices
 /// have the same coordinates everywhere. The same report on every rank.
+/// Parts must be what the driver makes: a part may touch itself at a vertex
+/// but not along an edge (part_tet_mesh).
 REMESH_API DistributedCheck check_distributed(MPI_Comm comm, const MeshPart& part);
 
 /// Reads a distributed mesh: a .pvtu gives each rank its pieces (piece i to

@@ -44,7 +44,7 @@ std::vector<int> partition_tets(const Comm& c, const FaceLinks& links, std::size
     DualGraph g = dual_graph(links, tets, band, heavy);
     std::vector<SCOTCH_Num> result(std::max<std::size_t>(tets, 1), 0);
     // A context of one thread with a fixed seed: PT-Scotch otherwise seeds
-    // its generator from the clock and partitions differently every run.
+    // its generator from the clock and partitions differently every run...
     SCOTCH_Context context;
     SCOTCH_Dgraph graph, bound;
     SCOTCH_Strat strat;
@@ -53,6 +53,10 @@ std::vector<int> partition_tets(const Comm& c, const FaceLinks& links, std::size
     if (rc == 0) rc = SCOTCH_contextOptionSetNum(&context, SCOTCH_OPTIONNUMDETERMINISTIC, 1);
     if (rc == 0) rc = SCOTCH_contextOptionSetNum(&context, SCOTCH_OPTIONNUMRANDOMFIXEDSEED, 1);
     if (rc == 0) rc = SCOTCH_contextThreadSpawn(&context, 1, nullptr);
+    // ... and the generator back at its seed: an earlier call in this
+    // process must not change the parts.
+    SCOTCH_randomReset();
+    if (rc == 0) SCOTCH_contextRandomReset(&context);
     if (rc == 0) rc = SCOTCH_dgraphInit(&graph, c.comm);
     if (rc == 0) {
         const auto n = static_cast<SCOTCH_Num>(tets);
