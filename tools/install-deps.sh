@@ -11,6 +11,7 @@ PACKAGES=(
   libvtk9-dev libbenchmark-dev nlohmann-json3-dev
   python3 python3-numpy python3-vtk9 python3-matplotlib xvfb
   pybind11-dev python3-pybind11 python3-dev python3-scipy python3-meshio python3-pytest
+  libopenmpi-dev openmpi-bin libptscotch-dev
 )
 # tools/tsan.sh builds the tests with clang's ThreadSanitizer and LLVM's
 # OpenMP runtime (libomp, with the Archer tool that tells TSan about OpenMP's

@@ -30,6 +30,13 @@ struct MpiArgs {
     DistributedOptions distributed;
 };
 
+double cpu_seconds() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+           1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 double peak_rss_mib() {
     rusage u{};
     getrusage(RUSAGE_SELF, &u);
@@ -43,14 +50,15 @@ std::string json_list(const std::vector<double>& v) {
     return o.str() + "]";
 }
 
-std::string stats_json(const DistributedResult& r, int ranks, const std::vector<double>& rss, double seconds) {
+std::string stats_json(const DistributedResult& r, int ranks, const std::vector<double>& rss,
+                       const std::vector<double>& cpu, double seconds) {
     std::ostringstream o;
     o << std::setprecision(10) << "{\"ranks\": " << ranks << ", \"seconds\": " << seconds
       << ", \"before\": {\"tets\": " << r.before.tets << ", \"min_dihedral\": " << r.before.min_dihedral_deg
       << ", \"max_dihedral\": " << r.before.max_dihedral_deg << "}, \"after\": {\"tets\": " << r.after.tets
       << ", \"min_dihedral\": " << r.after.min_dihedral_deg << ", \"max_dihedral\": " << r.after.max_dihedral_deg
       << ", \"worst_quality\": " << r.after.worst_quality << "}, \"stop_reason\": \"" << r.stop_reason
-      << "\", \"peak_rss_mib\": " << json_list(rss) << ", \"rounds\": [";
+      << "\", \"peak_rss_mib\": " << json_list(rss) << ", \"cpu_seconds\": " << json_list(cpu) << ", \"rounds\": [";
     for (std::size_t i = 0; i < r.rounds.size(); ++i) {
         const DistributedRound& d = r.rounds[i];
         std::vector<double> tets(d.rank_tets.begin(), d.rank_tets.end());
@@ -101,10 +109,13 @@ int run(const MpiArgs& a, int rank, int ranks) {
     std::vector<double> rss(static_cast<std::size_t>(ranks));
     const double mine = peak_rss_mib();
     MPI_Gather(&mine, 1, MPI_DOUBLE, rss.data(), 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    std::vector<double> cpu(static_cast<std::size_t>(ranks));
+    const double my_cpu = cpu_seconds();
+    MPI_Gather(&my_cpu, 1, MPI_DOUBLE, cpu.data(), 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
     if (rank != 0) return kOk;
     if (!a.improve.stats.empty()) {
         std::ofstream f(a.improve.stats);
-        f << stats_json(r, ranks, rss, seconds) << "\n";
+        f << stats_json(r, ranks, rss, cpu, seconds) << "\n";
         if (!f) throw IoError(a.improve.stats, 0, "cannot write statistics");
     }
     if (!a.improve.quiet)
@@ -124,6 +135,9 @@ int guarded_run(const MpiArgs& a, int rank, int ranks) {
         if (rank == 0) std::cerr << "remesh-mpi: error: " << e.what() << "\n";
         return kBadInput;
     } catch (const OptionError& e) {  // the same options on every rank: the same error
+        if (rank == 0) std::cerr << "remesh-mpi: error: " << e.what() << "\n";
+        return kBadInput;
+    } catch (const IoError& e) {  // the output's extension, checked on every rank before any work
         if (rank == 0) std::cerr << "remesh-mpi: error: " << e.what() << "\n";
         return kBadInput;
     } catch (const std::exception& e) {
