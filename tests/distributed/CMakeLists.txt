@@ -48,3 +48,11 @@ foreach(mesh cube10k bunny_q)
       ENVIRONMENT "${REMESH_MPI_TEST_ENV}")
   endforeach()
 endforeach()
+
+# libremesh_mpi exports its public API only, like libremesh.
+if(REMESH_SHARED)
+  add_test(NAME distributed.exported_symbols
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/../package/exported_symbols.sh $<TARGET_FILE:remesh_mpi>
+            ${PROJECT_SOURCE_DIR}/libremesh/include)
+  set_tests_properties(distributed.exported_symbols PROPERTIES SKIP_RETURN_CODE 77)
+endif()

@@ -45,7 +45,8 @@ struct MeshPart {
 /// else runs as in improve_mesh (boundary modes fixed, constrained and
 /// quadric; the hausdorff mode is not supported for parts). Interface and
 /// fixed vertices keep their global ids; every other vertex comes back with
-/// kNoGlobalId. Interface faces come back in their order.
+/// kNoGlobalId. Interface faces come back in their order. If the
+/// improvement itself throws, the part is left unspecified.
 /// @throws OptionError on bad options (as validate_improve_options, and the
 ///         hausdorff mode); InvalidMeshError if the part is not a valid mesh,
 ///         an array has the wrong size, or an interface face is not a

@@ -140,8 +140,14 @@ ImproveResult improve_part(MeshPart& part, const ImproveOptions& options, const 
                           "parts support fixed, constrained and quadric");
     check_sizes(part);
     FrozenInterface frozen;
-    const UnpinchedMesh input = unpinch(frozen_input(part, frozen));
+    UnpinchedMesh input = unpinch(frozen_input(part, frozen));
     TetMesh mesh = TetMesh::from_data(input.mesh, nullptr, options.parallel.threads);
+    // Only the TetMesh and the part's points (store_result) are needed from
+    // here: the copies go before the schedule's peak.
+    input.mesh = MeshData{};
+    part.mesh.tets = {};
+    part.mesh.faces = {};
+    part.mesh.tet_labels = {};
     // Interface vertices (every copy of a pinched vertex among them) and the
     // prescribed ones are fixed.
     for (const auto& f : find_interface_faces(mesh, frozen))  // each one a boundary face, before any work

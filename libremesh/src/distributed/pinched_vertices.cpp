@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <map>
 #include <numeric>
 
@@ -44,18 +45,24 @@ int corner(const TetVertices& t, std::size_t tet, VertexId v) {
 
 UnpinchedMesh unpinch(const MeshData& part) {
     const std::size_t nt = part.tets.size();
-    // Two tets sharing a face are in one fan of each of its three vertices.
-    std::map<FaceKey, std::size_t> first_tet;
-    Corners corners(nt);
-    std::map<FaceKey, std::size_t> owner;  // face -> a tet of the part bounding it
+    // Every tet face once, sorted by its vertices (a flat array: a part has
+    // millions of faces, and a map node per face would dwarf the part).
+    std::vector<std::pair<FaceKey, std::uint32_t>> faces;  // (sorted vertices, 4t+f)
+    faces.reserve(4 * nt);
     for (std::size_t t = 0; t < nt; ++t)
-        for (int f = 0; f < 4; ++f) {
-            const FaceKey k = sorted(tet_face(part.tets[t], f));
-            owner.emplace(k, t);
-            const auto [it, added] = first_tet.emplace(k, t);
-            if (added) continue;
-            for (VertexId v : k) corners.join(corner(part.tets[it->second], it->second, v), corner(part.tets[t], t, v));
-        }
+        for (int f = 0; f < 4; ++f) faces.emplace_back(sorted(tet_face(part.tets[t], f)), static_cast<std::uint32_t>(4 * t + f));
+    std::sort(faces.begin(), faces.end());
+    // Two tets sharing a face are in one fan of each of its three vertices.
+    Corners corners(nt);
+    for (std::size_t i = 0; i + 1 < faces.size(); ++i) {
+        if (faces[i].first != faces[i + 1].first) continue;
+        const std::size_t a = faces[i].second / 4, b = faces[i + 1].second / 4;
+        for (VertexId v : faces[i].first) corners.join(corner(part.tets[a], a, v), corner(part.tets[b], b, v));
+    }
+    auto owner = [&](const FaceKey& k) -> long {  // a tet of the part bounding face k, or -1
+        const auto it = std::lower_bound(faces.begin(), faces.end(), std::make_pair(k, std::uint32_t{0}));
+        return it != faces.end() && it->first == k ? static_cast<long>(it->second / 4) : -1;
+    };
     // The fan of each corner: the first fan a vertex meets keeps it, every
     // other fan gets a copy.
     UnpinchedMesh out;
@@ -81,10 +88,10 @@ UnpinchedMesh unpinch(const MeshData& part) {
     if (copy_of_fan.empty()) return out;
     // Faces name the vertices of the tet they bound.
     for (MarkedFace& f : out.mesh.faces) {
-        const auto it = owner.find(sorted(f.v));
-        if (it == owner.end()) continue;
-        const TetVertices& before = part.tets[it->second];
-        const TetVertices& after = out.mesh.tets[it->second];
+        const long t = owner(sorted(f.v));
+        if (t < 0) continue;
+        const TetVertices& before = part.tets[static_cast<std::size_t>(t)];
+        const TetVertices& after = out.mesh.tets[static_cast<std::size_t>(t)];
         for (VertexId& v : f.v)
             for (int i = 0; i < 4; ++i)
                 if (before[i] == v) {

@@ -83,7 +83,7 @@ long check_shared_vertices(const mpi::Comm& c, const MeshPart& part, std::vector
         send[static_cast<std::size_t>(mpi::home_rank(id, 0, 0, c.size))].push_back({part.global_ids[v], p.x(), p.y(), p.z()});
     }
     std::vector<SharedVertex> all;
-    for (const auto& from : mpi::exchange(c, send, nullptr)) all.insert(all.end(), from.begin(), from.end());
+    for (const auto& from : mpi::exchange(c, std::move(send), nullptr)) all.insert(all.end(), from.begin(), from.end());
     std::sort(all.begin(), all.end(), [](const SharedVertex& a, const SharedVertex& b) { return a.id < b.id; });
     for (std::size_t i = 0; i < all.size(); ++i) {
         if (i > 0 && all[i].id == all[i - 1].id) {

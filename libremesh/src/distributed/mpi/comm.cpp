@@ -70,34 +70,32 @@ std::vector<long long> all_values(const Comm& c, long long x) {
     return out;
 }
 
-std::vector<std::vector<char>> exchange_bytes(const Comm& c, const std::vector<std::vector<char>>& send, double* bytes) {
+std::vector<char> exchange_flat(const Comm& c, std::vector<char>&& send, const std::vector<int>& counts,
+                                std::vector<int>& received, double* bytes) {
     const auto n = static_cast<std::size_t>(c.size);
-    std::vector<int> send_counts(n), recv_counts(n), send_displs(n), recv_displs(n);
-    long long total_send = 0, total_recv = 0;
-    for (std::size_t r = 0; r < n; ++r) {
-        send_counts[r] = static_cast<int>(send[r].size());
-        send_displs[r] = static_cast<int>(total_send);
-        total_send += static_cast<long long>(send[r].size());
-    }
+    std::vector<int> send_displs(n), recv_displs(n);
+    received.assign(n, 0);
     // MPI counts are ints: one exchange moves at most 2 GiB per rank
     // (docs/distributed.md, limits). Agreed on before any rank sends.
-    agree_on_problem(c, total_send > INT_MAX ? "more than 2 GiB to send in one exchange" : "");
-    MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, c.comm);
+    agree_on_problem(c, send.size() > INT_MAX ? "more than 2 GiB to send in one exchange" : "");
+    long long total_recv = 0;
+    int at = 0;
     for (std::size_t r = 0; r < n; ++r) {
-        recv_displs[r] = static_cast<int>(total_recv);
-        total_recv += recv_counts[r];
+        send_displs[r] = at;
+        at += counts[r];
+    }
+    MPI_Alltoall(counts.data(), 1, MPI_INT, received.data(), 1, MPI_INT, c.comm);
+    for (std::size_t r = 0; r < n; ++r) {
+        recv_displs[r] = static_cast<int>(std::min<long long>(total_recv, INT_MAX));
+        total_recv += received[r];
     }
     agree_on_problem(c, total_recv > INT_MAX ? "more than 2 GiB to receive in one exchange" : "");
-    std::vector<char> flat_send(static_cast<std::size_t>(total_send)), flat_recv(static_cast<std::size_t>(total_recv));
-    for (std::size_t r = 0; r < n; ++r)
-        if (!send[r].empty()) std::memcpy(flat_send.data() + send_displs[r], send[r].data(), send[r].size());
-    MPI_Alltoallv(flat_send.data(), send_counts.data(), send_displs.data(), MPI_BYTE, flat_recv.data(),
-                  recv_counts.data(), recv_displs.data(), MPI_BYTE, c.comm);
-    if (bytes) *bytes += static_cast<double>(total_send);
-    std::vector<std::vector<char>> out(n);
-    for (std::size_t r = 0; r < n; ++r)
-        out[r].assign(flat_recv.begin() + recv_displs[r], flat_recv.begin() + recv_displs[r] + recv_counts[r]);
-    return out;
+    std::vector<char> recv(static_cast<std::size_t>(total_recv));
+    MPI_Alltoallv(send.data(), counts.data(), send_displs.data(), MPI_BYTE, recv.data(), received.data(),
+                  recv_displs.data(), MPI_BYTE, c.comm);
+    if (bytes) *bytes += static_cast<double>(send.size());
+    std::vector<char>().swap(send);
+    return recv;
 }
 
 int home_rank(std::uint64_t a, std::uint64_t b, std::uint64_t c, int size) {

@@ -13,6 +13,7 @@
 #include <mpi.h>
 
 #include <cstdint>
+#include <algorithm>
 #include <cstring>
 #include <functional>
 #include <string>
@@ -46,25 +47,45 @@ long long exclusive_sum(const Comm& c, long long x);
 std::vector<double> all_values(const Comm& c, double x);
 std::vector<long long> all_values(const Comm& c, long long x);
 
+/// The all-to-all of flat buffers: send holds, rank by rank, counts[r]
+/// bytes for rank r; returns what arrived (rank by rank) and its counts.
+/// Adds the bytes sent to *bytes. At most 2 GiB in and out per rank.
+std::vector<char> exchange_flat(const Comm& c, std::vector<char>&& send, const std::vector<int>& counts,
+                                std::vector<int>& received, double* bytes);
+
 /// Sends send[r] to rank r and returns what each rank sent here, by source
-/// rank. Adds the bytes this rank sent to *bytes.
-std::vector<std::vector<char>> exchange_bytes(const Comm& c, const std::vector<std::vector<char>>& send, double* bytes);
+/// rank. `send` is consumed rank by rank as it is packed (one copy of the
+/// data in flight at a time on each side, not three).
+template <class T>
+std::vector<std::vector<T>> exchange(const Comm& c, std::vector<std::vector<T>>&& send, double* bytes) {
+    static_assert(std::is_trivially_copyable_v<T>, "exchanged records are plain data");
+    std::vector<int> counts(send.size());
+    std::size_t total = 0;
+    for (std::size_t r = 0; r < send.size(); ++r) total += send[r].size() * sizeof(T);
+    std::vector<char> flat(total);
+    std::size_t at = 0;
+    for (std::size_t r = 0; r < send.size(); ++r) {
+        const std::size_t n = send[r].size() * sizeof(T);
+        counts[r] = static_cast<int>(std::min<std::size_t>(n, 0x7fffffff));
+        if (n) std::memcpy(flat.data() + at, send[r].data(), n);
+        at += n;
+        std::vector<T>().swap(send[r]);
+    }
+    std::vector<int> received;
+    const std::vector<char> got = exchange_flat(c, std::move(flat), counts, received, bytes);
+    std::vector<std::vector<T>> out(received.size());
+    at = 0;
+    for (std::size_t r = 0; r < received.size(); ++r) {
+        out[r].resize(static_cast<std::size_t>(received[r]) / sizeof(T));
+        if (received[r]) std::memcpy(out[r].data(), got.data() + at, static_cast<std::size_t>(received[r]));
+        at += static_cast<std::size_t>(received[r]);
+    }
+    return out;
+}
 
 template <class T>
 std::vector<std::vector<T>> exchange(const Comm& c, const std::vector<std::vector<T>>& send, double* bytes) {
-    static_assert(std::is_trivially_copyable_v<T>, "exchanged records are plain data");
-    std::vector<std::vector<char>> raw(send.size());
-    for (std::size_t r = 0; r < send.size(); ++r) {
-        raw[r].resize(send[r].size() * sizeof(T));
-        if (!raw[r].empty()) std::memcpy(raw[r].data(), send[r].data(), raw[r].size());
-    }
-    std::vector<std::vector<char>> got = exchange_bytes(c, raw, bytes);
-    std::vector<std::vector<T>> out(got.size());
-    for (std::size_t r = 0; r < got.size(); ++r) {
-        out[r].resize(got[r].size() / sizeof(T));
-        if (!got[r].empty()) std::memcpy(out[r].data(), got[r].data(), got[r].size());
-    }
-    return out;
+    return exchange(c, std::vector<std::vector<T>>(send), bytes);
 }
 
 /// Rank that owns a key in the rendezvous exchanges (faces, vertices):

@@ -94,7 +94,7 @@ std::vector<std::int64_t> ids_by_position(const mpi::Comm& c, const MeshData& d)
                            static_cast<std::int32_t>(i)};
         offers[static_cast<std::size_t>(mpi::home_rank(o.bits[0], o.bits[1], o.bits[2], c.size))].push_back(o);
     }
-    const auto got = mpi::exchange(c, offers, nullptr);
+    const auto got = mpi::exchange(c, std::move(offers), nullptr);
     std::vector<std::tuple<std::array<std::uint64_t, 3>, int, std::int32_t>> all;
     for (int r = 0; r < c.size; ++r)
         for (const PointOffer& o : got[static_cast<std::size_t>(r)]) all.emplace_back(o.bits, r, o.index);
@@ -108,7 +108,7 @@ std::vector<std::int64_t> ids_by_position(const mpi::Comm& c, const MeshData& d)
         answers[static_cast<std::size_t>(std::get<1>(all[i]))].push_back({std::get<2>(all[i]), next});
     }
     std::vector<std::int64_t> ids(d.points.size(), kNoGlobalId);
-    for (const auto& from : mpi::exchange(c, answers, nullptr))
+    for (const auto& from : mpi::exchange(c, std::move(answers), nullptr))
         for (const PointId& p : from) ids[static_cast<std::size_t>(p.index)] = p.id;
     return ids;
 }

@@ -75,7 +75,7 @@ FaceLinks link_faces(const Comm& c, const MeshPart& part, const std::vector<std:
         }
         i = j;
     }
-    const std::vector<std::vector<Offer>> got = exchange(c, offers, bytes);
+    const std::vector<std::vector<Offer>> got = exchange(c, std::move(offers), bytes);
     std::vector<std::tuple<Key, int, Offer>> all;
     for (int r = 0; r < c.size; ++r)
         for (const Offer& o : got[static_cast<std::size_t>(r)]) all.emplace_back(o.key, r, o);
@@ -100,7 +100,7 @@ FaceLinks link_faces(const Comm& c, const MeshPart& part, const std::vector<std:
         }
         i = j;
     }
-    for (const auto& from : exchange(c, answers, bytes))
+    for (const auto& from : exchange(c, std::move(answers), bytes))
         for (const Answer& a : from) {
             links.neighbor[a.slot] = a.tet;
             links.neighbor_rank[a.slot] = a.rank;

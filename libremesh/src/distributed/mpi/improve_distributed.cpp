@@ -61,16 +61,6 @@ long repartition(const mpi::Comm& c, MeshPart& part, const std::vector<std::uint
     return static_cast<long>(mpi::sum(c, static_cast<long long>(moved))) + mpi::repair_edge_pinches(c, part, 20, bytes, tags);
 }
 
-// Automatic pass scheduling decides from the global mesh's size, as a
-// single process would (speculative rounds from 10^5 tets). The resize
-// escape's size test stays the part's: it asks how many tets a restart
-// would cost, and a part's restart costs a part.
-ImproveOptions global_choices(ImproveOptions o, long long tets) {
-    if (o.parallel.scheduling == PassScheduling::automatic)
-        o.parallel.scheduling = tets >= o.parallel.speculative_min_tets ? PassScheduling::speculative : PassScheduling::sequential;
-    return o;
-}
-
 std::string angles(const DistributedQuality& q) {
     return std::to_string(q.min_dihedral_deg) + "-" + std::to_string(q.max_dihedral_deg) + " deg, " +
            std::to_string(q.tets) + " tets";
@@ -87,7 +77,11 @@ DistributedResult improve_distributed(MPI_Comm comm, MeshPart& part, const Distr
     std::vector<std::uint8_t> tags;  // per point: a vertex of the interfaces the last round froze
     long moved = repartition(c, part, {}, o, &bytes, nullptr);
     // After the first partition: the input's own distribution may pinch.
-    const ImproveOptions options = global_choices(o.improve, mpi::sum(c, static_cast<long long>(part.mesh.tets.size())));
+    // The schedule's size-based choices (automatic speculative passes, the
+    // resize escape) are each part's, made from its own size: deterministic
+    // for a given N, and a rank on one core gains nothing from speculative
+    // rounds but their per-thread mesh copies.
+    const ImproveOptions& options = o.improve;
     const int threads = options.parallel.threads;
     mpi::agree_on_errors(c, [&] { result.before = mpi::global_quality(c, part, options.quality, threads); });
     log.info("distributed: " + std::to_string(c.size) + " ranks, before: " + angles(result.before));

@@ -147,12 +147,8 @@ double migrate_tagged(const Comm& c, MeshPart& part, const std::vector<int>& des
     if (tags) tags->clear();
     part = MeshPart{};  // the old part's memory goes before the new one arrives
     double bytes = 0;
-    const auto got_tets = mpi::exchange(c, tets, &bytes);
-    tets.clear();
-    tets.shrink_to_fit();
-    const auto got_vertices = mpi::exchange(c, vertices, &bytes);
-    vertices.clear();
-    vertices.shrink_to_fit();
+    const auto got_tets = mpi::exchange(c, std::move(tets), &bytes);
+    const auto got_vertices = mpi::exchange(c, std::move(vertices), &bytes);
     part = unpack(got_tets, got_vertices, labels, markers, fixed, tags);
     std::string problem;
     const mpi::FaceLinks links = mpi::link_faces(c, part, {}, &bytes, &problem);

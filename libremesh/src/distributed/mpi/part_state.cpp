@@ -1,6 +1,8 @@
 // Per-rank steps of the driver (part_state.hpp).
 #include "distributed/mpi/part_state.hpp"
 
+#include "distributed/mpi/band_improve.hpp"
+
 #include <remesh/mesh_quality.hpp>
 #include <remesh/tet_mesh.hpp>
 
@@ -14,19 +16,10 @@
 namespace remesh::mpi {
 
 std::vector<std::uint8_t> interface_band(const MeshPart& part, int layers) {
-    const MeshData& m = part.mesh;
-    std::vector<std::uint8_t> seed(m.points.size(), 0), band(m.tets.size(), 0);
+    std::vector<std::uint8_t> seeds(part.mesh.points.size(), 0);
     for (const auto& f : part.interface_faces)
-        for (VertexId v : f) seed[static_cast<std::size_t>(v)] = 1;
-    for (int ring = 0; ring < layers; ++ring) {
-        for (std::size_t t = 0; t < m.tets.size(); ++t)
-            for (VertexId v : m.tets[t])
-                if (seed[static_cast<std::size_t>(v)]) band[t] = 1;
-        for (std::size_t t = 0; t < m.tets.size(); ++t)
-            if (band[t])
-                for (VertexId v : m.tets[t]) seed[static_cast<std::size_t>(v)] = 1;
-    }
-    return band;
+        for (VertexId v : f) seeds[static_cast<std::size_t>(v)] = 1;
+    return tets_near(part.mesh, std::move(seeds), layers);
 }
 
 void number_new_vertices(const Comm& c, MeshPart& part) {

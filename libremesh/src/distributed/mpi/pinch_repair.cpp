@@ -10,6 +10,7 @@
 #include <array>
 #include <map>
 #include <numeric>
+#include <cstdint>
 #include <tuple>
 
 namespace remesh::mpi {
@@ -48,36 +49,51 @@ struct Arcs {  // union-find over tet edges (slot 6t+e)
 
 std::vector<std::vector<std::size_t>> edge_pinched_arcs(const MeshData& m) {
     const std::size_t nt = m.tets.size();
-    Arcs arcs(nt);
-    std::map<FaceKey, std::size_t> seen;
+    // Flat sorted arrays throughout: a map node per face or edge would weigh
+    // more than the part itself.
+    std::vector<std::pair<FaceKey, std::uint32_t>> faces;  // (sorted vertices, tet)
+    faces.reserve(4 * nt);
     for (std::size_t t = 0; t < nt; ++t)
         for (int f = 0; f < 4; ++f) {
             const TetVertices& tv = m.tets[t];
             FaceKey k{tv[kFaceVertex[f][0]], tv[kFaceVertex[f][1]], tv[kFaceVertex[f][2]]};
             std::sort(k.begin(), k.end());
-            const auto [it, added] = seen.emplace(k, t);
-            if (added) continue;
-            const TetVertices& other = m.tets[it->second];
-            for (int i = 0; i < 3; ++i)
-                arcs.join(edge_slot(other, it->second, k[i], k[(i + 1) % 3]), edge_slot(tv, t, k[i], k[(i + 1) % 3]));
+            faces.emplace_back(k, static_cast<std::uint32_t>(t));
         }
-    // (edge, arc root) -> tets
-    std::map<std::pair<VertexId, VertexId>, std::map<int, std::vector<std::size_t>>> edges;
+    std::sort(faces.begin(), faces.end());
+    Arcs arcs(nt);
+    for (std::size_t i = 0; i + 1 < faces.size(); ++i) {
+        if (faces[i].first != faces[i + 1].first) continue;
+        const FaceKey& k = faces[i].first;
+        const std::size_t a = faces[i].second, b = faces[i + 1].second;
+        for (int e = 0; e < 3; ++e)
+            arcs.join(edge_slot(m.tets[a], a, k[e], k[(e + 1) % 3]), edge_slot(m.tets[b], b, k[e], k[(e + 1) % 3]));
+    }
+    std::vector<std::tuple<VertexId, VertexId, int, std::uint32_t>> edges;  // (a < b, arc root, tet)
+    edges.reserve(6 * nt);
     for (std::size_t t = 0; t < nt; ++t)
         for (int e = 0; e < 6; ++e) {
             VertexId a = m.tets[t][kEdgeVertex[e][0]], b = m.tets[t][kEdgeVertex[e][1]];
             if (a > b) std::swap(a, b);
-            edges[{a, b}][arcs.find(static_cast<int>(6 * t) + e)].push_back(t);
+            edges.emplace_back(a, b, arcs.find(static_cast<int>(6 * t) + e), static_cast<std::uint32_t>(t));
         }
+    std::sort(edges.begin(), edges.end());
     std::vector<std::vector<std::size_t>> out;
-    for (auto& [edge, groups] : edges) {
-        if (groups.size() < 2) continue;
-        std::vector<std::vector<std::size_t>> g;
-        for (auto& [root, tets] : groups) g.push_back(tets);
-        std::sort(g.begin(), g.end(), [](const auto& x, const auto& y) {
-            return x.size() != y.size() ? x.size() > y.size() : x.front() < y.front();
-        });
-        out.insert(out.end(), g.begin() + 1, g.end());
+    for (std::size_t i = 0; i < edges.size();) {
+        std::size_t j = i;
+        while (j < edges.size() && std::get<0>(edges[j]) == std::get<0>(edges[i]) && std::get<1>(edges[j]) == std::get<1>(edges[i])) ++j;
+        if (std::get<2>(edges[i]) != std::get<2>(edges[j - 1])) {  // two arcs or more
+            std::vector<std::vector<std::size_t>> g;
+            for (std::size_t k = i; k < j; ++k) {
+                if (k == i || std::get<2>(edges[k]) != std::get<2>(edges[k - 1])) g.emplace_back();
+                g.back().push_back(std::get<3>(edges[k]));
+            }
+            std::sort(g.begin(), g.end(), [](const auto& x, const auto& y) {
+                return x.size() != y.size() ? x.size() > y.size() : x.front() < y.front();
+            });
+            out.insert(out.end(), g.begin() + 1, g.end());
+        }
+        i = j;
     }
     return out;
 }
