@@ -92,9 +92,8 @@ add_test(NAME package.install_package
           ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set_tests_properties(package.install_package PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 
-# Distributed improvement on MPI (REMESH_MPI): tests/distributed, under
-# mpirun. Not in sanitizer trees: Open MPI's own allocations fill the leak
-# reports.
-if(TARGET remesh_mpi_cli AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+# Distributed improvement on MPI (REMESH_MPI, off in sanitizer trees):
+# tests/distributed, under mpirun.
+if(TARGET remesh_mpi_cli)
   add_subdirectory(distributed)
 endif()
