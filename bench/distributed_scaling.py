@@ -36,10 +36,10 @@ def main():
     ap.add_argument("--build", default="build/release")
     ap.add_argument("--out", default="out/distributed_scaling")
     ap.add_argument("--no-single", action="store_true", help="skip the single-process run (reuse DIR/single.json)")
-    ap.add_argument("rest", nargs=argparse.REMAINDER)
-    a = ap.parse_args()
-    extra = [x for x in a.rest if x != "--"]
+    a, rest = ap.parse_known_args()
+    extra = [x for x in rest if x != "--"]
     os.makedirs(a.out, exist_ok=True)
+    a.build = os.path.abspath(a.build)
     env = dict(os.environ, OMP_NUM_THREADS="1", OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
     name = os.path.basename(a.mesh).split(".")[0]
     single_json = os.path.join(a.out, f"{name}_single.json")
