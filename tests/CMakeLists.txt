@@ -91,3 +91,9 @@ add_test(NAME package.install_package
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/install_package.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set_tests_properties(package.install_package PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# Distributed improvement on MPI (REMESH_MPI, off in sanitizer trees):
+# tests/distributed, under mpirun.
+if(TARGET remesh_mpi_cli)
+  add_subdirectory(distributed)
+endif()
