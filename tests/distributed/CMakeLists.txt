@@ -23,6 +23,11 @@ add_test(NAME distributed.errors
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/errors.sh ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:remesh_mpi_cli> ${data} ${work}/errors)
 set_tests_properties(distributed.errors PROPERTIES TIMEOUT 600 ENVIRONMENT "${REMESH_MPI_TEST_ENV}")
 
+add_test(NAME distributed.readme_example
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_example.sh ${PROJECT_SOURCE_DIR}/README.md ${MPIEXEC_EXECUTABLE}
+          $<TARGET_FILE:remesh_mpi_cli> ${data} ${work}/readme)
+set_tests_properties(distributed.readme_example PROPERTIES TIMEOUT 600 ENVIRONMENT "${REMESH_MPI_TEST_ENV}")
+
 # The single-process run of each mesh once (a fixture), then N = 1..4.
 # N = 1 with one round is the single-process schedule itself. bunny_q runs
 # its later rounds on the bands only (--band-rounds, 2 rounds): its three

@@ -5,6 +5,7 @@
 #include <remesh/distributed.hpp>
 #include <remesh/mesh_check.hpp>
 #include <remesh/mesh_io.hpp>
+#include <remesh/mesh_quality.hpp>
 
 #include <mpi.h>
 
@@ -145,6 +146,82 @@ void improvement_is_valid_and_deterministic() {
     }
 }
 
+// The gathered mesh's dihedral range (rank 0; zeros elsewhere).
+std::pair<double, double> gathered_range(const MeshPart& part) {
+    const MeshData whole = gather_mesh(MPI_COMM_WORLD, part);
+    if (g_rank != 0) return {0, 0};
+    const QualitySummary s = summarize_quality(TetMesh::from_data(whole), QualityOptions{});
+    return {s.min_dihedral_deg, s.max_dihedral_deg};
+}
+
+// keep_best_round: the mesh returned is the best round's (worst quality
+// first, ties within min_gain broken by the lower maximum angle), the same
+// run as without it up to its end. min_gain = 1 makes every round tie on
+// the worst quality (and stops after round 2), so the maximum angle decides.
+void the_best_round_is_kept() {
+    DistributedResult runs[2];
+    std::pair<double, double> range[2];
+    for (int keep = 0; keep < 2; ++keep) {
+        MeshPart part = read_distributed(MPI_COMM_WORLD, g_data + "/cube1k.node");
+        DistributedOptions o;
+        o.iterations = 3;
+        o.min_gain = 1;
+        o.keep_best_round = keep == 1;
+        runs[keep] = improve_distributed(MPI_COMM_WORLD, part, o);
+        CHECK(check_distributed(MPI_COMM_WORLD, part).ok());
+        range[keep] = gathered_range(part);
+    }
+    const DistributedResult &last = runs[0], &best = runs[1];
+    CHECK(last.rounds.size() == 2);
+    CHECK(best.rounds.size() == last.rounds.size());
+    for (std::size_t i = 0; i < std::min(best.rounds.size(), last.rounds.size()); ++i)
+        CHECK(best.rounds[i].after.max_dihedral_deg == last.rounds[i].after.max_dihedral_deg);
+    CHECK(last.kept_round == static_cast<int>(last.rounds.size()));
+    CHECK(best.kept_round >= 1 && best.kept_round <= static_cast<int>(best.rounds.size()));
+    if (best.kept_round < 1 || best.kept_round > static_cast<int>(best.rounds.size())) return;
+    const DistributedQuality& kept = best.rounds[static_cast<std::size_t>(best.kept_round - 1)].after;
+    for (const DistributedRound& r : best.rounds) CHECK(kept.max_dihedral_deg <= r.after.max_dihedral_deg);
+    CHECK(best.after.max_dihedral_deg == kept.max_dihedral_deg);
+    CHECK(last.after.max_dihedral_deg == last.rounds.back().after.max_dihedral_deg);
+    if (g_rank == 0) {
+        // The returned meshes are the rounds' meshes.
+        CHECK(std::abs(range[1].second - kept.max_dihedral_deg) < 1e-9);
+        CHECK(std::abs(range[1].first - kept.min_dihedral_deg) < 1e-9);
+        CHECK(std::abs(range[0].second - last.after.max_dihedral_deg) < 1e-9);
+        std::printf("best round: round %d of %zu kept (maximum angles", best.kept_round, best.rounds.size());
+        for (const DistributedRound& r : best.rounds) std::printf(" %.3f", r.after.max_dihedral_deg);
+        std::printf(")\n");
+    }
+    // With nothing to improve every round ties, so round 1 stays the best:
+    // its parts, copied before the second partition, come back whole.
+    MeshPart part = read_distributed(MPI_COMM_WORLD, g_data + "/cube1k.node");
+    DistributedOptions o;
+    o.iterations = 3;
+    o.min_gain = 0;  // every round runs
+    o.improve.operations.smoothing = o.improve.operations.contraction = false;
+    o.improve.operations.insertion = o.improve.operations.boundary_insertion = false;
+    o.improve.operations.set_topological(false);
+    const DistributedResult r = improve_distributed(MPI_COMM_WORLD, part, o);
+    CHECK(r.rounds.size() == 3);
+    CHECK(r.kept_round == 1);
+    const DistributedCheck c = check_distributed(MPI_COMM_WORLD, part);
+    CHECK(c.ok());
+    if (g_size > 1) CHECK(c.interface_faces == static_cast<long>(r.rounds[0].interface_faces));
+    CHECK(static_cast<long>(part.mesh.tets.size()) == r.rounds[0].rank_tets[static_cast<std::size_t>(g_rank)]);
+    const MeshData out = gather_mesh(MPI_COMM_WORLD, part);
+    if (g_rank == 0) {  // the input mesh, untouched
+        const MeshData in = read_mesh(g_data + "/cube1k.node");
+        CHECK(out.tets.size() == in.tets.size());
+        CHECK(out.points.size() == in.points.size());
+        std::vector<std::array<double, 3>> a, b;
+        for (const Vec3& p : in.points) a.push_back({p.x(), p.y(), p.z()});
+        for (const Vec3& p : out.points) b.push_back({p.x(), p.y(), p.z()});
+        std::sort(a.begin(), a.end());
+        std::sort(b.begin(), b.end());
+        CHECK(a == b);
+    }
+}
+
 // .pvtu out and back in: the same mesh, one piece per rank.
 void pvtu_round_trip() {
     MeshPart part = read_distributed(MPI_COMM_WORLD, g_data + "/cube1k.node");
@@ -233,6 +310,7 @@ int main(int argc, char** argv) {
     const std::vector<std::pair<const char*, void (*)()>> tests = {
         {"migration round-trips every datum", migration_round_trips_every_datum},
         {"improvement is valid and deterministic", improvement_is_valid_and_deterministic},
+        {"the best round is kept", the_best_round_is_kept},
         {"pvtu round trip", pvtu_round_trip},
         {"a bad piece on one rank fails every rank", a_bad_piece_on_one_rank_fails_every_rank},
         {"a bad option fails every rank", a_bad_option_fails_every_rank},

@@ -57,7 +57,7 @@ std::string stats_json(const DistributedResult& r, int ranks, const std::vector<
       << ", \"before\": {\"tets\": " << r.before.tets << ", \"min_dihedral\": " << r.before.min_dihedral_deg
       << ", \"max_dihedral\": " << r.before.max_dihedral_deg << "}, \"after\": {\"tets\": " << r.after.tets
       << ", \"min_dihedral\": " << r.after.min_dihedral_deg << ", \"max_dihedral\": " << r.after.max_dihedral_deg
-      << ", \"worst_quality\": " << r.after.worst_quality << "}, \"stop_reason\": \"" << r.stop_reason
+      << ", \"worst_quality\": " << r.after.worst_quality << "}, \"kept_round\": " << r.kept_round << ", \"stop_reason\": \"" << r.stop_reason
       << "\", \"peak_rss_mib\": " << json_list(rss) << ", \"cpu_seconds\": " << json_list(cpu) << ", \"rounds\": [";
     for (std::size_t i = 0; i < r.rounds.size(); ++i) {
         const DistributedRound& d = r.rounds[i];
@@ -85,6 +85,9 @@ void add_distributed_flags(CLI::App* sub, DistributedOptions& d) {
     sub->add_flag("--band-rounds", [&d](std::int64_t) { d.whole_rounds = false; },
                   "Rounds after the first improve only the band around the interfaces the previous round froze "
                   "(less work, lower quality; default: every round improves the whole part)");
+    sub->add_flag("--last-round", [&d](std::int64_t) { d.keep_best_round = false; },
+                  "Return the last round's mesh (default: the best round's: higher worst quality, then the lower "
+                  "maximum dihedral angle)");
     sub->add_option("--imbalance", d.imbalance, "The partitioner's load imbalance ratio")->capture_default_str();
 }
 
@@ -123,7 +126,9 @@ int run(const MpiArgs& a, int rank, int ranks) {
                   << r.before.max_dihedral_deg << " deg, " << r.before.tets << " tets\n"
                   << "after:  " << r.after.min_dihedral_deg << "-" << r.after.max_dihedral_deg << " deg, "
                   << r.after.tets << " tets\n"
-                  << "time:   " << seconds << " s on " << ranks << " ranks (" << r.stop_reason << ")\n"
+                  << "time:   " << seconds << " s on " << ranks << " ranks (" << r.stop_reason
+                  << (r.kept_round != static_cast<int>(r.rounds.size()) ? "; round " + std::to_string(r.kept_round) + "'s mesh kept" : "")
+                  << ")\n"
                   << "wrote " << a.improve.output << "\n";
     return kOk;
 }

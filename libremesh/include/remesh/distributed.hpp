@@ -70,6 +70,15 @@ struct DistributedOptions {
     /// process on cube10k, since round 1's parts stop short of a whole-mesh
     /// run in their interiors (docs/distributed.md).
     bool whole_rounds = true;
+    /// Return the best round's mesh, not necessarily the last one's: a round
+    /// is better than another if its worst quality is higher by more than
+    /// min_gain, or, within min_gain, if its maximum dihedral angle is lower
+    /// (then its minimum higher). With the worst tet pinned (by the surface)
+    /// every later round ties on the objective, and its restart of the
+    /// schedule may leave a larger maximum angle than the round before. The
+    /// best round's parts are kept as a copy while later rounds run (the
+    /// part's MeshPart, about a tenth of its improvement's peak).
+    bool keep_best_round = true;
     bool final_check = true;  ///< end with check_distributed (throws if it fails)
 };
 
@@ -96,6 +105,7 @@ struct DistributedRound {
 struct DistributedResult {
     DistributedQuality before, after;
     std::vector<DistributedRound> rounds;
+    int kept_round = 0;  ///< the round whose mesh was returned (1-based; keep_best_round)
     std::string stop_reason;
 };
 

@@ -9,6 +9,7 @@
 //                 weigh the dual graph's edges in the band around the
 //                 interfaces just frozen, partition again, rename parts to
 //                 keep tets in place, migrate
+//   keep the best round's mesh (keep_best_round)
 //   check the global mesh (check_distributed)
 //
 // The band's edges weigh band_weight, so the new cut runs outside it: the
@@ -61,6 +62,15 @@ long repartition(const mpi::Comm& c, MeshPart& part, const std::vector<std::uint
     return static_cast<long>(mpi::sum(c, static_cast<long long>(moved))) + mpi::repair_edge_pinches(c, part, 20, bytes, tags);
 }
 
+// keep_best_round's order: the worst quality first (ties within min_gain),
+// then the dihedral range, maximum first.
+bool better_round(const DistributedQuality& a, const DistributedQuality& b, double min_gain) {
+    if (a.worst_quality > b.worst_quality + min_gain) return true;
+    if (a.worst_quality < b.worst_quality - min_gain) return false;
+    if (a.max_dihedral_deg != b.max_dihedral_deg) return a.max_dihedral_deg < b.max_dihedral_deg;
+    return a.min_dihedral_deg > b.min_dihedral_deg;
+}
+
 std::string angles(const DistributedQuality& q) {
     return std::to_string(q.min_dihedral_deg) + "-" + std::to_string(q.max_dihedral_deg) + " deg, " +
            std::to_string(q.tets) + " tets";
@@ -85,6 +95,8 @@ DistributedResult improve_distributed(MPI_Comm comm, MeshPart& part, const Distr
     const int threads = options.parallel.threads;
     mpi::agree_on_errors(c, [&] { result.before = mpi::global_quality(c, part, options.quality, threads); });
     log.info("distributed: " + std::to_string(c.size) + " ranks, before: " + angles(result.before));
+    MeshPart best_part;  // keep_best_round: the best round's parts, while a later one runs
+    int best_round = 0;
     for (int round = 1; round <= o.iterations; ++round) {
         DistributedRound r;
         r.migrated_tets = moved;
@@ -114,7 +126,10 @@ DistributedResult improve_distributed(MPI_Comm comm, MeshPart& part, const Distr
         log.info("distributed round " + std::to_string(round) + ": " + angles(r.after) + ", " +
                  std::to_string(r.interface_faces) + " interface faces, " + std::to_string(moved) + " tets migrated, " +
                  std::to_string(r.improved_tets) + " tets improved");
+        const bool best = best_round == 0 || better_round(r.after, result.rounds[best_round - 1].after, o.min_gain);
+        if (best) best_round = round;
         if (!last && !stalled) {
+            if (best && o.keep_best_round) best_part = part;
             // The band around the interfaces this round froze: kept inside
             // the next parts, and improved by the next round.
             tags.assign(part.mesh.points.size(), 0);
@@ -131,7 +146,14 @@ DistributedResult improve_distributed(MPI_Comm comm, MeshPart& part, const Distr
             break;
         }
     }
-    result.after = result.rounds.back().after;
+    result.kept_round = static_cast<int>(result.rounds.size());
+    if (o.keep_best_round && best_round != result.kept_round) {
+        part = std::move(best_part);
+        result.kept_round = best_round;
+        log.info("distributed: round " + std::to_string(best_round) + "'s mesh kept (" +
+                 angles(result.rounds[best_round - 1].after) + ")");
+    }
+    result.after = result.rounds[result.kept_round - 1].after;
     if (o.final_check) {
         const DistributedCheck check = check_distributed(comm, part);
         mpi::agree_on_problem(c, check.ok() ? "" : "final check: " + check.problems.front());
