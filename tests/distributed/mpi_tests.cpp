@@ -6,6 +6,7 @@
 #include <remesh/mesh_check.hpp>
 #include <remesh/mesh_io.hpp>
 #include <remesh/mesh_quality.hpp>
+#include <remesh/quality.hpp>
 
 #include <mpi.h>
 
@@ -222,6 +223,42 @@ void the_best_round_is_kept() {
     }
 }
 
+// An angle goal asks a part about its tets away from the interfaces (the
+// next round's band): improve_part meets it there and says "goal met" while
+// tets at the frozen interface may still miss it.
+void a_part_meets_the_goal_away_from_its_interfaces() {
+    MeshPart part = read_distributed(MPI_COMM_WORLD, g_data + "/cube1k.node");
+    DistributedOptions cut;  // partitioned parts with their interfaces, unchanged
+    cut.iterations = 1;
+    cut.improve.operations.smoothing = cut.improve.operations.contraction = false;
+    cut.improve.operations.insertion = cut.improve.operations.boundary_insertion = false;
+    cut.improve.operations.set_topological(false);
+    improve_distributed(MPI_COMM_WORLD, part, cut);
+    ImproveOptions o;
+    o.min_angle_goal = 30;
+    o.max_angle_goal = 130;
+    const ImproveResult r = improve_part(part, o);
+    CHECK(r.status == ImproveStatus::goal_met);
+    std::vector<std::uint8_t> at_interface(part.mesh.points.size(), 0);
+    for (const auto& f : part.interface_faces)
+        for (VertexId v : f) at_interface[static_cast<std::size_t>(v)] = 1;
+    long missing_inside = 0, missing_at_interface = 0;
+    for (const TetVertices& t : part.mesh.tets) {
+        const auto& p = part.mesh.points;
+        const auto a = dihedral_angles(p[static_cast<std::size_t>(t[0])], p[static_cast<std::size_t>(t[1])],
+                                       p[static_cast<std::size_t>(t[2])], p[static_cast<std::size_t>(t[3])]);
+        const auto [lo, hi] = std::minmax_element(a.begin(), a.end());
+        if (*lo * 180 / M_PI >= 30 && *hi * 180 / M_PI <= 130) continue;
+        const bool at = std::any_of(t.begin(), t.end(), [&](VertexId v) { return at_interface[static_cast<std::size_t>(v)] != 0; });
+        (at ? missing_at_interface : missing_inside)++;
+    }
+    CHECK(missing_inside == 0);
+    long total = 0, mine = missing_at_interface;
+    MPI_Allreduce(&mine, &total, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
+    if (g_size > 1) CHECK(total > 0);  // the exemption mattered: without it the goal could not be met
+    if (g_rank == 0) std::printf("goal away from interfaces: %ld tets at interfaces miss it\n", total);
+}
+
 // .pvtu out and back in: the same mesh, one piece per rank.
 void pvtu_round_trip() {
     MeshPart part = read_distributed(MPI_COMM_WORLD, g_data + "/cube1k.node");
@@ -311,6 +348,7 @@ int main(int argc, char** argv) {
         {"migration round-trips every datum", migration_round_trips_every_datum},
         {"improvement is valid and deterministic", improvement_is_valid_and_deterministic},
         {"the best round is kept", the_best_round_is_kept},
+        {"a part meets the goal away from its interfaces", a_part_meets_the_goal_away_from_its_interfaces},
         {"pvtu round trip", pvtu_round_trip},
         {"a bad piece on one rank fails every rank", a_bad_piece_on_one_rank_fails_every_rank},
         {"a bad option fails every rank", a_bad_option_fails_every_rank},

@@ -14,6 +14,9 @@
 
 #include <mpi.h>
 #include <sys/resource.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include <fstream>
 #include <iomanip>
@@ -152,9 +155,24 @@ int guarded_run(const MpiArgs& a, int rank, int ranks) {
     }
 }
 
+// Every allocation above 128 KiB gets its own mapping, returned to the
+// system when freed. glibc otherwise raises that threshold as large arrays
+// are freed and keeps their pages in the heap, so a rank's improvement
+// started on top of what the face linking, the partitioner and the
+// migration's buffers had left: 70-74 MiB peak per rank instead of 57-59 at
+// N = 4 on armadillo_large (docs/distributed.md). A process setting, so the
+// host's (this tool's), not the library's.
+void return_large_arrays_to_the_system() {
+#ifdef __GLIBC__
+    mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+    mallopt(M_TRIM_THRESHOLD, 128 * 1024);
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+    return_large_arrays_to_the_system();
     int provided = 0;
     MPI_Init_thread(&argc, &argv, MPI_THREAD_MULTIPLE, &provided);
     int rank = 0, ranks = 1;

@@ -43,7 +43,11 @@ struct MeshPart {
 /// vertices stay exactly as they are (every operation that would change one
 /// is rolled back), so that the improved parts still fit together. Everything
 /// else runs as in improve_mesh (boundary modes fixed, constrained and
-/// quadric; the hausdorff mode is not supported for parts). Interface and
+/// quadric; the hausdorff mode is not supported for parts). An angle goal
+/// (min_angle_goal, max_angle_goal) asks about the tets with no vertex on an
+/// interface face: the goal is met, and the goal-focused passes work, on
+/// those; the tets at the interfaces are the band that the driver's next
+/// round improves inside a part. Interface and
 /// fixed vertices keep their global ids; every other vertex comes back with
 /// kNoGlobalId. Interface faces come back in their order. If the
 /// improvement itself throws, the part is left unspecified.

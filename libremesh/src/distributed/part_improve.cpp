@@ -150,12 +150,29 @@ ImproveResult improve_part(MeshPart& part, const ImproveOptions& options, const 
     part.mesh.tet_labels = {};
     // Interface vertices (every copy of a pinched vertex among them) and the
     // prescribed ones are fixed.
+    std::vector<std::uint8_t> at_interface(static_cast<std::size_t>(mesh.vertex_capacity()), 0);
     for (const auto& f : find_interface_faces(mesh, frozen))  // each one a boundary face, before any work
-        for (VertexId v : f) mesh.set_fixed(v, true);
+        for (VertexId v : f) {
+            mesh.set_fixed(v, true);
+            at_interface[static_cast<std::size_t>(v)] = 1;
+        }
     for (std::size_t i = 0; i < input.original.size(); ++i)
         if (!part.fixed.empty() && part.fixed[static_cast<std::size_t>(input.original[i])])
             mesh.set_fixed(static_cast<VertexId>(i), true);
-    ImproveResult r = improve_mesh_filtered(mesh, options, frozen_interface_filter(frozen), logger, progress);
+    // An angle goal asks about the tets away from the interfaces: those at
+    // an interface vertex (never moved, never removed, so its handle stays)
+    // are the band the next round improves inside a part. Without this, the
+    // goal-focused passes stall on them and hand over to the whole-part
+    // schedule (a 5·10⁶-tet grid at N = 2: more CPU per rank than the single
+    // process; docs/distributed.md).
+    ImproveHooks hooks;
+    hooks.accept = frozen_interface_filter(frozen);
+    hooks.exempt_from_goal = [at_interface = std::move(at_interface)](const TetMesh& m, TetId t) {
+        for (VertexId v : m.tet(t))
+            if (static_cast<std::size_t>(v) < at_interface.size() && at_interface[static_cast<std::size_t>(v)]) return true;
+        return false;
+    };
+    ImproveResult r = improve_mesh_filtered(mesh, options, hooks, logger, progress);
     store_result(part, mesh, frozen);
     return r;
 }

@@ -127,8 +127,9 @@ private:
 class Schedule {
 public:
     Schedule(TetMesh& mesh, const ImproveOptions& o, const Logger& log, const ProgressCallback& progress,
-             const OperationFilter& accept = {})
+             const ImproveHooks& hooks = {})
         : m_mesh(mesh), m_opt(o), m_log(log), m_progress(progress), m_start(Clock::now()) {
+        m_exempt = hooks.exempt_from_goal;
         m_speculative = uses_speculative_rounds(o.parallel.scheduling, mesh.num_tets(), o.parallel.speculative_min_tets);
         if (m_speculative)
             m_log.info("global passes as speculative rounds (" + std::to_string(mesh.num_tets()) +
@@ -138,7 +139,7 @@ public:
         m_ctx.stats = &m_stats;
         m_ctx.logger = &m_log;
         m_ctx.stop = [this] { return stop_within_pass(); };
-        m_ctx.accept = accept;  // improve_hooks.hpp (none from improve_mesh)
+        m_ctx.accept = hooks.accept;  // improve_hooks.hpp (none from improve_mesh)
         if (boundary.mode == BoundaryMode::hausdorff) {
             // The input surface's AABB tree, once per run; every boundary
             // change is tested against it (ops/surface_bound.hpp).
@@ -200,7 +201,7 @@ public:
             r.size.after_phase = r.size.before;
             if ((m_opt.sizes.field || m_tensor_sizes) && m_opt.advanced.size_control_phase) run_size_phase(r);
         }
-        if (goal_met(m_opt, m_current)) return finish(r, r.size.phase_ran ? "goal met" : "goal met by the input");
+        if (goal_reached(m_current)) return finish(r, r.size.phase_ran ? "goal met" : "goal met by the input");
         std::string why = main_loop(r);
         if (why.empty() && escape_wanted()) why = resize_escape(r);
         if (why.empty()) why = stop_reason();
@@ -348,7 +349,7 @@ private:
     }
 
     std::string stop_reason() const {
-        if (goal_met(m_opt, m_current)) return "goal met";
+        if (goal_reached(m_current)) return "goal met";
         if (m_opt.time_limit > 0 && elapsed() >= m_opt.time_limit) return "time limit reached";
         if (m_cancelled) return "cancelled by the caller";
         return {};
@@ -502,8 +503,19 @@ private:
     }
 
     std::vector<TetId> goal_missing() const {
-        return tets_missing_angle_goal(m_mesh, m_opt.quality, m_opt.min_angle_goal, m_opt.max_angle_goal,
-                                       m_opt.parallel.threads);
+        std::vector<TetId> missing = tets_missing_angle_goal(m_mesh, m_opt.quality, m_opt.min_angle_goal,
+                                                             m_opt.max_angle_goal, m_opt.parallel.threads);
+        if (m_exempt)
+            missing.erase(std::remove_if(missing.begin(), missing.end(), [&](TetId t) { return m_exempt(m_mesh, t); }),
+                          missing.end());
+        return missing;
+    }
+
+    // The goal is met when no tet misses it, exempt tets aside
+    // (ImproveHooks::exempt_from_goal); `s` summarizes the current mesh.
+    bool goal_reached(const QualitySummary& s) const {
+        if (!m_exempt) return goal_met(m_opt, s);
+        return goal_requested(m_opt) && goal_missing().empty();
     }
 
     Progress progress() const { return progress_of(m_current); }
@@ -653,7 +665,7 @@ private:
         // With a size-control phase the schedule's baseline is the resized mesh.
         const QualitySummary& base = m_phase_end ? *m_phase_end : r.before;
         const double w0 = worst_of(base, m_opt.quality.measure), w1 = worst_of(r.after, m_opt.quality.measure);
-        r.status = goal_met(m_opt, r.after) ? ImproveStatus::goal_met
+        r.status = goal_reached(r.after) ? ImproveStatus::goal_met
                    : m_resized ? ImproveStatus::improved
                    : (r.passes.empty() || (w1 <= w0 && base.thresholded_means == r.after.thresholded_means))
                        ? ImproveStatus::unchanged
@@ -708,6 +720,7 @@ private:
     // vertex, the contraction every edge), 0.12 s focused
     // (docs/performance.md, "Goal-driven runs").
     bool m_goal_focus = m_opt.advanced.goal_focus && goal_requested(m_opt);
+    GoalExemption m_exempt;  // ImproveHooks::exempt_from_goal
     double m_abandon_ratio = 0.0;  // InsertionOptions' default, used on large meshes
     int m_attempts = 8;            // InsertionOptions' default, used on small meshes
     std::unordered_set<std::uint64_t> m_failed_insertions;
@@ -783,10 +796,10 @@ double max_anisotropy(const TetMesh& mesh, const TensorField& e) {
 
 ImproveResult improve_mesh(TetMesh& mesh, const ImproveOptions& options, const Logger& logger,
                            const ProgressCallback& progress) {
-    return improve_mesh_filtered(mesh, options, {}, logger, progress);
+    return improve_mesh_filtered(mesh, options, ImproveHooks{}, logger, progress);
 }
 
-ImproveResult improve_mesh_filtered(TetMesh& mesh, const ImproveOptions& options, const OperationFilter& accept,
+ImproveResult improve_mesh_filtered(TetMesh& mesh, const ImproveOptions& options, const ImproveHooks& hooks,
                                     const Logger& logger, const ProgressCallback& progress) {
     validate_improve_options(options);
     if (options.seed != 0) mesh = seeded_renumbering(mesh, options.seed, options.parallel.threads);
@@ -808,7 +821,7 @@ ImproveResult improve_mesh_filtered(TetMesh& mesh, const ImproveOptions& options
         }
     }
     if (stages <= 1) {
-        Schedule s(mesh, options, logger, progress, accept);
+        Schedule s(mesh, options, logger, progress, hooks);
         ImproveResult r = s.run();
         r.tensor_stages = options.quality.tensor ? 1 : 0;
         return r;
@@ -860,7 +873,7 @@ ImproveResult improve_mesh_filtered(TetMesh& mesh, const ImproveOptions& options
         logger.info("anisotropy stage " + std::to_string(k) + "/" + std::to_string(stages) + ": tensor " +
                     o.quality.tensor.description());
         const double offset = since();
-        Schedule sk(mesh, o, logger, progress, accept);
+        Schedule sk(mesh, o, logger, progress, hooks);
         const ImproveResult rk = sk.run();
         regressions += rk.quality_regressions;
         merge(rk, "stage " + std::to_string(k) + "/" + std::to_string(stages) + " ", offset);
@@ -869,7 +882,7 @@ ImproveResult improve_mesh_filtered(TetMesh& mesh, const ImproveOptions& options
     ImproveOptions o = base;
     if (options.time_limit > 0) o.time_limit = std::max(1e-9, options.time_limit - since());
     const double offset = since();
-    Schedule last(mesh, o, logger, progress, accept);
+    Schedule last(mesh, o, logger, progress, hooks);
     ImproveResult r = last.run();
     std::vector<PassRecord> own = std::move(r.passes);
     std::vector<OperationCount> own_ops = std::move(r.operations);
