@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <unordered_set>
 
 namespace remesh {
 
@@ -23,20 +24,26 @@ struct FaceItem {
     TetId hint;
 };
 
-// Membership flags for the working set K -> K' (Listing 4.2, line 9), plus
-// the ids ever inserted: members() visits only those, so that a pass over the
-// few tets of a cavity (§3.4.2) costs O(|K|), not O(tets of the mesh). The
-// flags grow to the largest id seen (a zero fill, not a scan).
+// Membership of the working set K -> K' (Listing 4.2, line 9), plus the ids
+// ever inserted: members() visits only those, so that a pass over the few
+// tets of a cavity (§3.4.2) costs O(|K|), not O(tets of the mesh). A small
+// set is a hash set; from kFlagsFrom members on, flags by id (a whole-mesh
+// pass). Flags from the start made every cavity's pass fill them up to its
+// largest tet id: O(mesh) per insertion, which dominated insertion on parts
+// of millions of tets.
 class TetSet {
 public:
     void insert(TetId t) {
-        if (t >= static_cast<TetId>(m_in.size())) m_in.resize(static_cast<std::size_t>(t) + 1, 0);
-        m_in[t] = 1;
+        if (m_flags) {
+            set_flag(t, 1);
+        } else {
+            m_small.insert(t);
+            if (static_cast<long>(m_small.size()) >= kFlagsFrom) to_flags();
+        }
         m_ids.push_back(t);
     }
     void update(const OpOutcome& o) {
-        for (TetId t : o.removed)
-            if (t < static_cast<TetId>(m_in.size())) m_in[t] = 0;
+        for (TetId t : o.removed) erase(t);
         for (TetId t : o.created) insert(t);  // after the removals: slots are reused
     }
     // The members in ascending order.
@@ -46,11 +53,36 @@ public:
         std::vector<TetId> out;
         out.reserve(m_ids.size());
         for (TetId t : m_ids)
-            if (m_in[t] && t < mesh.tet_capacity() && mesh.tet_alive(t)) out.push_back(t);
+            if (contains(t) && t < mesh.tet_capacity() && mesh.tet_alive(t)) out.push_back(t);
         return out;
     }
 
 private:
+    static constexpr long kFlagsFrom = 4096;
+
+    bool contains(TetId t) const {
+        if (m_flags) return t < static_cast<TetId>(m_in.size()) && m_in[static_cast<std::size_t>(t)];
+        return m_small.count(t) != 0;
+    }
+    void erase(TetId t) {
+        if (m_flags) {
+            if (t < static_cast<TetId>(m_in.size())) m_in[static_cast<std::size_t>(t)] = 0;
+        } else {
+            m_small.erase(t);
+        }
+    }
+    void set_flag(TetId t, char value) {
+        if (t >= static_cast<TetId>(m_in.size())) m_in.resize(static_cast<std::size_t>(t) + 1, 0);
+        m_in[static_cast<std::size_t>(t)] = value;
+    }
+    void to_flags() {
+        m_flags = true;
+        for (TetId t : m_small) set_flag(t, 1);
+        m_small = {};
+    }
+
+    bool m_flags = false;
+    std::unordered_set<TetId> m_small;
     std::vector<char> m_in;
     std::vector<TetId> m_ids;
 };
