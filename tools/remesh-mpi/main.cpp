@@ -31,6 +31,7 @@ using namespace remesh::cli;
 struct MpiArgs {
     ImproveArgs improve;
     DistributedOptions distributed;
+    bool verbose = false;  // rank 0 prints its whole log, its part's schedule included
 };
 
 double cpu_seconds() {
@@ -105,8 +106,8 @@ int run(const MpiArgs& a, int rank, int ranks) {
     const auto t0 = MPI_Wtime();
     Logger log;
     if (rank == 0 && !a.improve.quiet)
-        log = Logger([](LogLevel, const std::string& m) {
-            if (m.rfind("distributed", 0) == 0) std::cout << m << "\n" << std::flush;
+        log = Logger([verbose = a.verbose](LogLevel, const std::string& m) {
+            if (verbose || m.rfind("distributed", 0) == 0) std::cout << m << "\n" << std::flush;
         });
     MeshPart part = read_distributed(MPI_COMM_WORLD, a.improve.input);
     const DistributedResult r = improve_distributed(MPI_COMM_WORLD, part, o, log);
@@ -186,6 +187,7 @@ int main(int argc, char** argv) {
     sub->add_option("-o,--output", a.improve.output, "Output (.pvtu: one piece per rank; else gathered on rank 0)")->required();
     add_improve_flags(sub, a.improve);
     add_distributed_flags(sub, a.distributed);
+    sub->add_flag("--verbose", a.verbose, "Rank 0 prints its whole log (its part's passes too), not only the rounds");
     int code = kOk;
     try {
         app.parse(argc, argv);
