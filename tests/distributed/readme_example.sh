@@ -12,7 +12,6 @@ for i in "${!words[@]}"; do
     case ${words[$i]} in
         build/release/tools/remesh-mpi) words[$i]=$remesh_mpi ;;
         tests/data/*) words[$i]=$data/${words[$i]#tests/data/} ;;
-        -o) ;;
     esac
 done
 mkdir -p "$out"

@@ -35,7 +35,7 @@ class TetSet {
 public:
     void insert(TetId t) {
         if (m_flags) {
-            set_flag(t, 1);
+            flag(t);
         } else {
             m_small.insert(t);
             if (static_cast<long>(m_small.size()) >= kFlagsFrom) to_flags();
@@ -71,13 +71,13 @@ private:
             m_small.erase(t);
         }
     }
-    void set_flag(TetId t, char value) {
+    void flag(TetId t) {
         if (t >= static_cast<TetId>(m_in.size())) m_in.resize(static_cast<std::size_t>(t) + 1, 0);
-        m_in[static_cast<std::size_t>(t)] = value;
+        m_in[static_cast<std::size_t>(t)] = 1;
     }
     void to_flags() {
         m_flags = true;
-        for (TetId t : m_small) set_flag(t, 1);
+        for (TetId t : m_small) flag(t);
         m_small = {};
     }
 

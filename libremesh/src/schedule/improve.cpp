@@ -512,10 +512,11 @@ private:
     }
 
     // The goal is met when no tet misses it, exempt tets aside
-    // (ImproveHooks::exempt_from_goal); `s` summarizes the current mesh.
+    // (ImproveHooks::exempt_from_goal); `s` summarizes the current mesh, and
+    // only when it misses the goal do the exempt tets need a scan.
     bool goal_reached(const QualitySummary& s) const {
-        if (!m_exempt) return goal_met(m_opt, s);
-        return goal_requested(m_opt) && goal_missing().empty();
+        if (goal_met(m_opt, s)) return true;
+        return m_exempt && goal_requested(m_opt) && goal_missing().empty();
     }
 
     Progress progress() const { return progress_of(m_current); }
