@@ -255,7 +255,10 @@ void a_part_meets_the_goal_away_from_its_interfaces() {
     CHECK(missing_inside == 0);
     long total = 0, mine = missing_at_interface;
     MPI_Allreduce(&mine, &total, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
-    if (g_size > 1) CHECK(total > 0);  // the exemption mattered: without it the goal could not be met
+    // The exemption mattered: without it the goal could not be met. (The
+    // exempt tets are still worked on; at N = 2 that gets all of cube1k's
+    // band to the goal, at N = 3 and 4 some of it stays pinned.)
+    if (g_size > 2) CHECK(total > 0);
     if (g_rank == 0) std::printf("goal away from interfaces: %ld tets at interfaces miss it\n", total);
 }
 

@@ -189,8 +189,8 @@ public:
     ImproveResult run() {
         ImproveResult r;
         r.before = summarize_quality(m_mesh, m_opt.quality, m_opt.parallel.threads);
-        m_current = r.before;
-        m_best = progress_of(r.before);
+        set_current(r.before);
+        m_best = progress();
         m_origin = m_best;
         if (m_limits) {
             r.size.active = true;
@@ -324,7 +324,7 @@ private:
         const bool better = worst_of(m_current, m_opt.quality.measure) > worst_of(plateau_quality, m_opt.quality.measure);
         if (!better) {
             m_mesh = plateau;
-            m_current = plateau_quality;
+            set_current(plateau_quality);
         }
         r.resize_escape = better ? "kept" : "discarded";
         report_pass(r, better ? "resize escape kept" : "resize escape discarded", better, "");
@@ -381,7 +381,7 @@ private:
         r.size.after_phase = summarize_edge_lengths(m_mesh, m_limits->field, m_limits->shortest, m_limits->longest, m_limits->tensor);
         m_resized = res.contractions + res.insertions + res.equalized > 0;
         // The schedule judges progress from here on.
-        m_current = summarize_quality(m_mesh, m_opt.quality, m_opt.parallel.threads);
+        set_current(summarize_quality(m_mesh, m_opt.quality, m_opt.parallel.threads));
         m_best = progress();
         m_origin = m_best;
         m_phase_end = m_current;
@@ -423,7 +423,7 @@ private:
         const std::vector<double> quality = tet_qualities(m_mesh, m_opt.quality, m_opt.parallel.threads);
         if (m_goal_focus) {
             std::vector<std::pair<double, TetId>> q;
-            for (TetId t : goal_missing()) q.emplace_back(quality[static_cast<std::size_t>(t)], t);
+            for (TetId t : goal_missing(true)) q.emplace_back(quality[static_cast<std::size_t>(t)], t);
             std::sort(q.begin(), q.end());
             size_t n = q.size();
             if (!desperate) n = std::min(n, static_cast<size_t>(std::ceil(m_opt.advanced.worst_fraction * m_mesh.num_tets())));
@@ -483,7 +483,7 @@ private:
     // Focused on an angle goal (m_goal_focus): the tets that miss it (their
     // vertices' stars are what smoothing judges anyway).
     std::vector<TetId> improvable_tets() const {
-        if (m_goal_focus) return goal_missing();
+        if (m_goal_focus) return goal_missing(true);
         const double cap = thresholded_mean_thresholds(m_opt.quality.measure).back();
         const std::vector<double> quality = tet_qualities(m_mesh, m_opt.quality, m_opt.parallel.threads);  // whole mesh, in parallel
         std::vector<TetId> k;
@@ -502,10 +502,16 @@ private:
         if (m_goal_focus && 10 * static_cast<long>(goal_missing().size()) > m_mesh.num_tets()) m_goal_focus = false;
     }
 
-    std::vector<TetId> goal_missing() const {
+    // The tets that miss the angle goal, without the exempt ones unless
+    // `with_exempt`. The focused passes still target those: an exempt tet
+    // usually has vertices that may move, and left bad it caps what
+    // smoothing may do to its unexempt neighbours (a 384,000-tet grid at
+    // N = 2, round 1: 38 s of CPU per rank before, 14 s with them and
+    // set_current's progress; the single process's whole run: 7 s).
+    std::vector<TetId> goal_missing(bool with_exempt = false) const {
         std::vector<TetId> missing = tets_missing_angle_goal(m_mesh, m_opt.quality, m_opt.min_angle_goal,
                                                              m_opt.max_angle_goal, m_opt.parallel.threads);
-        if (m_exempt)
+        if (m_exempt && !with_exempt)
             missing.erase(std::remove_if(missing.begin(), missing.end(), [&](TetId t) { return m_exempt(m_mesh, t); }),
                           missing.end());
         return missing;
@@ -519,7 +525,30 @@ private:
         return m_exempt && goal_requested(m_opt) && goal_missing().empty();
     }
 
-    Progress progress() const { return progress_of(m_current); }
+    Progress progress() const { return m_exempt && goal_requested(m_opt) ? m_unexempt : progress_of(m_current); }
+
+    // m_current := s; with exempt tets (ImproveHooks::exempt_from_goal) and
+    // a goal, the progress indicators of the other tets too: those are what
+    // the passes are judged by. A distributed part's band at its frozen
+    // interfaces holds its worst tets, which never rise; judged with them,
+    // the goal-focused rounds looked stalled, and the whole-part schedule
+    // that took over spent its rounds on the band.
+    void set_current(const QualitySummary& s) {
+        m_current = s;
+        if (!m_exempt || !goal_requested(m_opt)) return;
+        const std::vector<double> quality = tet_qualities(m_mesh, m_opt.quality, m_opt.parallel.threads);
+        std::vector<double> kept;
+        kept.reserve(quality.size());
+        for (TetId t = 0; t < m_mesh.tet_capacity(); ++t)
+            if (m_mesh.tet_alive(t) && !m_exempt(m_mesh, t)) kept.push_back(quality[static_cast<std::size_t>(t)]);
+        if (kept.empty()) {
+            m_unexempt = progress_of(s);
+            return;
+        }
+        const auto thresholds = thresholded_mean_thresholds(m_opt.quality.measure);
+        for (std::size_t i = 0; i < m_unexempt.means.size(); ++i) m_unexempt.means[i] = thresholded_mean(kept, thresholds[i]);
+        m_unexempt.worst = *std::min_element(kept.begin(), kept.end());
+    }
 
     // Listing 4.5's success test, with §5.2's relative floor on the means
     // (ImproveTuning::min_relative_gain): the worst quality rising always
@@ -615,13 +644,14 @@ private:
         const std::string n = pass_name(pass);
         check_after(n);
         const QualitySummary before = m_current;
-        m_current = summarize_quality(m_mesh, m_opt.quality, m_opt.parallel.threads);
+        const Progress progress_before = progress();
+        set_current(summarize_quality(m_mesh, m_opt.quality, m_opt.parallel.threads));
         record_best();
         if (worst_of(m_current, m_opt.quality.measure) < worst_of(before, m_opt.quality.measure)) {
             ++r.quality_regressions;  // never expected: every operation only accepts improvements
             m_log.error("worst quality fell during the " + n + " pass");
         }
-        report_pass(r, n, pass_succeeded(progress_of(before), progress()), "");
+        report_pass(r, n, pass_succeeded(progress_before, progress()), "");
         return true;
     }
 
@@ -722,6 +752,7 @@ private:
     // (docs/performance.md, "Goal-driven runs").
     bool m_goal_focus = m_opt.advanced.goal_focus && goal_requested(m_opt);
     GoalExemption m_exempt;  // ImproveHooks::exempt_from_goal
+    Progress m_unexempt;  // set_current: the progress indicators of the tets m_exempt leaves
     double m_abandon_ratio = 0.0;  // InsertionOptions' default, used on large meshes
     int m_attempts = 8;            // InsertionOptions' default, used on small meshes
     std::unordered_set<std::uint64_t> m_failed_insertions;

@@ -29,7 +29,8 @@ struct ImproveHooks {
 };
 
 /// improve_mesh with the hooks: every operation (nested ones included) also
-/// checked by `accept`, and the goal judged without the exempt tets.
+/// checked by `accept`; with an angle goal, the goal and the passes'
+/// progress are judged without the exempt tets (they are still worked on).
 ImproveResult improve_mesh_filtered(TetMesh& mesh, const ImproveOptions& options, const ImproveHooks& hooks,
                                     const Logger& logger = {}, const ProgressCallback& progress = {});
 
