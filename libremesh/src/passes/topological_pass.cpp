@@ -106,12 +106,20 @@ std::vector<Item> sorted_candidates(int threads, KeyLess key_less, Gather gather
             return key_less(x, y) || (!key_less(y, x) && x.hint < y.hint);
         }, threads);
         items.erase(std::unique(items.begin(), items.end(), same_key), items.end());
-        if (static_cast<long>(items.size()) >= kSpeculativeMinCandidates) return items;
+        if (static_cast<long>(items.size()) >= kSpeculativeMinCandidates) {
+            items.shrink_to_fit();
+            return items;
+        }
         items.clear();
         gather(items);  // few keys after all: the sequential order
     }
     std::sort(items.begin(), items.end(), key_less);
     items.erase(std::unique(items.begin(), items.end(), same_key), items.end());
+    // Each edge and face is listed by each of its tets (an edge by ~5): the
+    // lists shrink to their keys before the next one is gathered. With the
+    // growth slack of both raw lists, a whole-mesh pass peaked at ~200 bytes
+    // per tet above the mesh (armadillo_large: the run's peak).
+    items.shrink_to_fit();
     return items;
 }
 
@@ -119,6 +127,7 @@ std::vector<EdgeItem> collect_edges(const TetMesh& mesh, const std::vector<TetId
     return sorted_candidates<EdgeItem>(
         threads, [](const EdgeItem& x, const EdgeItem& y) { return x.a < y.a || (x.a == y.a && x.b < y.b); },
         [&](std::vector<EdgeItem>& edges) {
+            edges.reserve(6 * K.size());
             for (TetId t : K) {
                 if (!mesh.tet_alive(t)) continue;
                 const auto& v = mesh.tet(t);
@@ -132,6 +141,7 @@ std::vector<FaceItem> collect_faces(const TetMesh& mesh, const std::vector<TetId
     return sorted_candidates<FaceItem>(
         threads, [](const FaceItem& x, const FaceItem& y) { return x.v < y.v; },
         [&](std::vector<FaceItem>& faces) {
+            faces.reserve(4 * K.size());
             for (TetId t : K) {
                 if (!mesh.tet_alive(t)) continue;
                 for (int f = 0; f < 4; ++f) {

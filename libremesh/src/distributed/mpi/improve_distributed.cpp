@@ -49,9 +49,15 @@ void validate(const DistributedOptions& o) {
 long repartition(const mpi::Comm& c, MeshPart& part, const std::vector<std::uint8_t>& band,
                  const DistributedOptions& o, double* bytes, std::vector<std::uint8_t>* tags) {
     std::string problem;
-    const mpi::FaceLinks links = mpi::link_faces(c, part, band, bytes, &problem);
-    mpi::agree_on_problem(c, problem);
-    const std::vector<int> parts = mpi::partition_tets(c, links, part.mesh.tets.size(), band, o.band_weight, o.imbalance, &problem);
+    std::vector<int> parts;
+    {
+        // The links go before the migration, which links the new parts
+        // again: two sets at once made the rank's peak (armadillo_large,
+        // N = 4).
+        const mpi::FaceLinks links = mpi::link_faces(c, part, band, bytes, &problem);
+        mpi::agree_on_problem(c, problem);
+        parts = mpi::partition_tets(c, links, part.mesh.tets.size(), band, o.band_weight, o.imbalance, &problem);
+    }
     mpi::agree_on_problem(c, problem);
     const std::vector<int> destination = mpi::parts_to_ranks(c, parts);
     long moved = 0;

@@ -147,9 +147,13 @@ double migrate_tagged(const Comm& c, MeshPart& part, const std::vector<int>& des
     if (tags) tags->clear();
     part = MeshPart{};  // the old part's memory goes before the new one arrives
     double bytes = 0;
-    const auto got_tets = mpi::exchange(c, std::move(tets), &bytes);
-    const auto got_vertices = mpi::exchange(c, std::move(vertices), &bytes);
-    part = unpack(got_tets, got_vertices, labels, markers, fixed, tags);
+    {
+        // The received records go before the new part is linked (with the
+        // caller's old links, the rank's peak: armadillo_large, N = 4).
+        const auto got_tets = mpi::exchange(c, std::move(tets), &bytes);
+        const auto got_vertices = mpi::exchange(c, std::move(vertices), &bytes);
+        part = unpack(got_tets, got_vertices, labels, markers, fixed, tags);
+    }
     std::string problem;
     const mpi::FaceLinks links = mpi::link_faces(c, part, {}, &bytes, &problem);
     mpi::agree_on_problem(c, problem);
