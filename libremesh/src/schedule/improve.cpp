@@ -262,7 +262,17 @@ private:
                 run_pass(r, Pass::insertion, target_tets(desperate));
             }
             failed = productive() ? 0 : failed + 1;
-            if (m_goal_focus && failed >= m_opt.advanced.max_failed_rounds) {
+            if (m_goal_focus && failed >= m_opt.advanced.max_failed_rounds && m_focus_rings < kMaxFocusRings) {
+                // The focused passes stalled: what blocks the tets that miss
+                // the goal is usually a neighbour that meets it (smoothing's
+                // active set, a flip's other tets). The focus widens by a
+                // ring of tets, each width with its own failure budget,
+                // before the whole mesh is worked on.
+                ++m_focus_rings;
+                failed = 0;
+                m_log.info("goal-focused passes stalled: focus widened to " + std::to_string(m_focus_rings) +
+                           (m_focus_rings == 1 ? " ring" : " rings") + " around the tets that miss the goal");
+            } else if (m_goal_focus && failed >= m_opt.advanced.max_failed_rounds) {
                 // The focused passes stalled: the goal needs more of the
                 // mesh than the tets that miss it. The
                 // whole-mesh schedule takes over with its own failure
@@ -423,7 +433,7 @@ private:
         const std::vector<double> quality = tet_qualities(m_mesh, m_opt.quality, m_opt.parallel.threads);
         if (m_goal_focus) {
             std::vector<std::pair<double, TetId>> q;
-            for (TetId t : goal_missing(true)) q.emplace_back(quality[static_cast<std::size_t>(t)], t);
+            for (TetId t : focus_tets()) q.emplace_back(quality[static_cast<std::size_t>(t)], t);
             std::sort(q.begin(), q.end());
             size_t n = q.size();
             if (!desperate) n = std::min(n, static_cast<size_t>(std::ceil(m_opt.advanced.worst_fraction * m_mesh.num_tets())));
@@ -483,7 +493,7 @@ private:
     // Focused on an angle goal (m_goal_focus): the tets that miss it (their
     // vertices' stars are what smoothing judges anyway).
     std::vector<TetId> improvable_tets() const {
-        if (m_goal_focus) return goal_missing(true);
+        if (m_goal_focus) return focus_tets();
         const double cap = thresholded_mean_thresholds(m_opt.quality.measure).back();
         const std::vector<double> quality = tet_qualities(m_mesh, m_opt.quality, m_opt.parallel.threads);  // whole mesh, in parallel
         std::vector<TetId> k;
@@ -500,6 +510,33 @@ private:
     // neighbours included).
     void refresh_goal_focus() {
         if (m_goal_focus && 10 * static_cast<long>(goal_missing().size()) > m_mesh.num_tets()) m_goal_focus = false;
+    }
+
+    // The goal-focused passes' tets: those that miss the goal (exempt ones
+    // included) and every tet within m_focus_rings vertex rings of them, in
+    // ascending order.
+    std::vector<TetId> focus_tets() const {
+        std::vector<TetId> tets = goal_missing(true);
+        if (m_focus_rings == 0) return tets;
+        std::vector<char> in(static_cast<std::size_t>(m_mesh.tet_capacity()), 0);
+        for (TetId t : tets) in[static_cast<std::size_t>(t)] = 1;
+        std::vector<TetId> star, ring = tets;
+        for (int k = 0; k < m_focus_rings; ++k) {
+            std::vector<TetId> next;
+            for (TetId t : ring)
+                for (VertexId v : m_mesh.tet(t)) {
+                    m_mesh.vertex_star(v, star);
+                    for (TetId u : star)
+                        if (!in[static_cast<std::size_t>(u)]) {
+                            in[static_cast<std::size_t>(u)] = 1;
+                            next.push_back(u);
+                        }
+                }
+            tets.insert(tets.end(), next.begin(), next.end());
+            ring = std::move(next);
+        }
+        std::sort(tets.begin(), tets.end());
+        return tets;
     }
 
     // The tets that miss the angle goal, without the exempt ones unless
@@ -751,6 +788,8 @@ private:
     // vertex, the contraction every edge), 0.12 s focused
     // (docs/performance.md, "Goal-driven runs").
     bool m_goal_focus = m_opt.advanced.goal_focus && goal_requested(m_opt);
+    int m_focus_rings = 0;  // focus_tets: rings around the tets that miss the goal, widened on stalls
+    static constexpr int kMaxFocusRings = 2;
     GoalExemption m_exempt;  // ImproveHooks::exempt_from_goal
     Progress m_unexempt;  // set_current: the progress indicators of the tets m_exempt leaves
     double m_abandon_ratio = 0.0;  // InsertionOptions' default, used on large meshes
