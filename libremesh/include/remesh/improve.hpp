@@ -47,10 +47,11 @@ struct ImproveTuning {
     /// Goal-driven runs: with an angle goal (ImproveOptions::min_angle_goal,
     /// max_angle_goal) that at most a tenth of the tets miss, the passes
     /// first work only on those tets (contraction and insertion worst first),
-    /// so that the run costs in proportion to what misses the goal; once
-    /// max_failed_rounds rounds of these fail, or a tenth of the mesh misses
-    /// the goal, the whole-mesh schedule takes over. Off: the whole-mesh
-    /// schedule from the start.
+    /// so that the run costs in proportion to what misses the goal; when
+    /// max_failed_rounds rounds of these fail, the focus widens to one, then
+    /// two vertex rings around those tets; once the widest fails too, or a
+    /// tenth of the mesh misses the goal, the whole-mesh schedule takes
+    /// over. Off: the whole-mesh schedule from the start.
     bool goal_focus = true;
     /// The escape costs about a second run; meshes with more tets at the
     /// plateau keep it. >= 0.
