@@ -42,11 +42,22 @@ void check_sizes(const MeshPart& part) {
 }
 
 // The part as the schedule sees it: its real marked faces, then each
-// interface face with its own frozen marker.
-MeshData frozen_input(const MeshPart& part, FrozenInterface& frozen) {
+// interface face with its own frozen marker. The part's tets, faces, labels
+// and markers are moved out (the schedule's copy is the only one); its points
+// stay, for the coordinates of the frozen vertices (store_result).
+MeshData frozen_input(MeshPart& part, FrozenInterface& frozen) {
     std::set<FaceKey> shared;
     for (const auto& f : part.interface_faces) shared.insert(sorted(f));
-    MeshData d = part.mesh;
+    MeshData d;
+    d.points = part.mesh.points;
+    d.tets = std::move(part.mesh.tets);
+    d.faces = std::move(part.mesh.faces);
+    d.tet_labels = std::move(part.mesh.tet_labels);
+    d.point_markers = std::move(part.mesh.point_markers);
+    part.mesh.tets = {};
+    part.mesh.faces = {};
+    part.mesh.tet_labels = {};
+    part.mesh.point_markers = {};
     d.faces.erase(std::remove_if(d.faces.begin(), d.faces.end(),
                                  [&](const MarkedFace& f) { return shared.count(sorted(f.v)) != 0; }),
                   d.faces.end());
@@ -100,10 +111,20 @@ void merge_copies(MeshData& out, std::vector<std::int64_t>& ids, std::vector<std
 // exact coordinates find their old local index (a seeded renumbering may have
 // reordered the handles).
 void store_result(MeshPart& part, const TetMesh& mesh, const FrozenInterface& frozen) {
+    // Keyed by the frozen vertices' coordinates only: a map node per point
+    // of the part (~90 bytes each) was the largest transient of a part
+    // without interfaces.
+    constexpr std::size_t kUnseen = static_cast<std::size_t>(-1);
     std::map<std::array<double, 3>, std::size_t> frozen_index;
+    for (VertexId v = 0; v < mesh.vertex_capacity(); ++v)
+        if (mesh.vertex_alive(v) && mesh.vertex_data(v).fixed) {
+            const Vec3& p = mesh.point(v);
+            frozen_index.emplace(std::array<double, 3>{p.x(), p.y(), p.z()}, kUnseen);
+        }
     for (std::size_t i = 0; i < part.mesh.points.size(); ++i) {
         const Vec3& p = part.mesh.points[i];
-        frozen_index.emplace(std::array<double, 3>{p.x(), p.y(), p.z()}, i);
+        const auto it = frozen_index.find({p.x(), p.y(), p.z()});
+        if (it != frozen_index.end() && it->second == kUnseen) it->second = i;  // the first point there, as before
     }
     const std::vector<FaceKey> faces = find_interface_faces(mesh, frozen);
     std::vector<VertexId> map;
@@ -117,7 +138,7 @@ void store_result(MeshPart& part, const TetMesh& mesh, const FrozenInterface& fr
         if (!mesh.vertex_alive(v) || !mesh.vertex_data(v).fixed) continue;
         const Vec3& p = mesh.point(v);
         const auto it = frozen_index.find({p.x(), p.y(), p.z()});
-        if (it == frozen_index.end()) throw std::logic_error("improve_part: a frozen vertex moved");
+        if (it == frozen_index.end() || it->second == kUnseen) throw std::logic_error("improve_part: a frozen vertex moved");
         ids[static_cast<std::size_t>(map[v])] = part.global_ids[it->second];
         fixed[static_cast<std::size_t>(map[v])] = part.fixed.empty() ? 0 : part.fixed[it->second];
     }
@@ -143,11 +164,8 @@ ImproveResult improve_part(MeshPart& part, const ImproveOptions& options, const 
     UnpinchedMesh input = unpinch(frozen_input(part, frozen));
     TetMesh mesh = TetMesh::from_data(input.mesh, nullptr, options.parallel.threads);
     // Only the TetMesh and the part's points (store_result) are needed from
-    // here: the copies go before the schedule's peak.
+    // here: the copy goes before the schedule's peak.
     input.mesh = MeshData{};
-    part.mesh.tets = {};
-    part.mesh.faces = {};
-    part.mesh.tet_labels = {};
     // Interface vertices (every copy of a pinched vertex among them) and the
     // prescribed ones are fixed.
     std::vector<std::uint8_t> at_interface(static_cast<std::size_t>(mesh.vertex_capacity()), 0);

@@ -43,7 +43,7 @@ int corner(const TetVertices& t, std::size_t tet, VertexId v) {
 
 }  // namespace
 
-UnpinchedMesh unpinch(const MeshData& part) {
+UnpinchedMesh unpinch(MeshData part) {
     const std::size_t nt = part.tets.size();
     // Every tet face once, sorted by its vertices (a flat array: a part has
     // millions of faces, and a map node per face would dwarf the part).
@@ -66,10 +66,24 @@ UnpinchedMesh unpinch(const MeshData& part) {
     // The fan of each corner: the first fan a vertex meets keeps it, every
     // other fan gets a copy.
     UnpinchedMesh out;
-    out.mesh = part;
     out.original.resize(part.points.size());
     std::iota(out.original.begin(), out.original.end(), 0);
     std::vector<int> first_fan(part.points.size(), -1);
+    // Most parts do not pinch: then the mesh is moved, not copied.
+    bool pinched = false;
+    for (std::size_t t = 0; t < nt && !pinched; ++t)
+        for (int i = 0; i < 4 && !pinched; ++i) {
+            const VertexId v = part.tets[t][i];
+            const int fan = corners.find(static_cast<int>(4 * t) + i);
+            if (first_fan[static_cast<std::size_t>(v)] < 0) first_fan[static_cast<std::size_t>(v)] = fan;
+            pinched = first_fan[static_cast<std::size_t>(v)] != fan;
+        }
+    if (!pinched) {
+        out.mesh = std::move(part);
+        return out;
+    }
+    std::fill(first_fan.begin(), first_fan.end(), -1);
+    out.mesh = part;
     std::map<int, VertexId> copy_of_fan;
     for (std::size_t t = 0; t < nt; ++t)
         for (int i = 0; i < 4; ++i) {

@@ -18,7 +18,9 @@ struct UnpinchedMesh {
 };
 
 /// Splits every pinched vertex of `part` (faces follow the tets they bound;
-/// a face whose tet is not in the part keeps its vertices).
-UnpinchedMesh unpinch(const MeshData& part);
+/// a face whose tet is not in the part keeps its vertices). By value: a
+/// caller that moves its mesh in holds one copy of it, not two, unless the
+/// part pinches.
+UnpinchedMesh unpinch(MeshData part);
 
 }  // namespace remesh

@@ -70,8 +70,8 @@ std::vector<long long> all_values(const Comm& c, long long x) {
     return out;
 }
 
-std::vector<char> exchange_flat(const Comm& c, std::vector<char>&& send, const std::vector<int>& counts,
-                                std::vector<int>& received, double* bytes) {
+void exchange_flat(const Comm& c, std::vector<char>&& send, const std::vector<int>& counts,
+                   const std::function<char*(std::size_t)>& receive_buffer, std::vector<int>& received, double* bytes) {
     const auto n = static_cast<std::size_t>(c.size);
     std::vector<int> send_displs(n), recv_displs(n);
     received.assign(n, 0);
@@ -90,12 +90,11 @@ std::vector<char> exchange_flat(const Comm& c, std::vector<char>&& send, const s
         total_recv += received[r];
     }
     agree_on_problem(c, total_recv > INT_MAX ? "more than 2 GiB to receive in one exchange" : "");
-    std::vector<char> recv(static_cast<std::size_t>(total_recv));
-    MPI_Alltoallv(send.data(), counts.data(), send_displs.data(), MPI_BYTE, recv.data(), received.data(),
+    char* recv = receive_buffer(static_cast<std::size_t>(total_recv));
+    MPI_Alltoallv(send.data(), counts.data(), send_displs.data(), MPI_BYTE, recv, received.data(),
                   recv_displs.data(), MPI_BYTE, c.comm);
     if (bytes) *bytes += static_cast<double>(send.size());
     std::vector<char>().swap(send);
-    return recv;
 }
 
 int home_rank(std::uint64_t a, std::uint64_t b, std::uint64_t c, int size) {

@@ -48,16 +48,58 @@ std::vector<double> all_values(const Comm& c, double x);
 std::vector<long long> all_values(const Comm& c, long long x);
 
 /// The all-to-all of flat buffers: send holds, rank by rank, counts[r]
-/// bytes for rank r; returns what arrived (rank by rank) and its counts.
+/// bytes for rank r; what arrives goes, rank by rank, into the buffer that
+/// receive_buffer(total bytes) returns, and its counts into `received`.
 /// Adds the bytes sent to *bytes. At most 2 GiB in and out per rank.
-std::vector<char> exchange_flat(const Comm& c, std::vector<char>&& send, const std::vector<int>& counts,
-                                std::vector<int>& received, double* bytes);
+void exchange_flat(const Comm& c, std::vector<char>&& send, const std::vector<int>& counts,
+                   const std::function<char*(std::size_t)>& receive_buffer, std::vector<int>& received, double* bytes);
+
+/// What exchange() received: every source rank's records in one array, by
+/// rank (`got[r]`, or iterate over the ranks).
+template <class T>
+class Received {
+public:
+    struct Slice {
+        const T* first;
+        const T* last;
+        const T* begin() const { return first; }
+        const T* end() const { return last; }
+        std::size_t size() const { return static_cast<std::size_t>(last - first); }
+        bool empty() const { return first == last; }
+        const T& operator[](std::size_t i) const { return first[i]; }
+    };
+    class Iterator {
+    public:
+        Iterator(const Received* r, std::size_t rank) : m_r(r), m_rank(rank) {}
+        Slice operator*() const { return (*m_r)[m_rank]; }
+        Iterator& operator++() {
+            ++m_rank;
+            return *this;
+        }
+        bool operator!=(const Iterator& o) const { return m_rank != o.m_rank; }
+
+    private:
+        const Received* m_r;
+        std::size_t m_rank;
+    };
+
+    Slice operator[](std::size_t rank) const {
+        return {m_data.data() + m_begin[rank], m_data.data() + m_begin[rank + 1]};
+    }
+    std::size_t size() const { return m_begin.size() - 1; }
+    Iterator begin() const { return Iterator(this, 0); }
+    Iterator end() const { return Iterator(this, size()); }
+    std::size_t records() const { return m_data.size(); }
+
+    std::vector<T> m_data;
+    std::vector<std::size_t> m_begin{0};  // m_data index of each rank's first record, then the end
+};
 
 /// Sends send[r] to rank r and returns what each rank sent here, by source
-/// rank. `send` is consumed rank by rank as it is packed (one copy of the
-/// data in flight at a time on each side, not three).
+/// rank. `send` is consumed rank by rank as it is packed, and the records
+/// arrive in place: one copy of the data in flight at a time on each side.
 template <class T>
-std::vector<std::vector<T>> exchange(const Comm& c, std::vector<std::vector<T>>&& send, double* bytes) {
+Received<T> exchange(const Comm& c, std::vector<std::vector<T>>&& send, double* bytes) {
     static_assert(std::is_trivially_copyable_v<T>, "exchanged records are plain data");
     std::vector<int> counts(send.size());
     std::size_t total = 0;
@@ -71,20 +113,24 @@ std::vector<std::vector<T>> exchange(const Comm& c, std::vector<std::vector<T>>&
         at += n;
         std::vector<T>().swap(send[r]);
     }
+    Received<T> out;
     std::vector<int> received;
-    const std::vector<char> got = exchange_flat(c, std::move(flat), counts, received, bytes);
-    std::vector<std::vector<T>> out(received.size());
-    at = 0;
-    for (std::size_t r = 0; r < received.size(); ++r) {
-        out[r].resize(static_cast<std::size_t>(received[r]) / sizeof(T));
-        if (received[r]) std::memcpy(out[r].data(), got.data() + at, static_cast<std::size_t>(received[r]));
-        at += static_cast<std::size_t>(received[r]);
+    exchange_flat(c, std::move(flat), counts, [&](std::size_t bytes_in) {
+        out.m_data.resize(bytes_in / sizeof(T));
+        return reinterpret_cast<char*>(out.m_data.data());
+    }, received, bytes);
+    std::size_t first = 0;
+    out.m_begin.clear();
+    out.m_begin.push_back(0);
+    for (int n : received) {
+        first += static_cast<std::size_t>(n) / sizeof(T);
+        out.m_begin.push_back(first);
     }
     return out;
 }
 
 template <class T>
-std::vector<std::vector<T>> exchange(const Comm& c, const std::vector<std::vector<T>>& send, double* bytes) {
+Received<T> exchange(const Comm& c, const std::vector<std::vector<T>>& send, double* bytes) {
     return exchange(c, std::vector<std::vector<T>>(send), bytes);
 }
 

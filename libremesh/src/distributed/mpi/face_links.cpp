@@ -49,16 +49,25 @@ FaceLinks link_faces(const Comm& c, const MeshPart& part, const std::vector<std:
     links.neighbor_rank.assign(4 * n, -1);
     links.neighbor_flag.assign(4 * n, 0);
     auto flag_of = [&](std::size_t t) { return flags.empty() ? std::uint8_t{0} : flags[t]; };
-    std::vector<std::pair<Key, std::int32_t>> faces;
+    // Matched by local vertex ids (a rank's global ids are one-to-one with
+    // them): half the bytes of global keys, the largest transient of a
+    // migration. Only the unmatched faces need their global key.
+    std::vector<std::pair<std::array<VertexId, 3>, std::int32_t>> faces;
     faces.reserve(4 * n);
     for (std::size_t t = 0; t < n; ++t)
-        for (int f = 0; f < 4; ++f) faces.emplace_back(face_key(part, t, f), static_cast<std::int32_t>(4 * t + f));
+        for (int f = 0; f < 4; ++f) {
+            const TetVertices& tv = part.mesh.tets[t];
+            std::array<VertexId, 3> k{tv[kFaceVertex[f][0]], tv[kFaceVertex[f][1]], tv[kFaceVertex[f][2]]};
+            std::sort(k.begin(), k.end());
+            faces.emplace_back(k, static_cast<std::int32_t>(4 * t + f));
+        }
     std::sort(faces.begin(), faces.end());
     std::vector<std::vector<Offer>> offers(static_cast<std::size_t>(c.size));
     for (std::size_t i = 0; i < faces.size();) {
         std::size_t j = i;
         while (j < faces.size() && faces[j].first == faces[i].first) ++j;
-        const Key& k = faces[i].first;
+        const std::int32_t s0 = faces[i].second;
+        const Key k = face_key(part, static_cast<std::size_t>(s0 / 4), s0 % 4);
         if (j - i == 2) {
             const std::int32_t a = faces[i].second, b = faces[i + 1].second;
             links.neighbor[a] = links.tet_offset + b / 4;
@@ -75,7 +84,7 @@ FaceLinks link_faces(const Comm& c, const MeshPart& part, const std::vector<std:
         }
         i = j;
     }
-    const std::vector<std::vector<Offer>> got = exchange(c, std::move(offers), bytes);
+    const auto got = exchange(c, std::move(offers), bytes);
     std::vector<std::tuple<Key, int, Offer>> all;
     for (int r = 0; r < c.size; ++r)
         for (const Offer& o : got[static_cast<std::size_t>(r)]) all.emplace_back(o.key, r, o);

@@ -59,10 +59,19 @@ void pack(const MeshPart& part, const std::vector<std::uint8_t>* tags, const std
     tets.assign(static_cast<std::size_t>(size), {});
     vertices.assign(static_cast<std::size_t>(size), {});
     std::vector<int> sent_to(m.points.size(), -1);  // last destination a vertex went to
-    std::vector<std::vector<std::size_t>> by_rank(static_cast<std::size_t>(size));
-    for (std::size_t t = 0; t < m.tets.size(); ++t) by_rank[static_cast<std::size_t>(destination[t])].push_back(t);
+    // The records are reserved to size: grown by doubling, they were the
+    // largest transient of a migration (about twice their size).
+    std::vector<std::size_t> first(static_cast<std::size_t>(size) + 1, 0);  // counting sort by destination
+    for (int d : destination) ++first[static_cast<std::size_t>(d) + 1];
+    for (int d = 0; d < size; ++d) first[static_cast<std::size_t>(d) + 1] += first[static_cast<std::size_t>(d)];
+    std::vector<std::size_t> order(m.tets.size()), next(first.begin(), first.end() - 1);
+    for (std::size_t t = 0; t < m.tets.size(); ++t) order[next[static_cast<std::size_t>(destination[t])]++] = t;
     for (int d = 0; d < size; ++d) {
-        for (std::size_t t : by_rank[static_cast<std::size_t>(d)]) {
+        const auto begin = order.begin() + static_cast<long>(first[static_cast<std::size_t>(d)]);
+        const auto end = order.begin() + static_cast<long>(first[static_cast<std::size_t>(d) + 1]);
+        tets[static_cast<std::size_t>(d)].reserve(static_cast<std::size_t>(end - begin));
+        for (auto it = begin; it != end; ++it) {
+            const std::size_t t = *it;
             TetRecord r{};
             r.label = m.tet_labels.empty() ? 0 : m.tet_labels[t];
             for (int i = 0; i < 4; ++i) {
@@ -88,15 +97,18 @@ void pack(const MeshPart& part, const std::vector<std::uint8_t>* tags, const std
     }
 }
 
-MeshPart unpack(const std::vector<std::vector<TetRecord>>& tets, const std::vector<std::vector<VertexRecord>>& vertices,
-                bool labels, bool markers, bool fixed, std::vector<std::uint8_t>* tags) {
-    std::vector<VertexRecord> all;
-    for (const auto& from : vertices) all.insert(all.end(), from.begin(), from.end());
+MeshPart unpack(const mpi::Received<TetRecord>& tets, const mpi::Received<VertexRecord>& vertices, bool labels,
+                bool markers, bool fixed, std::vector<std::uint8_t>* tags) {
+    std::vector<VertexRecord> all(vertices.m_data);
     std::sort(all.begin(), all.end(), [](const VertexRecord& a, const VertexRecord& b) { return a.id < b.id; });
     all.erase(std::unique(all.begin(), all.end(), [](const VertexRecord& a, const VertexRecord& b) { return a.id == b.id; }),
               all.end());
     MeshPart part;
     MeshData& m = part.mesh;
+    m.points.reserve(all.size());
+    part.global_ids.reserve(all.size());
+    m.tets.reserve(tets.records());
+    if (labels) m.tet_labels.reserve(tets.records());
     for (const VertexRecord& v : all) {
         m.points.emplace_back(v.x, v.y, v.z);
         part.global_ids.push_back(v.id);

@@ -51,23 +51,26 @@ std::vector<std::vector<std::size_t>> edge_pinched_arcs(const MeshData& m) {
     const std::size_t nt = m.tets.size();
     // Flat sorted arrays throughout: a map node per face or edge would weigh
     // more than the part itself.
-    std::vector<std::pair<FaceKey, std::uint32_t>> faces;  // (sorted vertices, tet)
-    faces.reserve(4 * nt);
-    for (std::size_t t = 0; t < nt; ++t)
-        for (int f = 0; f < 4; ++f) {
-            const TetVertices& tv = m.tets[t];
-            FaceKey k{tv[kFaceVertex[f][0]], tv[kFaceVertex[f][1]], tv[kFaceVertex[f][2]]};
-            std::sort(k.begin(), k.end());
-            faces.emplace_back(k, static_cast<std::uint32_t>(t));
-        }
-    std::sort(faces.begin(), faces.end());
     Arcs arcs(nt);
-    for (std::size_t i = 0; i + 1 < faces.size(); ++i) {
-        if (faces[i].first != faces[i + 1].first) continue;
-        const FaceKey& k = faces[i].first;
-        const std::size_t a = faces[i].second, b = faces[i + 1].second;
-        for (int e = 0; e < 3; ++e)
-            arcs.join(edge_slot(m.tets[a], a, k[e], k[(e + 1) % 3]), edge_slot(m.tets[b], b, k[e], k[(e + 1) % 3]));
+    {
+        // The face list goes before the edge list is made.
+        std::vector<std::pair<FaceKey, std::uint32_t>> faces;  // (sorted vertices, tet)
+        faces.reserve(4 * nt);
+        for (std::size_t t = 0; t < nt; ++t)
+            for (int f = 0; f < 4; ++f) {
+                const TetVertices& tv = m.tets[t];
+                FaceKey k{tv[kFaceVertex[f][0]], tv[kFaceVertex[f][1]], tv[kFaceVertex[f][2]]};
+                std::sort(k.begin(), k.end());
+                faces.emplace_back(k, static_cast<std::uint32_t>(t));
+            }
+        std::sort(faces.begin(), faces.end());
+        for (std::size_t i = 0; i + 1 < faces.size(); ++i) {
+            if (faces[i].first != faces[i + 1].first) continue;
+            const FaceKey& k = faces[i].first;
+            const std::size_t a = faces[i].second, b = faces[i + 1].second;
+            for (int e = 0; e < 3; ++e)
+                arcs.join(edge_slot(m.tets[a], a, k[e], k[(e + 1) % 3]), edge_slot(m.tets[b], b, k[e], k[(e + 1) % 3]));
+        }
     }
     std::vector<std::tuple<VertexId, VertexId, int, std::uint32_t>> edges;  // (a < b, arc root, tet)
     edges.reserve(6 * nt);
@@ -117,12 +120,16 @@ int arc_destination(const Comm& c, const FaceLinks& links, const std::vector<std
 long repair_edge_pinches(const Comm& c, MeshPart& part, int passes, double* bytes, std::vector<std::uint8_t>* tags) {
     long moved = 0;
     for (int pass = 0;; ++pass) {
+        // The arcs first: the links (which the migration before has
+        // checked) are made only if some part pinches.
+        const std::vector<std::vector<std::size_t>> arcs = edge_pinched_arcs(part.mesh);
+        if (max(c, static_cast<long long>(arcs.size())) == 0) return moved;
         std::string problem;
         const FaceLinks links = link_faces(c, part, {}, bytes, &problem);
         agree_on_problem(c, problem);
         std::vector<int> destination(part.mesh.tets.size(), c.rank);
         long mine = 0;
-        for (const auto& arc : edge_pinched_arcs(part.mesh)) {
+        for (const auto& arc : arcs) {
             const int d = arc_destination(c, links, arc);
             for (std::size_t t : arc)
                 if (destination[t] == c.rank && d != c.rank) {
