@@ -9,7 +9,9 @@ Runs `remesh improve MESH --threads 1` (the single-process reference, under
 MESH` for each N (one thread per rank, ranks oversubscribed), then prints a
 Markdown table: per-rank CPU seconds (max and sum over ranks), total work
 relative to the single process, peak memory per rank (max) relative to the
-single process's, dihedral range, tets, and per round the interface faces and
+single process's — both the peak resident set and the peak private memory
+(the resident set less the clean shared-library pages, which the machine
+holds once for all its ranks; tools/remesh/process_memory.hpp) — dihedral range, tets, and per round the interface faces and
 bytes sent. The JSON statistics stay in DIR.
 
 --pieces: before each measured run, MESH is cut into N pieces by an
@@ -52,12 +54,14 @@ def main():
     single_json = os.path.join(a.out, f"{name}_single.json")
     if not a.no_single:
         p, wall = run(["/usr/bin/time", "-v", f"{a.build}/tools/remesh", "improve", a.mesh, "-o",
-                       os.path.join(a.out, f"{name}_single.vtu"), "--threads", "1", "-q"] + extra, env)
+                       os.path.join(a.out, f"{name}_single.vtu"), "--threads", "1", "-q", "--stats",
+                       os.path.join(a.out, f"{name}_single_stats.json")] + extra, env)
         cpu = sum(float(re.search(rf"{k} time \(seconds\): ([0-9.]+)", p.stderr).group(1)) for k in ("User", "System"))
         rss = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", p.stderr).group(1)) / 1024
         q, _ = run([f"{a.build}/tools/remesh", "quality", os.path.join(a.out, f"{name}_single.vtu"), "--json"], env)
         qj = json.loads(q.stdout)
-        json.dump({"cpu": cpu, "rss": rss, "wall": wall, "min": qj["min_dihedral"], "max": qj["max_dihedral"],
+        private = json.load(open(os.path.join(a.out, f"{name}_single_stats.json")))["peak_private_mib"]
+        json.dump({"cpu": cpu, "rss": rss, "private": private, "wall": wall, "min": qj["min_dihedral"], "max": qj["max_dihedral"],
                    "tets": qj["tets"]}, open(single_json, "w"))
     s = json.load(open(single_json))
     rows = []
@@ -74,14 +78,15 @@ def main():
         d = json.load(open(stats))
         rows.append((n, d, wall))
     print(f"| N | wall s | CPU s per rank (max) | CPU s total | work / single | peak MiB per rank (max) | "
-          f"memory / single | dihedral | tets | rounds (kept) | interface faces per round | MB sent per round |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+          f"memory / single | private MiB per rank (max) | private / single | dihedral | tets | rounds (kept) | interface faces per round | MB sent per round |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     print(f"| single | {s['wall']:.0f} | {s['cpu']:.0f} | {s['cpu']:.0f} | 1.00 | {s['rss']:.0f} | 1.00 | "
-          f"{s['min']:.2f}-{s['max']:.2f} | {s['tets']} | - | - | - |")
+          f"{s['private']:.0f} | 1.00 | {s['min']:.2f}-{s['max']:.2f} | {s['tets']} | - | - | - |")
     for n, d, wall in rows:
         cpu = d["cpu_seconds"]
         print(f"| {n} | {wall:.0f} | {max(cpu):.0f} | {sum(cpu):.0f} | {sum(cpu) / s['cpu']:.2f} | "
               f"{max(d['peak_rss_mib']):.0f} | {max(d['peak_rss_mib']) / s['rss']:.2f} | "
+              f"{max(d['peak_private_mib']):.0f} | {max(d['peak_private_mib']) / s['private']:.2f} | "
               f"{d['after']['min_dihedral']:.2f}-{d['after']['max_dihedral']:.2f} | {d['after']['tets']} | "
               f"{len(d['rounds'])} ({d.get('kept_round', len(d['rounds']))}) | "
               f"{', '.join(str(r['interface_faces']) for r in d['rounds'])} | "

@@ -13,6 +13,13 @@ rm -f "$out"/run_"$n"*
 "$mpiexec" --oversubscribe --bind-to none -np "$n" "$remesh_mpi" improve "$input" -o "$out/run_$n.vtu" \
     --stats "$out/run_$n.json" "$@"
 "$compare" "$input" "$single" "$out/run_$n.vtu"
+# Every rank reports its memory: the private peak leaves out the libraries' clean pages.
+/usr/bin/python3 - "$out/run_$n.json" "$n" <<'PY'
+import json, sys
+d, n = json.load(open(sys.argv[1])), int(sys.argv[2])
+rss, private = d["peak_rss_mib"], d["peak_private_mib"]
+assert len(rss) == n == len(private) and all(0 < p < r for p, r in zip(private, rss)), (rss, private)
+PY
 # The pieces: read back by the driver (one piece per rank) and gathered.
 "$mpiexec" --oversubscribe --bind-to none -np "$n" "$remesh_mpi" improve "$out/run_$n.vtu" -o "$out/run_${n}_pieces.pvtu" \
     --iterations 1 --no-smoothing --no-edge-removal --no-face-removal --no-contraction --no-insertion -q

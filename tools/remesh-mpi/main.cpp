@@ -7,6 +7,7 @@
 // code: 0, 2 for a bad input or option (on any rank), 1 for an internal error.
 #include "cli.hpp"
 #include "improve_flags.hpp"
+#include "process_memory.hpp"
 
 #include <remesh/distributed.hpp>
 #include <remesh/error.hpp>
@@ -41,12 +42,6 @@ double cpu_seconds() {
            1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-double peak_rss_mib() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: KiB
-}
-
 std::string json_list(const std::vector<double>& v) {
     std::ostringstream o;
     o << std::setprecision(6) << "[";
@@ -55,14 +50,15 @@ std::string json_list(const std::vector<double>& v) {
 }
 
 std::string stats_json(const DistributedResult& r, int ranks, const std::vector<double>& rss,
-                       const std::vector<double>& cpu, double seconds) {
+                       const std::vector<double>& private_mib, const std::vector<double>& cpu, double seconds) {
     std::ostringstream o;
     o << std::setprecision(10) << "{\"ranks\": " << ranks << ", \"seconds\": " << seconds
       << ", \"before\": {\"tets\": " << r.before.tets << ", \"min_dihedral\": " << r.before.min_dihedral_deg
       << ", \"max_dihedral\": " << r.before.max_dihedral_deg << "}, \"after\": {\"tets\": " << r.after.tets
       << ", \"min_dihedral\": " << r.after.min_dihedral_deg << ", \"max_dihedral\": " << r.after.max_dihedral_deg
       << ", \"worst_quality\": " << r.after.worst_quality << "}, \"kept_round\": " << r.kept_round << ", \"stop_reason\": \"" << r.stop_reason
-      << "\", \"peak_rss_mib\": " << json_list(rss) << ", \"cpu_seconds\": " << json_list(cpu) << ", \"rounds\": [";
+      << "\", \"peak_rss_mib\": " << json_list(rss) << ", \"peak_private_mib\": " << json_list(private_mib)
+      << ", \"cpu_seconds\": " << json_list(cpu) << ", \"rounds\": [";
     for (std::size_t i = 0; i < r.rounds.size(); ++i) {
         const DistributedRound& d = r.rounds[i];
         std::vector<double> tets(d.rank_tets.begin(), d.rank_tets.end());
@@ -97,6 +93,7 @@ void add_distributed_flags(CLI::App* sub, DistributedOptions& d) {
 
 // The run on this rank; throws the same DistributedError on every rank.
 int run(const MpiArgs& a, int rank, int ranks) {
+    const MemoryProbe memory;
     DistributedOptions o = a.distributed;
     o.improve = improve_options(a.improve);
     if (has_mesh_options(a.improve))
@@ -113,16 +110,17 @@ int run(const MpiArgs& a, int rank, int ranks) {
     const DistributedResult r = improve_distributed(MPI_COMM_WORLD, part, o, log);
     write_distributed(MPI_COMM_WORLD, a.improve.output, part);
     const double seconds = MPI_Wtime() - t0;
-    std::vector<double> rss(static_cast<std::size_t>(ranks));
-    const double mine = peak_rss_mib();
-    MPI_Gather(&mine, 1, MPI_DOUBLE, rss.data(), 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    std::vector<double> rss(static_cast<std::size_t>(ranks)), private_mib(rss.size());
+    const double my_rss = memory.peak_rss_mib(), my_private = memory.peak_private_mib();
+    MPI_Gather(&my_rss, 1, MPI_DOUBLE, rss.data(), 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    MPI_Gather(&my_private, 1, MPI_DOUBLE, private_mib.data(), 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
     std::vector<double> cpu(static_cast<std::size_t>(ranks));
     const double my_cpu = cpu_seconds();
     MPI_Gather(&my_cpu, 1, MPI_DOUBLE, cpu.data(), 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
     if (rank != 0) return kOk;
     if (!a.improve.stats.empty()) {
         std::ofstream f(a.improve.stats);
-        f << stats_json(r, ranks, rss, cpu, seconds) << "\n";
+        f << stats_json(r, ranks, rss, private_mib, cpu, seconds) << "\n";
         if (!f) throw IoError(a.improve.stats, 0, "cannot write statistics");
     }
     if (!a.improve.quiet)

@@ -2,6 +2,7 @@
 #include "cli.hpp"
 #include "improve_flags.hpp"
 #include "interrupt.hpp"
+#include "process_memory.hpp"
 
 #include <remesh/error.hpp>
 #include <remesh/improve.hpp>
@@ -32,6 +33,15 @@ std::string angles(const QualitySummary& s) {
     return o.str();
 }
 
+// The run's JSON object with the process's peak memory added.
+std::string with_memory(std::string json, const MemoryProbe& memory) {
+    std::ostringstream o;
+    o << std::setprecision(6) << ", \"peak_rss_mib\": " << memory.peak_rss_mib()
+      << ", \"peak_private_mib\": " << memory.peak_private_mib();
+    json.insert(json.rfind('}'), o.str());
+    return json;
+}
+
 }  // namespace
 
 Command register_improve(CLI::App& app) {
@@ -41,6 +51,7 @@ Command register_improve(CLI::App& app) {
     sub->add_option("-o,--output", a->output, "Output mesh (format from the extension)")->required();
     add_improve_flags(sub, *a);
     return {sub, [a]() {
+                const MemoryProbe memory;
                 ImproveOptions o = improve_options(*a);
                 mesh_format(a->output);  // reject a bad output extension before the work
                 TetMesh mesh = load_mesh(a->input, nullptr, a->threads);
@@ -58,7 +69,7 @@ Command register_improve(CLI::App& app) {
                     const std::string tmp = a->stats + ".tmp";
                     {
                         std::ofstream f(tmp);
-                        f << improve_result_to_json(r) << "\n";
+                        f << with_memory(improve_result_to_json(r), memory) << "\n";
                         if (!f) throw IoError(a->stats, 0, "cannot write statistics");
                     }
                     if (std::rename(tmp.c_str(), a->stats.c_str()) != 0) throw IoError(a->stats, 0, "cannot write statistics");
