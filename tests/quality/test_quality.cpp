@@ -6,9 +6,13 @@
 #include <remesh/error.hpp>
 #include <remesh/quality.hpp>
 
+#include "quality/dihedral_range.hpp"
+
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 using namespace remesh;
 
@@ -438,4 +442,41 @@ TEST_CASE("tet_measures agrees with the single-measure functions", "[quality]") 
             for (int e = 0; e < 6; ++e) CHECK(m.dihedral[e] == angles[e]);
         }
     }
+}
+
+TEST_CASE("DihedralRange::contains answers as the atan2 angles do, at the range's ends too", "[quality]") {
+    // The reference: dihedral_angles compared with the range directly.
+    auto reference = [](const Tet& t, double lo, double hi) {
+        const auto a = dihedral_angles(t.p[0], t.p[1], t.p[2], t.p[3]);
+        return *std::min_element(a.begin(), a.end()) >= lo && *std::max_element(a.begin(), a.end()) <= hi;
+    };
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<Tet> tets = {equilateral(),
+                             Tet{{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}},   // 90° and 54.7°
+                             Tet{{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(1, 1, 1)}},   // Kuhn: 45°, 60°, 90°
+                             Tet{{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 1e-9)}},  // sliver
+                             Tet{{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0), Vec3(0, 1, 0)}}};   // a zero-area face
+    for (int i = 0; i < 300; ++i) {
+        Tet t;
+        for (auto& p : t.p) p = Vec3(u(rng), u(rng), u(rng));
+        if (i % 3 == 0) t.p[3] = 0.5 * (t.p[0] + t.p[1]) + 1e-6 * Vec3(u(rng), u(rng), u(rng));  // nearly flat
+        tets.push_back(t);
+    }
+    const QualityOptions opt;
+    long checked = 0;
+    for (const Tet& t : tets) {
+        const auto a = dihedral_angles(t.p[0], t.p[1], t.p[2], t.p[3]);
+        std::vector<double> ends = {0.0, 0.3, 0.5, 1.0, 2.0, 2.6, kPi};
+        for (double x : a)  // exactly at each angle and one ulp either side
+            for (double y : {x, std::nextafter(x, 0.0), std::nextafter(x, 4.0)}) ends.push_back(y);
+        for (double lo : ends)
+            for (double hi : ends) {
+                if (lo > hi) continue;
+                INFO("tet " << checked << " lo " << lo << " hi " << hi);
+                REQUIRE(DihedralRange(lo, hi).contains(opt, t.p[0], t.p[1], t.p[2], t.p[3]) == reference(t, lo, hi));
+                ++checked;
+            }
+    }
+    CHECK(checked > 50000);
 }

@@ -9,6 +9,7 @@
 // Table 2.2 with the sign of V (and of ∇V) flipped.
 #include <remesh/quality.hpp>
 
+#include "quality/dihedral_range.hpp"
 #include "quality/opposite_face.hpp"
 #include "quality/star_kernel.hpp"
 
@@ -298,6 +299,43 @@ std::array<double, 6> dihedral_angles(const QualityOptions& opt, const Vec3& a, 
     if (!opt.tensor) return dihedral_angles(a, b, c, d);
     const auto p = isotropic_image(opt.tensor, a, b, c, d);  // §7.2: angles in isotropic space
     return dihedral_angles(p[0], p[1], p[2], p[3]);
+}
+
+namespace {
+
+// The cosine test of DihedralRange::contains: 1 inside, 0 outside, -1 when
+// only atan2 can tell. cos θ = -n_k.n_l / (|n_k||n_l|) from the normals
+// atan2 uses, so the two differ by a few ulps; a margin of 1e-9 (about 1e-9
+// rad of angle at 30°) leaves every tet it decides on the same side.
+int dihedral_cosines_within(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, double cos_lo, double cos_hi) {
+    constexpr double kMargin = 1e-9;
+    Geometry g;
+    compute_geometry(a, b, c, d, g);
+    bool undecided = false;
+    for (int e = 0; e < 6; ++e) {
+        const int k = kEdgeFaces[e][0], l = kEdgeFaces[e][1];
+        const double aa = 4.0 * g.area[k] * g.area[l];
+        if (!(aa > 0.0)) return -1;  // a degenerate face: atan2's conventions decide
+        const double cosine = -g.n[k].dot(g.n[l]) / aa;
+        if (cosine > cos_lo + kMargin || cosine < cos_hi - kMargin) return 0;  // below lo or above hi
+        if (!(cosine <= cos_lo - kMargin && cosine >= cos_hi + kMargin)) undecided = true;
+    }
+    return undecided ? -1 : 1;
+}
+
+}  // namespace
+
+DihedralRange::DihedralRange(double lo, double hi) : m_lo(lo), m_hi(hi), m_cos_lo(std::cos(lo)), m_cos_hi(std::cos(hi)) {}
+
+bool DihedralRange::contains(const QualityOptions& opt, const Vec3& a, const Vec3& b, const Vec3& c,
+                             const Vec3& d) const {
+    std::array<Vec3, 4> p{a, b, c, d};
+    if (opt.tensor) p = isotropic_image(opt.tensor, a, b, c, d);  // §7.2: angles in isotropic space
+    const int quick = dihedral_cosines_within(p[0], p[1], p[2], p[3], m_cos_lo, m_cos_hi);
+    if (quick >= 0) return quick == 1;
+    const std::array<double, 6> angles = dihedral_angles(p[0], p[1], p[2], p[3]);
+    const auto [mn, mx] = std::minmax_element(angles.begin(), angles.end());
+    return !(*mn < m_lo) && !(*mx > m_hi);
 }
 
 namespace {

@@ -1,6 +1,7 @@
 #include "schedule/goal_region.hpp"
 
 #include "core/parallel_util.hpp"
+#include "quality/dihedral_range.hpp"
 
 #include <remesh/parallel.hpp>
 
@@ -12,7 +13,7 @@ namespace remesh {
 
 std::vector<TetId> tets_missing_angle_goal(const TetMesh& mesh, const QualityOptions& quality, double min_deg,
                                            double max_deg, int threads) {
-    const double lo = min_deg * M_PI / 180.0, hi = max_deg * M_PI / 180.0;
+    const DihedralRange range(min_deg * M_PI / 180.0, max_deg * M_PI / 180.0);
     const long n = mesh.tet_capacity();
     // One flag per slot, each written by one chunk: no dependence on threads.
     std::vector<std::uint8_t> missing(static_cast<std::size_t>(n), 0);
@@ -20,10 +21,8 @@ std::vector<TetId> tets_missing_angle_goal(const TetMesh& mesh, const QualityOpt
         for (long t = begin; t < end; ++t) {
             if (!mesh.tet_alive(static_cast<TetId>(t))) continue;
             const TetVertices& v = mesh.tet(static_cast<TetId>(t));
-            const auto angles =
-                dihedral_angles(quality, mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
-            const auto [mn, mx] = std::minmax_element(angles.begin(), angles.end());
-            missing[static_cast<std::size_t>(t)] = *mn < lo || *mx > hi;
+            missing[static_cast<std::size_t>(t)] =
+                !range.contains(quality, mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2]), mesh.point(v[3]));
         }
     });
     std::vector<TetId> out;
