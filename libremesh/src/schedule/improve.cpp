@@ -520,11 +520,15 @@ private:
         if (m_focus_rings == 0) return tets;
         std::vector<char> in(static_cast<std::size_t>(m_mesh.tet_capacity()), 0);
         for (TetId t : tets) in[static_cast<std::size_t>(t)] = 1;
+        // Each vertex's star is walked once, not once per tet holding it.
+        std::vector<char> walked(static_cast<std::size_t>(m_mesh.vertex_capacity()), 0);
         std::vector<TetId> star, ring = tets;
         for (int k = 0; k < m_focus_rings; ++k) {
             std::vector<TetId> next;
             for (TetId t : ring)
                 for (VertexId v : m_mesh.tet(t)) {
+                    if (walked[static_cast<std::size_t>(v)]) continue;
+                    walked[static_cast<std::size_t>(v)] = 1;
                     m_mesh.vertex_star(v, star);
                     for (TetId u : star)
                         if (!in[static_cast<std::size_t>(u)]) {
