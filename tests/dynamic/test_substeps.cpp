@@ -12,6 +12,7 @@
 #include <remesh/dynamic.hpp>
 #include <remesh/error.hpp>
 #include <remesh/mesh_check.hpp>
+#include <remesh/mesh_io.hpp>
 
 #include <Eigen/Geometry>
 
@@ -273,4 +274,46 @@ TEST_CASE("DynamicMesher: sub-step options are validated", "[dynamic][substeps]"
     REQUIRE_THROWS_WITH(validate_dynamic_options(o), Catch::Contains("min_volume_length"));
     o.advanced.min_volume_length = 1.0;
     REQUIRE_THROWS_AS(validate_dynamic_options(o), OptionError);
+}
+
+TEST_CASE("DynamicMesher: in the hausdorff mode, tets the bounded repair leaves bad are repaired with the bound relaxed",
+          "[dynamic][substeps][hausdorff]") {
+    // Half a turn of cube1k in 10 steps, the low quarter clamped (`remesh
+    // deform --steps 10 --angle 180 --boundary hausdorff --prepare none`):
+    // within ε = 1e-3 the repairs leave tets out of the bounds in three steps,
+    // which then shrink the sub-steps until the cap inverts them. Relaxed,
+    // every step ends in the bounds; a step without a relaxation keeps ε.
+    DynamicOptions o;
+    o.boundary.mode = BoundaryMode::hausdorff;
+    o.boundary.hausdorff = 1e-3;
+    o.check_each_step = true;
+    DynamicMesher mesher(read_mesh(test::data_path("cube1k.node")), o);
+    std::vector<Vec3> rest = mesher.mesh().points;
+    auto twist = [](const Vec3& x, double degrees) {
+        const double w = std::clamp((x.x() - 0.25) / 0.75, 0.0, 1.0);
+        const Vec3 c(x.x(), 0.5, 0.5);
+        return Vec3(c + Eigen::AngleAxisd(w * degrees * M_PI / 180.0, Vec3::UnitX()) * (x - c));
+    };
+    std::vector<std::uint8_t> fixed(rest.size());
+    for (size_t i = 0; i < rest.size(); ++i) fixed[i] = rest[i].x() <= 0.25;
+    mesher.set_fixed(fixed);
+    long relaxed = 0;
+    for (int k = 1; k <= 10; ++k) {
+        INFO("step " << k);
+        std::vector<Vec3> pos(rest.size());
+        for (size_t i = 0; i < rest.size(); ++i) pos[i] = twist(rest[i], 18.0 * k);
+        const StepResult r = mesher.step(pos);
+        REQUIRE(r.stats.inverted_after == 0);
+        REQUIRE(inverted(r.mesh) == 0);
+        REQUIRE(r.stats.bad_tets_after == 0);
+        relaxed += r.stats.bound_relaxed_tets;
+        if (r.stats.bound_relaxed_tets == 0 && r.stats.surface.active)
+            REQUIRE(r.stats.surface.hausdorff() <= r.stats.surface.bound * (1 + 1e-9));
+        // New vertices' rest positions: the twist's exact inverse at them.
+        if (!r.transfer.identity) {
+            rest.resize(r.mesh.points.size());
+            for (size_t i = 0; i < rest.size(); ++i) rest[i] = twist(r.mesh.points[i], -18.0 * k);
+        }
+    }
+    REQUIRE(relaxed > 0);  // the motion exercises the relaxation
 }

@@ -194,6 +194,7 @@ int run_deform(const DeformArgs& a) {
     double worst_min = 180, worst_max = 0, seconds = 0;
     long failed = 0, inverted_steps = 0, substeps = 0, first_inverted = 0, most_inverted = 0;
     double worst_surface_ratio = 0;  // hausdorff mode: measured distance / bound, worst repair
+    long relaxed_steps = 0, relaxed_tets = 0;  // hausdorff mode: StepStats::bound_relaxed_tets
     StepResult last;
     // The clamped vertices are the input's vertices in the clamped region,
     // fixed once: the mesher carries the flags through its steps, and the
@@ -231,6 +232,7 @@ int run_deform(const DeformArgs& a) {
         substeps += st.substeps;
         if (st.surface.active && st.surface.bound > 0)
             worst_surface_ratio = std::max(worst_surface_ratio, st.surface.hausdorff() / st.surface.bound);
+        if (st.bound_relaxed_tets > 0) ++relaxed_steps, relaxed_tets += st.bound_relaxed_tets;
         if (st.inverted_after > 0) {
             ++inverted_steps;
             if (!first_inverted) first_inverted = k;
@@ -260,7 +262,11 @@ int run_deform(const DeformArgs& a) {
                   << seconds << " s remeshing\n";
         if (opt.boundary.mode == BoundaryMode::hausdorff)
             std::cout << "surface: worst measured two-sided distance of a repair " << std::setprecision(3)
-                      << worst_surface_ratio << " x its bound\n";
+                      << worst_surface_ratio << " x its bound"
+                      << (relaxed_steps ? "; bound relaxed in " + std::to_string(relaxed_steps) + " steps for " +
+                                              std::to_string(relaxed_tets) + " tets it left out of the quality bounds"
+                                        : std::string())
+                      << "\n";
         std::cout << "wrote " << (out / "steps.csv").string();
         if (!a.no_vtu) std::cout << " and " << (out / "deform.pvd").string() << " (" << frames.size() << " frames)";
         std::cout << "\n";

@@ -92,6 +92,7 @@ py::dict stats_dict(const StepStats& s) {
         surface["hausdorff"] = s.surface.hausdorff();
         surface["volume_change"] = s.surface.volume_change();
         surface["feature_edges"] = s.surface.feature_edges;
+        surface["bound_relaxed_tets"] = s.bound_relaxed_tets;
         d["surface"] = surface;
     }
     return d;

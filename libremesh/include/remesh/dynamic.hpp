@@ -221,9 +221,16 @@ struct StepStats {
         double repair = 0.0;    ///< the repair itself
         double output = 0.0;    ///< numbering, transfer maps, the result mesh
     } times;
-    /// Hausdorff boundary mode: the last repair's surface against the surface
-    /// at its start (inactive if no repair ran).
+    /// Hausdorff boundary mode: the surface of the step's repair (of its
+    /// sub-steps, the one farthest relative to its bound) against the surface
+    /// at that repair's start (inactive if no repair ran).
     SurfaceReport surface;
+    /// Hausdorff boundary mode: tets that the repairs within the bound left
+    /// out of the quality bounds, summed over the sub-steps, and repaired
+    /// again with the surface free as in the quadric mode (an inverted tet is
+    /// never kept to honour the bound). Non-zero: the surface may lie beyond
+    /// ε there (`surface` holds the measured distance).
+    long bound_relaxed_tets = 0;
 };
 
 /// Everything a step returns.

@@ -251,11 +251,19 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
             }
     }
 
-    OpContext context(OpStatistics& stats) const {
-        OpContext ctx = operation_context(opt.quality, effective_boundary(opt.boundary), opt.parallel.threads);
+    /// The repair's boundary mode: the options', or the quadric mode when a
+    /// hausdorff-mode repair is relaxed (relax_bound).
+    BoundaryOptions repair_boundary(bool relaxed) const {
+        BoundaryOptions b = effective_boundary(opt.boundary);
+        if (relaxed) b.mode = BoundaryMode::quadric;
+        return b;
+    }
+
+    OpContext context(OpStatistics& stats, bool relaxed = false) const {
+        OpContext ctx = operation_context(opt.quality, repair_boundary(relaxed), opt.parallel.threads);
         ctx.stats = &stats;
         ctx.logger = &log;
-        if (surface) ctx.surface_bound = surface->bound();
+        if (surface && !relaxed) ctx.surface_bound = surface->bound();
         // A tet between four fixed vertices (a clamped region) can only be
         // repaired by flips — never by smoothing — and not at all under
         // keep_fixed_tets: none may be created outside the bounds.
@@ -274,13 +282,13 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
         return ctx;
     }
 
-    DynamicScheduleOptions schedule_options() const {
+    DynamicScheduleOptions schedule_options(bool relaxed = false) const {
         // Cavities may swallow free vertices (they leave the mesh, as in the
         // static schedule); a cavity that would swallow a fixed vertex is refused by
         // the protection of fixed vertices (TetMesh internals: set_protect_fixed).
         DynamicScheduleOptions s;
         s.bound = bound;
-        s.passes = pass_settings(effective_boundary(opt.boundary), opt.operations);
+        s.passes = pass_settings(repair_boundary(relaxed), opt.operations);
         s.max_rounds = opt.advanced.max_rounds;
         s.max_tets = static_cast<long>(std::ceil(opt.advanced.max_tet_growth * step_start_tets));
         s.work_budget = std::max(0L, step_work_budget() - step_work);
@@ -294,7 +302,7 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
 
     /// `bad_tets`: the bad tets at the repair's start (the scan's), which
     /// spares the first sweep a whole-mesh pass.
-    long repair(OpStatistics& stats, const std::vector<TetId>& bad_tets) {
+    long repair(OpStatistics& stats, const std::vector<TetId>& bad_tets, bool relaxed = false) {
         if (opt.schedule == DynamicSchedule::static_until_bounds) {
             ImproveOptions io;
             io.quality = opt.quality;
@@ -310,7 +318,7 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
             for (const auto& c : r.operations) ops += c.successes;
             return ops;
         }
-        const OpContext ctx = context(stats);
+        const OpContext ctx = context(stats, relaxed);
         const bool speculative = uses_speculative_rounds(opt.parallel.scheduling, mesh.num_tets(), opt.parallel.speculative_min_tets);
         // Listing 8.1 visits each bad tet once; a repair in its
         // neighbourhood can turn a tet it failed on repairable (or make a
@@ -318,7 +326,7 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
         DynamicScheduleResult r;
         long previous_bad = -1;
         for (int sweep = 0; sweep < kRepairSweeps; ++sweep) {
-            r = dynamic_improve_mesh(mesh, schedule_options(), ctx, speculative ? &rounds : nullptr,
+            r = dynamic_improve_mesh(mesh, schedule_options(relaxed), ctx, speculative ? &rounds : nullptr,
                                      sweep == 0 ? &bad_tets : nullptr);
             step_work += r.work;
             if (previous_bad >= 0 && r.bad_before >= previous_bad) break;
@@ -338,12 +346,41 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
         return ops;
     }
 
+    /// Hausdorff mode: the tets a repair within the bound left out of the
+    /// quality bounds are repaired again with the surface free to move as
+    /// in the quadric mode (the dynamic default). Left bad, such a tet
+    /// shrinks every following sub-step until the sub-step cap forces the
+    /// motion through and inverts it (a twist of bunny_q at ε = 1e-3: 15 of
+    /// 90 steps ended with inverted tets); an inverted tet is never an
+    /// acceptable result, a surface beyond ε is reported (the measured
+    /// distance in SurfaceReport, StepStats::bound_relaxed_tets). The
+    /// relaxed repair has a work budget of its own, max_step_work again:
+    /// the bounded one has often spent the step's. Returns its operations.
+    long relax_bound(OpStatistics& stats, const Scan& before, const Checkpoint& cp, long& relaxed_tets) {
+        const Scan now = rescan(mesh, bound, before, mesh.changes_since(cp));
+        if (now.bad == 0) return 0;
+        relaxed_tets += now.bad;
+        const long bounded_work = step_work;
+        step_work = 0;
+        const long ops_before = [&] {
+            long n = 0;
+            for (const auto& c : stats.ops) n += c.successes;
+            return n;
+        }();
+        const long ops = repair(stats, now.bad_tets, /*relaxed=*/true) - ops_before;
+        step_work += bounded_work;
+        log.info("hausdorff bound relaxed: " + std::to_string(now.bad) +
+                 " tets out of bounds after the bounded repair, repaired with the surface free");
+        return ops;
+    }
+
     /// What one repair at the current positions did.
     struct Substep {
         Scan before, after;
         RemeshedRegion region;
         long operations = 0;
         SurfaceReport surface;  // hausdorff mode: against the surface at the repair's start
+        long relaxed_tets = 0;  // hausdorff mode: bad tets repaired with the bound relaxed (relax_bound)
         StepStats::Times times;
     };
 
@@ -384,6 +421,7 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
             bool repaired = true;
             try {
                 s.operations = repair(stats, s.before.bad_tets);
+                if (surface) s.operations += relax_bound(stats, s.before, cp, s.relaxed_tets);
             } catch (const std::logic_error& e) {
                 // The operations assume a valid mesh; around tets the caller
                 // inverted they can meet configurations they cannot handle.
@@ -533,7 +571,10 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
             PhaseTimer output_timer(st.times.output);
             st.substeps = sub;
             st.operations += s.operations;
-            if (s.surface.active) st.surface = s.surface;
+            st.bound_relaxed_tets += s.relaxed_tets;
+            // The sub-step whose surface went farthest, relative to its bound.
+            auto ratio = [](const SurfaceReport& r) { return r.bound > 0 ? r.hausdorff() / r.bound : 0.0; };
+            if (s.surface.active && (!st.surface.active || ratio(s.surface) > ratio(st.surface))) st.surface = s.surface;
             if (sub == 1) {
                 st.bad_tets_before = s.before.bad;
                 st.inverted_before = s.before.inverted;
