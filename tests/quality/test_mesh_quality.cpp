@@ -3,6 +3,7 @@
 
 #include "support/test_support.hpp"
 
+#include <remesh/mesh_io.hpp>
 #include <remesh/mesh_quality.hpp>
 #include <remesh/predicates.hpp>
 #include <remesh/tet_mesh.hpp>
@@ -325,4 +326,28 @@ TEST_CASE("summary_to_json with the options names the tensor", "[quality]") {
     const std::string json = summary_to_json(summarize_quality(mesh, aniso), aniso);
     CHECK(json.back() == '}');
     CHECK(json.find(", \"tensor\": \"say \\\"x\\\\3\\\"\"}") != std::string::npos);
+}
+
+TEST_CASE("summarize_quality of a MeshData equals that of its TetMesh", "[quality]") {
+    for (const char* name : {"cube1k.node", "rand1.node"}) {
+        INFO(name);
+        MeshData data = read_mesh(test::data_path(name));
+        TetMesh mesh = TetMesh::from_data(data);
+        data = mesh.to_data();  // positively oriented, as the MeshData overload requires for equality
+        const QualitySummary a = summarize_quality(mesh), b = summarize_quality(data);
+        CHECK(a.tets == b.tets);
+        CHECK(a.vertices == b.vertices);
+        CHECK(a.inverted == b.inverted);
+        CHECK(a.min_dihedral_deg == b.min_dihedral_deg);
+        CHECK(a.max_dihedral_deg == b.max_dihedral_deg);
+        CHECK(a.worst_biased_min_sine == b.worst_biased_min_sine);
+        CHECK(a.worst_radius_ratio == b.worst_radius_ratio);
+        CHECK(a.volume == b.volume);
+        CHECK(a.dihedral_histogram == b.dihedral_histogram);
+        CHECK(a.thresholded_means == b.thresholded_means);
+    }
+    // A tet listed inside out counts as inverted (from_data would reorient it).
+    MeshData flipped = TetMesh::from_data(read_mesh(test::data_path("cube1k.node"))).to_data();
+    std::swap(flipped.tets[0][0], flipped.tets[0][1]);
+    CHECK(summarize_quality(flipped).inverted == 1);
 }

@@ -64,7 +64,8 @@ REMESH_API ImproveResult improve_part(MeshPart& part, const ImproveOptions& opti
 /// @throws InvalidMeshError as TetMesh::from_data.
 REMESH_API TetMesh part_tet_mesh(const MeshPart& part, int threads = 0);
 
-/// The quality of the part's tets (summarize_quality; all zero without tets).
+/// The quality of the part's tets (summarize_quality of part.mesh; all zero
+/// without tets).
 REMESH_API QualitySummary part_quality(const MeshPart& part, const QualityOptions& quality = {}, int threads = 0);
 
 }  // namespace remesh

@@ -45,6 +45,12 @@ struct QualitySummary {
 /// of threads; @p threads as in parallel.hpp, 0 = OpenMP's default).
 REMESH_API QualitySummary summarize_quality(const TetMesh& mesh, const QualityOptions& opt = {}, int threads = 0);
 
+/// @brief The same summary of every tet of @p mesh, as listed (a tet listed
+/// with non-positive orientation counts as inverted; `vertices` counts the
+/// points some tet uses), without building a TetMesh: equal to the summary
+/// of TetMesh::from_data(mesh) when every tet is positively oriented.
+REMESH_API QualitySummary summarize_quality(const MeshData& mesh, const QualityOptions& opt = {}, int threads = 0);
+
 /// @brief Quality of every tet under @p opt, indexed by tet handle
 /// (size tet_capacity()); dead slots hold +infinity. @p threads as in parallel.hpp.
 REMESH_API std::vector<double> tet_qualities(const TetMesh& mesh, const QualityOptions& opt, int threads = 0);

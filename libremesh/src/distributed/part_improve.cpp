@@ -201,7 +201,9 @@ TetMesh part_tet_mesh(const MeshPart& part, int threads) {
 
 QualitySummary part_quality(const MeshPart& part, const QualityOptions& quality, int threads) {
     if (part.mesh.tets.empty()) return {};
-    return summarize_quality(part_tet_mesh(part, threads), quality, threads);
+    // Straight from the part's arrays: a TetMesh of it would cost more than
+    // the part itself, at what was a rank's peak between improvements.
+    return summarize_quality(part.mesh, quality, threads);
 }
 
 }  // namespace remesh

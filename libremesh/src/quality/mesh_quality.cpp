@@ -93,7 +93,21 @@ void write_double(std::ostringstream& os, double x) {
 
 }  // namespace
 
-QualitySummary summarize_quality(const TetMesh& mesh, const QualityOptions& opt, int requested_threads) {
+namespace {
+
+// A MeshData read as summarize_impl reads a TetMesh: every tet and vertex alive.
+struct MeshDataView {
+    const MeshData& data;
+    int tet_capacity() const { return static_cast<int>(data.tets.size()); }
+    int vertex_capacity() const { return static_cast<int>(data.points.size()); }
+    bool tet_alive(TetId) const { return true; }
+    bool vertex_alive(VertexId) const { return true; }
+    const TetVertices& tet(TetId t) const { return data.tets[static_cast<std::size_t>(t)]; }
+    const Vec3& point(VertexId v) const { return data.points[static_cast<std::size_t>(v)]; }
+};
+
+template <class Mesh>
+QualitySummary summarize_impl(const Mesh& mesh, const QualityOptions& opt, int requested_threads) {
     const int capacity = mesh.tet_capacity();
     const int nchunks = (capacity + kChunk - 1) / kChunk;
     const std::array<double, 7> thresholds = thresholded_mean_thresholds(opt.measure);
@@ -214,6 +228,16 @@ QualitySummary summarize_quality(const TetMesh& mesh, const QualityOptions& opt,
             s.thresholded_means[i] = thresholds[i] - total.threshold_deficits[i] / static_cast<double>(total.tets);
     }
     return s;
+}
+
+}  // namespace
+
+QualitySummary summarize_quality(const TetMesh& mesh, const QualityOptions& opt, int threads) {
+    return summarize_impl(mesh, opt, threads);
+}
+
+QualitySummary summarize_quality(const MeshData& mesh, const QualityOptions& opt, int threads) {
+    return summarize_impl(MeshDataView{mesh}, opt, threads);
 }
 
 std::vector<double> tet_qualities(const TetMesh& mesh, const QualityOptions& opt, int threads) {

@@ -47,25 +47,37 @@ void validate(const DistributedOptions& o) {
 // Partition (band-weighted unless `band` is empty) and migrate; returns the
 // tets that changed rank (global) and adds the bytes sent to *bytes.
 long repartition(const mpi::Comm& c, MeshPart& part, const std::vector<std::uint8_t>& band,
-                 const DistributedOptions& o, double* bytes, std::vector<std::uint8_t>* tags) {
+                 const DistributedOptions& o, double* bytes, std::vector<std::uint8_t>* tags, const Logger& log) {
+    // Phases (remesh-mpi --verbose prints them): where a round's time and
+    // a rank's memory go between its improvements.
+    auto phase = [&, t0 = std::chrono::steady_clock::now()](const std::string& what) {
+        log.info("repartition: " + what + " after " +
+                  std::to_string(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) + " s");
+    };
     std::string problem;
     std::vector<int> parts;
     {
         // The links go before the migration, which links the new parts
         // again: two sets at once made the rank's peak (armadillo_large,
         // N = 4).
-        const mpi::FaceLinks links = mpi::link_faces(c, part, band, bytes, &problem);
+        mpi::FaceLinks links = mpi::link_faces(c, part, band, bytes, &problem);
         mpi::agree_on_problem(c, problem);
-        parts = mpi::partition_tets(c, links, part.mesh.tets.size(), band, o.band_weight, o.imbalance, &problem);
+        phase("faces linked");
+        parts = mpi::partition_tets(c, std::move(links), part.mesh.tets.size(), band, o.band_weight, o.imbalance,
+                                    &problem);
     }
     mpi::agree_on_problem(c, problem);
+    phase("partitioned");
     const std::vector<int> destination = mpi::parts_to_ranks(c, parts);
     long moved = 0;
     for (int d : destination) moved += d != c.rank;
     *bytes += mpi::migrate_tagged(c, part, destination, tags);
+    phase("migrated");
     // Parts must not pinch along an edge (pinch_repair.hpp); pinched
     // vertices are improve_part's business.
-    return static_cast<long>(mpi::sum(c, static_cast<long long>(moved))) + mpi::repair_edge_pinches(c, part, 20, bytes, tags);
+    const long repaired = mpi::repair_edge_pinches(c, part, 20, bytes, tags);
+    phase("edge pinches repaired");
+    return static_cast<long>(mpi::sum(c, static_cast<long long>(moved))) + repaired;
 }
 
 // keep_best_round's order: the worst quality first (ties within min_gain),
@@ -91,7 +103,7 @@ DistributedResult improve_distributed(MPI_Comm comm, MeshPart& part, const Distr
     double bytes = 0;
     auto t0 = std::chrono::steady_clock::now();
     std::vector<std::uint8_t> tags;  // per point: a vertex of the interfaces the last round froze
-    long moved = repartition(c, part, {}, o, &bytes, nullptr);
+    long moved = repartition(c, part, {}, o, &bytes, nullptr, log);
     // After the first partition: the input's own distribution may pinch.
     // The schedule's size-based choices (automatic speculative passes, the
     // resize escape) are each part's, made from its own size: deterministic
@@ -141,7 +153,7 @@ DistributedResult improve_distributed(MPI_Comm comm, MeshPart& part, const Distr
             tags.assign(part.mesh.points.size(), 0);
             for (const auto& f : part.interface_faces)
                 for (VertexId v : f) tags[static_cast<std::size_t>(v)] = 1;
-            moved = repartition(c, part, mpi::interface_band(part, o.band_layers), o, &bytes, &tags);
+            moved = repartition(c, part, mpi::interface_band(part, o.band_layers), o, &bytes, &tags, log);
         }
         r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         t0 = std::chrono::steady_clock::now();

@@ -20,7 +20,12 @@ struct DualGraph {
 
 DualGraph dual_graph(const FaceLinks& links, std::size_t tets, const std::vector<std::uint8_t>& band, int heavy) {
     DualGraph g;
+    const auto edges = static_cast<std::size_t>(
+        std::count_if(links.neighbor.begin(), links.neighbor.begin() + static_cast<std::ptrdiff_t>(4 * tets),
+                      [](long long n) { return n >= 0; }));
     g.vert.reserve(tets + 1);
+    g.edge.reserve(edges);  // exactly: no growth slack at the peak
+    g.weight.reserve(edges);
     g.vert.push_back(0);
     for (std::size_t t = 0; t < tets; ++t) {
         for (std::size_t s = 4 * t; s < 4 * t + 4; ++s) {
@@ -36,12 +41,17 @@ DualGraph dual_graph(const FaceLinks& links, std::size_t tets, const std::vector
 
 }  // namespace
 
-std::vector<int> partition_tets(const Comm& c, const FaceLinks& links, std::size_t tets,
+std::vector<int> partition_tets(const Comm& c, FaceLinks links, std::size_t tets,
                                 const std::vector<std::uint8_t>& band, int heavy, double imbalance,
                                 std::string* problem) {
     std::vector<int> parts(tets, 0);
     if (c.size == 1) return parts;
     DualGraph g = dual_graph(links, tets, band, heavy);
+    links = FaceLinks{};  // 52 bytes per tet, not needed by PT-Scotch
+    // Without a band (the first partition) every edge weighs 1: PT-Scotch's
+    // default, and no copy of the weights inside it.
+    const bool unit = std::all_of(g.weight.begin(), g.weight.end(), [](SCOTCH_Num w) { return w == 1; });
+    if (unit) g.weight = {};
     std::vector<SCOTCH_Num> result(std::max<std::size_t>(tets, 1), 0);
     // A context of one thread with a fixed seed: PT-Scotch otherwise seeds
     // its generator from the clock and partitions differently every run...
@@ -62,7 +72,7 @@ std::vector<int> partition_tets(const Comm& c, const FaceLinks& links, std::size
         const auto n = static_cast<SCOTCH_Num>(tets);
         const auto m = static_cast<SCOTCH_Num>(g.edge.size());
         rc = SCOTCH_dgraphBuild(&graph, 0, n, n, g.vert.data(), g.vert.data() + 1, nullptr, nullptr, m, m,
-                                g.edge.data(), nullptr, g.weight.data());
+                                g.edge.data(), nullptr, unit ? nullptr : g.weight.data());
         if (rc == 0) rc = SCOTCH_dgraphInit(&bound, c.comm);
         if (rc == 0) rc = SCOTCH_contextBindDgraph(&context, &graph, &bound);
         if (rc == 0) rc = SCOTCH_stratDgraphMapBuild(&strat, SCOTCH_STRATQUALITY, c.size, c.size, imbalance);

@@ -16,8 +16,9 @@ namespace remesh::mpi {
 /// A part in [0, N) per local tet. Dual-graph edges (shared faces) weigh
 /// `heavy` when either tet has its `band` flag (set here or across the
 /// face, FaceLinks::neighbor_flag), else 1. Collective; errors of the
-/// partitioner go to *problem.
-std::vector<int> partition_tets(const Comm& c, const FaceLinks& links, std::size_t tets,
+/// partitioner go to *problem. The links are freed once the graph is
+/// built: PT-Scotch's own copies of it set a rank's peak memory.
+std::vector<int> partition_tets(const Comm& c, FaceLinks links, std::size_t tets,
                                 const std::vector<std::uint8_t>& band, int heavy, double imbalance,
                                 std::string* problem);
 
