@@ -55,6 +55,29 @@ std::string tet_name(TetId t, const TetVertices& v) {
 
 // ---------------------------------------------------------------- build ----
 
+namespace {
+
+// The first pair of tets with the same vertex set, in the order of (sorted
+// vertices, handle): a total order, so the pair reported is unique.
+void throw_if_duplicate_tets(const TetMesh& m, const MeshData& data, int nt) {
+    const long ntets = m.tet_capacity();
+    std::vector<std::pair<TetVertices, TetId>> sorted(static_cast<std::size_t>(ntets));
+    par::for_chunks(ntets, nt, [&](long begin, long end, long) {
+        for (long t = begin; t < end; ++t) {
+            sorted[t] = {m.tet(static_cast<TetId>(t)), static_cast<TetId>(t)};
+            std::sort(sorted[t].first.begin(), sorted[t].first.end());
+        }
+    });
+    par::sort(sorted, std::less<>(), nt);
+    const long n = static_cast<long>(sorted.size());
+    const long i = 1 + par::first_index(n - 1, nt, [&](long k) { return sorted[k + 1].first == sorted[k].first; });
+    if (i < n)
+        throw InvalidMeshError("duplicate tets " + tet_name(sorted[i - 1].second, data.tets[sorted[i - 1].second]) +
+                               " and " + tet_name(sorted[i].second, data.tets[sorted[i].second]));
+}
+
+}  // namespace
+
 TetMesh TetMesh::from_data(const MeshData& data, BuildReport* report, int threads) {
     BuildReport local;
     BuildReport& rep = report ? *report : local;
@@ -129,25 +152,16 @@ TetMesh TetMesh::from_data(const MeshData& data, BuildReport* report, int thread
         }
     }
     for (long f : flipped) rep.reoriented_tets += f;
-    // Duplicates first: they would otherwise surface as faces shared by 3+ tets.
-    // (sorted vertices, handle) is a total order: the sorted list, and so the
-    // first duplicate pair reported, is unique.
-    {
-        std::vector<std::pair<TetVertices, TetId>> sorted(m.m_tets.size());
-        par::for_chunks(ntets, nt, [&](long begin, long end, long) {
-            for (long t = begin; t < end; ++t) {
-                sorted[t] = {m.m_tets[t].v, static_cast<TetId>(t)};
-                std::sort(sorted[t].first.begin(), sorted[t].first.end());
-            }
-        });
-        par::sort(sorted, std::less<>(), nt);
-        const long n = static_cast<long>(sorted.size());
-        const long i = 1 + par::first_index(n - 1, nt, [&](long k) { return sorted[k + 1].first == sorted[k].first; });
-        if (i < n)
-            throw InvalidMeshError("duplicate tets " + tet_name(sorted[i - 1].second, data.tets[sorted[i - 1].second]) +
-                                   " and " + tet_name(sorted[i].second, data.tets[sorted[i].second]));
+    // Duplicate tets are reported as such, before any other problem of the
+    // adjacency (they would otherwise surface as faces shared by 3+ tets).
+    // A duplicate always makes build_adjacency fail, so the search for them
+    // runs only then, not on every valid mesh.
+    try {
+        m.build_adjacency(nt);
+    } catch (const InvalidMeshError&) {
+        throw_if_duplicate_tets(m, data, nt);
+        throw;
     }
-    m.build_adjacency(nt);
 
     // Boundary face markers from the file.
     if (!data.faces.empty()) {

@@ -305,18 +305,22 @@ namespace {
 
 // The cosine test of DihedralRange::contains: 1 inside, 0 outside, -1 when
 // only atan2 can tell. cos θ = -n_k.n_l / (|n_k||n_l|) from the normals
-// atan2 uses, so the two differ by a few ulps; a margin of 1e-9 (about 1e-9
+// atan2 uses (4 A_k A_l = |n_k||n_l| up to rounding), so the two differ by a
+// few ulps; a margin of 1e-9 (about 1e-9
 // rad of angle at 30°) leaves every tet it decides on the same side.
 int dihedral_cosines_within(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, double cos_lo, double cos_hi) {
     constexpr double kMargin = 1e-9;
-    Geometry g;
-    compute_geometry(a, b, c, d, g);
+    // The outward normals of compute_geometry (kFaceVertex order), and only
+    // them: edge lengths and volume are not needed here.
+    const Vec3 e01 = b - a, e02 = c - a, e03 = d - a, e12 = c - b, e13 = d - b;
+    const Vec3 n[4] = {e12.cross(e13), e03.cross(e02), e01.cross(e03), e02.cross(e01)};
+    const double len[4] = {n[0].norm(), n[1].norm(), n[2].norm(), n[3].norm()};
     bool undecided = false;
     for (int e = 0; e < 6; ++e) {
         const int k = kEdgeFaces[e][0], l = kEdgeFaces[e][1];
-        const double aa = 4.0 * g.area[k] * g.area[l];
+        const double aa = len[k] * len[l];
         if (!(aa > 0.0)) return -1;  // a degenerate face: atan2's conventions decide
-        const double cosine = -g.n[k].dot(g.n[l]) / aa;
+        const double cosine = -n[k].dot(n[l]) / aa;
         if (cosine > cos_lo + kMargin || cosine < cos_hi - kMargin) return 0;  // below lo or above hi
         if (!(cosine <= cos_lo - kMargin && cosine >= cos_hi + kMargin)) undecided = true;
     }
