@@ -16,8 +16,9 @@ assert b["min_dihedral"] > a["min_dihedral"] + 10 and b["max_dihedral"] < a["max
 assert abs(b["volume"] - a["volume"]) <= 1e-10 * a["volume"], "volume changed"
 assert s["quality_regressions"] == 0 and s["passes"], "bad stats"
 assert abs(s["after"]["min_dihedral"] - b["min_dihedral"]) < 1e-9, "stats disagree with the written mesh"
-# The process's memory: the private peak leaves out the libraries' clean pages.
-assert 0 < s["peak_private_mib"] < s["peak_rss_mib"], "bad memory figures"
+# The process's memory: the private peak leaves out the libraries' clean pages
+# (equal to the resident peak where /proc/self/smaps_rollup is missing).
+assert 0 < s["peak_private_mib"] <= s["peak_rss_mib"], "bad memory figures"
 print("ok   improve rand1: %.2f-%.2f -> %.2f-%.2f" % (a["min_dihedral"], a["max_dihedral"], b["min_dihedral"], b["max_dihedral"]))
 PY
 # --seed: the same seed writes the same file; another seed another (valid) mesh.

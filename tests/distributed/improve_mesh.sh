@@ -18,7 +18,7 @@ rm -f "$out"/run_"$n"*
 import json, sys
 d, n = json.load(open(sys.argv[1])), int(sys.argv[2])
 rss, private = d["peak_rss_mib"], d["peak_private_mib"]
-assert len(rss) == n == len(private) and all(0 < p < r for p, r in zip(private, rss)), (rss, private)
+assert len(rss) == n == len(private) and all(0 < p <= r for p, r in zip(private, rss)), (rss, private)
 PY
 # The pieces: read back by the driver (one piece per rank) and gathered.
 "$mpiexec" --oversubscribe --bind-to none -np "$n" "$remesh_mpi" improve "$out/run_$n.vtu" -o "$out/run_${n}_pieces.pvtu" \
