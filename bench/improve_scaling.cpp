@@ -15,17 +15,29 @@
 // commit phases + syncs = serial work; with the rest of the wall time, also
 // serial, they bound the speed-up independently of the machine's load). With
 // --output the improved mesh is written (cmp the files of two runs).
+//
+// From a run at one thread it also projects the wall time at 2-16 threads,
+// pass by pass (every debug line is one pass in rounds): the commit phases
+// and the rest stay serial, and a round's tests are shared among N threads
+// in whole tests, so a round of k tests takes ceil(k / N) / k of its
+// one-thread test time (k = the pass's tests per round on average). It
+// ignores what more threads add (syncing more copies, memory bandwidth, the
+// spread of test durations within a round), so it bounds the speed-up from
+// above; the 2-thread run measured against its projection says how close.
 #include "bench_support.hpp"
 
 #include <remesh/improve.hpp>
 #include <remesh/mesh_io.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -70,6 +82,10 @@ int main(int argc, char** argv) {
     const double c0 = cpu_seconds();
     double test_s = 0, serial_s = 0;
     long rounds_run = 0, deferrals = 0, helper = 0, replayed = 0, reruns = 0;
+    struct PassInRounds {
+        double tests_per_round, test_seconds;
+    };
+    std::vector<PassInRounds> in_rounds;
     const remesh::Logger log(
         [&](remesh::LogLevel, const std::string& m) {
             long c = 0, rr = 0, d = 0, h = 0, rp = 0, rx = 0;
@@ -86,6 +102,7 @@ int main(int argc, char** argv) {
                 serial_s += b;
                 rounds_run += rr;
                 deferrals += d;
+                if (rr > 0) in_rounds.push_back({static_cast<double>(c + d) / static_cast<double>(rr), a});
             }
         },
         remesh::LogLevel::debug);
@@ -100,6 +117,18 @@ int main(int argc, char** argv) {
                 "commit+sync %.2f s, rest %.2f s\n",
                 rounds_run, deferrals, helper, test_s, serial_s, wall - test_s - serial_s);
     std::printf("commits of successful tests: %ld replayed, %ld re-run\n", replayed, reruns);
+    if (threads == 1) {
+        const double serial = wall - test_s;  // commit phases, syncs and everything outside the rounds
+        std::printf("serial fraction %.3f (%zu passes in rounds); projected wall (speed-up):", serial / wall,
+                    in_rounds.size());
+        for (int n : {2, 4, 8, 16}) {
+            double t = serial;
+            for (const PassInRounds& p : in_rounds)
+                t += p.test_seconds * std::ceil(p.tests_per_round / n) / std::max(1.0, p.tests_per_round);
+            std::printf("  %d: %.1f s (%.2fx)", n, t, wall / t);
+        }
+        std::printf("\n");
+    }
     std::printf("tets %ld -> %ld  dihedral %.2f/%.2f -> %.2f/%.2f\n", static_cast<long>(r.before.tets),
                 static_cast<long>(r.after.tets), r.before.min_dihedral_deg, r.before.max_dihedral_deg,
                 r.after.min_dihedral_deg, r.after.max_dihedral_deg);
