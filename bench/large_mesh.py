@@ -24,6 +24,8 @@ import argparse, json, os, subprocess, sys, tempfile
 here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.dirname(here)
 shared_meshes = os.path.normpath(os.path.join(root, "..", "shared", "meshes"))
+sys.path.insert(0, here)
+from improve_corpus import ours as quality  # noqa: E402  (remesh quality --json)
 
 
 def measure(cmd):
@@ -34,11 +36,6 @@ def measure(cmd):
     if code != 0:
         sys.exit("large_mesh.py: %s exited with %d" % (" ".join(cmd), code))
     return ru.ru_utime + ru.ru_stime, ru.ru_maxrss / 1024.0
-
-
-def quality(remesh, path):
-    out = subprocess.run([remesh, "quality", "--json", path], capture_output=True, text=True, check=True).stdout
-    return json.loads(out)
 
 
 def main():
