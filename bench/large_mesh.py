@@ -24,18 +24,17 @@ import argparse, json, os, subprocess, sys, tempfile
 here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.dirname(here)
 shared_meshes = os.path.normpath(os.path.join(root, "..", "shared", "meshes"))
-sys.path.insert(0, here)
-from improve_corpus import ours as quality  # noqa: E402  (remesh quality --json)
 
 
 def measure(cmd):
-    """Runs cmd; returns (cpu seconds, peak resident MiB). Fails loudly."""
-    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL)
+    """Runs cmd; returns (cpu seconds, peak resident MiB, stdout). Fails loudly."""
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True)
+    out = p.stdout.read()
     _, status, ru = os.wait4(p.pid, 0)
     code = os.waitstatus_to_exitcode(status)
     if code != 0:
         sys.exit("large_mesh.py: %s exited with %d" % (" ".join(cmd), code))
-    return ru.ru_utime + ru.ru_stime, ru.ru_maxrss / 1024.0
+    return ru.ru_utime + ru.ru_stime, ru.ru_maxrss / 1024.0, out
 
 
 def main():
@@ -63,18 +62,18 @@ def main():
         meshes.append(("grid %d^3" % n, base + ".node"))
 
     small = os.path.join(root, "tests", "data", "cube1k.node")
-    _, fixed_mib = measure([a.remesh, "quality", "--json", small])
+    _, fixed_mib, _ = measure([a.remesh, "quality", "--json", small])
     print("fixed cost of a process (remesh quality on cube1k): %.1f MiB; improve --threads %s %s"
           % (fixed_mib, a.threads, " ".join(extra)))
     print("%-16s %10s %10s %15s %15s %9s %9s %9s %9s %10s %9s" % (
         "mesh", "tets in", "tets out", "in min/max", "out min/max", "cpu s", "ms/tet", "load MiB", "KiB/tet",
         "run MiB", "KiB/tet"), flush=True)
     for name, path in meshes:
-        q0 = quality(a.remesh, path)
-        _, load_mib = measure([a.remesh, "quality", "--json", path])
+        _, load_mib, report = measure([a.remesh, "quality", "--json", path])  # the load alone, once
+        q0 = json.loads(report)
         out = os.path.join(work, os.path.basename(path)[:-len(".node")] + "_out.vtu")
         stats = out + ".json"
-        cpu, run_mib = measure([a.remesh, "improve", path, "-o", out, "-q", "--threads", a.threads, "--stats", stats]
+        cpu, run_mib, _ = measure([a.remesh, "improve", path, "-o", out, "-q", "--threads", a.threads, "--stats", stats]
                                + extra)
         s = json.load(open(stats))
         q1 = s["after"]

@@ -28,7 +28,7 @@ def run(bench, mesh, threads, out):
     text = subprocess.run([bench, mesh, "--threads", str(threads), "--output", out], capture_output=True, text=True,
                           check=True).stdout
     wall, cpu = map(float, re.search(r"wall ([\d.]+) s\s+cpu ([\d.]+) s", text).groups())
-    r = {"wall": wall, "cpu": cpu, "text": text}
+    r = {"wall": wall, "cpu": cpu}
     m = re.search(r"serial fraction ([\d.]+)", text)
     if m:
         r["serial"] = float(m.group(1))
