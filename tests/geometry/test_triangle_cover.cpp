@@ -54,6 +54,32 @@ TEST_CASE("triangle_within: a face split into three (coplanar pieces) covers it"
     CHECK_FALSE(triangle_within(t, {{t[0], t[1], lifted}, {t[1], t[2], lifted}, {t[2], t[0], lifted}}, o));
 }
 
+TEST_CASE("triangle_within: tilted pieces cover the parts where they stay within eps, without subdivision",
+          "[geometry][hausdorff]") {
+    // Three large planes over the face, each rising in x: each is within eps
+    // of only a band of it, and the bands overlap. No piece covers a corner
+    // of every part and no subdivision is allowed, so only the in-plane
+    // strips can prove it; steeper planes leave gaps, and then it is false
+    // (the true distance there is above eps).
+    const Triangle3 t = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+    const double eps = 0.01;
+    auto planes = [&](double slope) {
+        std::vector<Triangle3> out;
+        for (double x0 : {0.0, 0.5, 1.0}) {
+            auto lift = [&](double x, double y) { return Vec3(x, y, slope * eps * (x - x0)); };
+            out.push_back({lift(-1, -1), lift(3, -1), lift(-1, 3)});
+        }
+        return out;
+    };
+    CoverOptions o;
+    o.eps = eps;
+    o.max_depth = 0;
+    CHECK(triangle_within(t, planes(3.0), o));
+    CHECK_FALSE(triangle_within(t, planes(5.0), o));
+    // Sanity of the false case: at x = 0.25 every plane is 1.25 eps above.
+    for (const Triangle3& p : planes(5.0)) CHECK(std::sqrt(squared_distance_to_triangle(Vec3(0.25, 0.1, 0), p)) > eps);
+}
+
 TEST_CASE("triangle_within never claims coverage that dense sampling refutes", "[geometry][hausdorff]") {
     std::mt19937 rng(20261222);
     long proven = 0, refused = 0;

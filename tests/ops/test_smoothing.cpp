@@ -2,8 +2,12 @@
 
 #include "support/test_support.hpp"
 
+#include "support/surface_sampling.hpp"
+
+#include "geometry/surface_distance.hpp"
 #include "ops/min_norm_point.hpp"
 #include "ops/smoothing.hpp"
+#include "ops/surface_bound.hpp"
 #include "passes/smoothing_pass.hpp"
 
 #include <remesh/boundary.hpp>
@@ -179,6 +183,12 @@ OpContext context(Measure m, OpStatistics* stats = nullptr) {
     ctx.quality.measure = m;
     ctx.stats = stats;
     return ctx;
+}
+
+VertexId first_facet_vertex(const TetMesh& m) {
+    for (VertexId w = 0; w < m.vertex_capacity(); ++w)
+        if (m.vertex_data(w).kind == VertexKind::facet) return w;
+    return kNone;
 }
 
 }  // namespace
@@ -610,12 +620,7 @@ TEST_CASE("quadric smoothing pulls a displaced boundary vertex back towards home
     // A boundary vertex of a good mesh displaced off its surface: its vertex
     // quality α − βQ̂ is the worst function, so smoothing moves it back.
     TetMesh m = TetMesh::from_data(test::kuhn_cube(3));
-    VertexId v = kNone;
-    for (VertexId w = 0; w < m.vertex_capacity(); ++w)
-        if (m.vertex_data(w).kind == VertexKind::facet) {
-            v = w;
-            break;
-        }
+    const VertexId v = first_facet_vertex(m);
     REQUIRE(v != kNone);
     const Vec3 home = m.vertex_data(v).home;
     const Vec3 normal = m.vertex_data(v).dir;
@@ -637,6 +642,43 @@ TEST_CASE("quadric smoothing pulls a displaced boundary vertex back towards home
     CHECK(quadric_vertex_quality(m, v, home, o2) == Approx(0.7).margin(1e-12));
     // Interior vertices have no quadric term.
     CHECK(std::isinf(quadric_vertex_quality(m, 21, m.point(21), opt)));
+}
+
+TEST_CASE("hausdorff smoothing backs off to the bound instead of giving the move up", "[smoothing][hausdorff]") {
+    // A dent: a facet vertex pushed inwards by 0.03, and the dented surface
+    // taken as the reference. The tets want the vertex back in the plane,
+    // 0.03 away, but the bound is 0.01: the move must stop within it.
+    TetMesh m = TetMesh::from_data(test::kuhn_cube(3));
+    const VertexId v = first_facet_vertex(m);
+    REQUIRE(v != kNone);
+    const Vec3 home = m.vertex_data(v).home;
+    const Vec3 normal = m.vertex_data(v).dir.normalized();
+    const Vec3 dented = home - 0.03 * normal;
+    m.move_vertex(v, dented);
+    const std::vector<test::Tri> reference_triangles = test::surface_triangles(m);
+    const SurfaceDistance reference({reference_triangles.begin(), reference_triangles.end()});
+    SurfaceBound bound;
+    bound.reference = &reference;
+    bound.eps = 0.01;
+    OpContext ctx = context(Measure::biased_min_sine);
+    SmoothingOptions opt;
+    opt.boundary = BoundaryMode::hausdorff;
+    SmoothingWorkspace ws;
+    SECTION("without the bound it goes back to the plane") {
+        REQUIRE(smooth_vertex(m, v, opt, ctx, ws));
+        CHECK(std::abs((m.point(v) - dented).dot(normal)) > 0.02);
+    }
+    SECTION("with it, it moves as far as the bound lets it") {
+        ctx.surface_bound = &bound;
+        REQUIRE(smooth_vertex(m, v, opt, ctx, ws));
+        CHECK(ws.worst_tet_after > ws.worst_tet_before);
+        CHECK(reference.distance(m.point(v)) <= bound.eps);
+        CHECK((m.point(v) - dented).norm() > 0.002);
+        const std::vector<test::Tri> now = test::surface_triangles(m);
+        CHECK(test::sampled_one_sided(now, reference_triangles, 8) <= bound.eps);
+        CHECK(test::sampled_one_sided(reference_triangles, now, 8) <= bound.eps);
+        CHECK(check_mesh(m).ok());
+    }
 }
 
 TEST_CASE("Laplacian smoothing (comparison option) never worsens or inverts", "[smoothing]") {

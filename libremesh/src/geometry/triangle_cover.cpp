@@ -2,6 +2,8 @@
 #include "geometry/triangle_cover.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Simple_cartesian.h>
+#include <boost/container/small_vector.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -11,17 +13,27 @@ namespace remesh {
 
 namespace {
 
+// Intersection tests need exact predicates; distances do not (they are
+// rounded values either way, and the callers' ε carries a margin for that),
+// so they use the plain double kernel, which skips the interval filters.
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using DistanceKernel = CGAL::Simple_cartesian<double>;
 inline Kernel::Point_3 P(const Vec3& v) { return Kernel::Point_3(v.x(), v.y(), v.z()); }
+inline DistanceKernel::Point_3 D(const Vec3& v) { return DistanceKernel::Point_3(v.x(), v.y(), v.z()); }
+
+double squared_point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
+    if (a == b) return (p - a).squaredNorm();
+    return CGAL::squared_distance(D(p), DistanceKernel::Segment_3(D(a), D(b)));
+}
 
 struct Box {
     Vec3 lo, hi;
 };
 
 double squared_segment_distance(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-    if (a == b) return c == d ? (a - c).squaredNorm() : CGAL::to_double(CGAL::squared_distance(P(a), Kernel::Segment_3(P(c), P(d))));
-    if (c == d) return CGAL::to_double(CGAL::squared_distance(P(c), Kernel::Segment_3(P(a), P(b))));
-    return CGAL::to_double(CGAL::squared_distance(Kernel::Segment_3(P(a), P(b)), Kernel::Segment_3(P(c), P(d))));
+    if (a == b) return squared_point_segment_distance(a, c, d);
+    if (c == d) return squared_point_segment_distance(c, a, b);
+    return CGAL::squared_distance(DistanceKernel::Segment_3(D(a), D(b)), DistanceKernel::Segment_3(D(c), D(d)));
 }
 
 Box box_of(const Triangle3& t) {
@@ -36,7 +48,37 @@ double box_gap(const Box& a, const Box& b) {
 
 // Every point of a farther than eps from every point of b. Two disjoint
 // triangles are closest at a corner of one and the other, or at two edges.
+// Projection onto a unit axis shortens distances, so two triangles whose
+// projections lie more than eps apart on some axis are farther than eps
+// apart. Tried on the two normals and the in-plane normals of the edges
+// (a cheap separating-axis test) before the exact distances.
+bool separated_along(const Vec3& axis, const Triangle3& a, const Triangle3& b, double eps) {
+    const double len = axis.norm();
+    if (!(len > 0)) return false;
+    const Vec3 u = axis / len;
+    double alo = INFINITY, ahi = -INFINITY, blo = INFINITY, bhi = -INFINITY;
+    for (int k = 0; k < 3; ++k) {
+        const double pa = u.dot(a[k]), pb = u.dot(b[k]);
+        alo = std::min(alo, pa);
+        ahi = std::max(ahi, pa);
+        blo = std::min(blo, pb);
+        bhi = std::max(bhi, pb);
+    }
+    return blo - ahi > eps || alo - bhi > eps;
+}
+
+bool separated(const Triangle3& a, const Triangle3& b, double eps) {
+    const Vec3 na = (a[1] - a[0]).cross(a[2] - a[0]), nb = (b[1] - b[0]).cross(b[2] - b[0]);
+    if (separated_along(na, a, b, eps) || separated_along(nb, a, b, eps)) return true;
+    for (int k = 0; k < 3; ++k) {
+        if (separated_along(na.cross(a[(k + 1) % 3] - a[k]), a, b, eps)) return true;
+        if (separated_along(nb.cross(b[(k + 1) % 3] - b[k]), a, b, eps)) return true;
+    }
+    return false;
+}
+
 bool farther_than(const Triangle3& a, const Triangle3& b, double eps) {
+    if (separated(a, b, eps)) return true;
     const double eps2 = eps * eps;
     for (int k = 0; k < 3; ++k)
         if (squared_distance_to_triangle(a[k], b) <= eps2 || squared_distance_to_triangle(b[k], a) <= eps2) return false;
@@ -52,34 +94,49 @@ bool farther_than(const Triangle3& a, const Triangle3& b, double eps) {
 //
 // Project the pieces onto τ's plane (along its normal n). A point x of τ
 // whose projection lies in the projection P' of a piece P is at most its
-// height h(x) = |x − y| from the point y of P over it; the height is linear
-// over P' ∩ τ (a convex polygon), so its largest value is at a corner of it.
-// Growing P' by a small in-plane margin δ keeps the bound up to δ / cos(tilt)
-// (tilt: the angle between the planes), and lets adjacent pieces overlap
-// across the seams that rounding would leave open. τ is covered if nothing
-// of it remains once the grown projections of the pieces whose bound holds
-// are cut away.
+// height h(x) = |x − y| from the point y of P over it. The signed height is
+// a linear function of the position in the plane, so the points where it
+// lies within ±(ε − margin) form a strip, and τ ∩ P' ∩ strip (a convex
+// polygon) is within ε of P. Growing P' by a small in-plane margin δ keeps
+// the bound up to δ / cos(tilt) (tilt: the angle between the planes), and
+// lets adjacent pieces overlap across the seams that rounding would leave
+// open. τ is covered if nothing of it remains once those regions of all the
+// pieces are cut away. (Clipping to the strip, rather than asking the whole
+// of τ ∩ P' to be within ε, lets a piece that leaves the bound somewhere
+// still cover the part of τ where it keeps it, which spares most
+// subdivisions.)
 
 using Vec2 = Eigen::Vector2d;
-using Polygon = std::vector<Vec2>;  // convex, counter-clockwise
+// Convex, counter-clockwise. A triangle clipped by a handful of half-planes
+// has few corners: kept inline, since the proofs clip millions of them.
+using Polygon = boost::container::small_vector<Vec2, 12>;
 
 double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-// The part of convex `poly` on the left of the directed line (a, b) moved
-// outward (to its right) by `offset`: the half-plane cross(b − a, x − a) >= −offset·|b − a|.
-Polygon clip_left(const Polygon& poly, const Vec2& a, const Vec2& b, double offset, bool keep_left) {
-    const Vec2 d = b - a;
-    const double len = d.norm();
-    auto side = [&](const Vec2& x) {
-        const double s = cross2(d, x - a) + offset * len;
-        return keep_left ? s : -s;
-    };
+// The half-plane a·x + b >= 0.
+struct HalfPlane {
+    Vec2 a;
+    double b;
+    double side(const Vec2& x) const { return a.dot(x) + b; }
+    HalfPlane complement() const { return {-a, -b}; }
+};
+
+// The left side of the directed line (p, q), moved outward (to its right) by
+// `offset`: cross(q − p, x − p) >= −offset·|q − p|.
+HalfPlane left_of(const Vec2& p, const Vec2& q, double offset) {
+    const Vec2 d = q - p;
+    const Vec2 a(-d.y(), d.x());
+    return {a, -a.dot(p) + offset * d.norm()};
+}
+
+// The part of convex `poly` in the half-plane h.
+Polygon clip(const Polygon& poly, const HalfPlane& h) {
     Polygon out;
     const size_t n = poly.size();
     for (size_t i = 0; i < n; ++i) {
         const Vec2& p = poly[i];
         const Vec2& q = poly[(i + 1) % n];
-        const double sp = side(p), sq = side(q);
+        const double sp = h.side(p), sq = h.side(q);
         if (sp >= 0) out.push_back(p);
         if ((sp >= 0) != (sq >= 0)) out.push_back(p + (sp / (sp - sq)) * (q - p));
     }
@@ -127,26 +184,62 @@ public:
         double min_sin_half = 1.0;
         for (int k = 0; k < 3; ++k) {
             const Vec2 e1 = (p2[(k + 1) % 3] - p2[k]).normalized(), e2 = (p2[(k + 2) % 3] - p2[k]).normalized();
-            const double theta = std::acos(std::clamp(e1.dot(e2), -1.0, 1.0));
-            min_sin_half = std::min(min_sin_half, std::sin(0.5 * theta));
+            // sin(θ/2) = √((1 − cos θ) / 2)
+            const double cos_theta = std::clamp(e1.dot(e2), -1.0, 1.0);
+            min_sin_half = std::min(min_sin_half, std::sqrt(0.5 * (1.0 - cos_theta)));
         }
         const double offset = delta * min_sin_half;
-        // The covered region: τ ∩ grown P'; its bound at its corners.
+        const double limit = m_eps - delta / c;
+        if (!(limit > 0)) return;
+        // The covered region: grown P' ∩ strip, five half-planes. The strip
+        // is drawn a hair inside the limit so that the clipped corners,
+        // rounded, still pass the check below.
+        std::array<HalfPlane, 5> region_planes;
+        for (int k = 0; k < 3; ++k) region_planes[static_cast<size_t>(k)] = left_of(p2[k], p2[(k + 1) % 3], offset);
+        // Signed height s(q) = s0 + g·q along n from τ's plane to the piece's.
+        const double un = unit.dot(m_n);
+        const double s0 = unit.dot(m_origin - piece[0]) / un;
+        const Vec2 g(unit.dot(m_u) / un, unit.dot(m_v) / un);
+        const double strip = limit * (1.0 - 1e-9);
+        region_planes[3] = {-g, strip - s0};  // s(q) <= strip
+        region_planes[4] = {g, strip + s0};   // s(q) >= −strip
         Polygon region = m_tau2;
-        for (int k = 0; k < 3 && !region.empty(); ++k) region = clip_left(region, p2[k], p2[(k + 1) % 3], offset, true);
-        if (region.size() < 3) return;
+        for (const HalfPlane& h : region_planes) {
+            region = clip(region, h);
+            if (region.size() < 3) return;
+        }
+        // The proof's own check, on the region's corners (the height is
+        // linear over the convex region, largest at a corner).
         double worst = 0;
         for (const Vec2& q : region) worst = std::max(worst, height(q, piece[0], unit));
         if (!(worst + delta / c <= m_eps)) return;
-        // Cut the grown triangle out of every remaining polygon: the parts
-        // right of edge k and left of the edges before it.
+        // Cut the region out of every remaining polygon: the parts outside
+        // half-plane k and inside the ones before it.
         std::vector<Polygon> next;
-        for (const Polygon& r : m_remaining) {
-            Polygon inside = r;
-            for (int k = 0; k < 3 && inside.size() >= 3; ++k) {
-                Polygon out = clip_left(inside, p2[k], p2[(k + 1) % 3], offset, false);
+        next.reserve(m_remaining.size() + 4);
+        for (Polygon& r : m_remaining) {
+            // Most remaining polygons lie wholly outside one of the
+            // half-planes (kept as they are) or wholly inside some (which
+            // then cut nothing); only the others are clipped.
+            std::array<bool, 5> straddles{};
+            bool outside = false;
+            for (size_t k = 0; k < region_planes.size() && !outside; ++k) {
+                int in = 0;
+                for (const Vec2& q : r) in += region_planes[k].side(q) >= 0;
+                outside = in == 0;
+                straddles[k] = in < static_cast<int>(r.size());
+            }
+            if (outside) {
+                next.push_back(std::move(r));
+                continue;
+            }
+            Polygon inside = std::move(r);
+            for (size_t k = 0; k < region_planes.size(); ++k) {
+                if (!straddles[k]) continue;
+                if (inside.size() < 3) break;
+                Polygon out = clip(inside, region_planes[k].complement());
                 if (out.size() >= 3 && polygon_area(out) > 0) next.push_back(std::move(out));
-                inside = clip_left(inside, p2[k], p2[(k + 1) % 3], offset, true);
+                inside = clip(inside, region_planes[k]);
             }
         }
         m_remaining = std::move(next);
@@ -191,28 +284,44 @@ class Cover {
 public:
     Cover(const std::vector<Triangle3>& pieces, const CoverOptions& opt) : m_pieces(pieces), m_opt(opt) {
         m_eps2 = opt.eps * opt.eps;
-        for (const Triangle3& p : pieces) m_piece_boxes.push_back(box_of(p));
+        for (const Triangle3& p : pieces) {
+            m_piece_boxes.push_back(box_of(p));
+            PiecePlane pl;
+            const Vec3 n = (p[1] - p[0]).cross(p[2] - p[0]);
+            const double len = n.norm();
+            // A plane through a needle is unreliable: leave it to the exact distance.
+            const double longest = std::sqrt(std::max({(p[1] - p[0]).squaredNorm(), (p[2] - p[0]).squaredNorm(),
+                                                       (p[2] - p[1]).squaredNorm()}));
+            if (len > 1e-3 * longest * longest) {
+                pl.valid = true;
+                pl.normal = n / len;
+                pl.offset = pl.normal.dot(p[0]);
+            }
+            m_piece_planes.push_back(pl);
+        }
         if (opt.relevant)
             for (const Triangle3& r : *opt.relevant) m_relevant_boxes.push_back(box_of(r));
     }
 
     bool covered(const Triangle3& t, int depth) {
         const Box box = box_of(t);
-        if (!relevant(t, box)) return true;
         std::vector<int> near;
         for (int i = 0; i < static_cast<int>(m_pieces.size()); ++i)
             if (box_gap(box, m_piece_boxes[static_cast<size_t>(i)]) <= m_opt.eps) near.push_back(i);
         // Convexity: one piece within eps of all three corners covers t.
+        // Tried before the relevance test, which costs more and most often
+        // decides nothing (t is usually under an unchanged piece).
         std::array<double, 3> nearest{kInf, kInf, kInf};
         for (int i : near) {
             double worst = 0;
             for (int k = 0; k < 3; ++k) {
-                const double d2 = squared_distance_to_triangle(t[k], m_pieces[static_cast<size_t>(i)]);
+                const double d2 = distance2_if_within(t[k], i);
                 nearest[k] = std::min(nearest[k], d2);
                 worst = std::max(worst, d2);
             }
             if (worst <= m_eps2) return true;
         }
+        if (!relevant(t, box)) return true;
         // Several pieces together, by their projections onto t's plane.
         PlaneCover plane(t, m_opt.eps);
         for (int i : near) {
@@ -232,6 +341,18 @@ public:
 
 private:
     static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+    // The squared distance from p to piece i where it is at most eps², and
+    // some value above eps² otherwise: the distance to the piece's plane, a
+    // lower bound, spares the exact distance for most far pieces.
+    double distance2_if_within(const Vec3& p, int i) const {
+        const PiecePlane& pl = m_piece_planes[static_cast<size_t>(i)];
+        if (pl.valid) {
+            const double h = pl.normal.dot(p) - pl.offset;
+            if (h * h > m_eps2) return h * h;
+        }
+        return squared_distance_to_triangle(p, m_pieces[static_cast<size_t>(i)]);
+    }
 
     bool relevant(const Triangle3& t, const Box& box) const {
         if (!m_opt.relevant) return true;
@@ -262,25 +383,31 @@ private:
     const std::vector<Triangle3>& m_pieces;
     const CoverOptions& m_opt;
     double m_eps2 = 0;
+    struct PiecePlane {
+        bool valid = false;
+        Vec3 normal = Vec3::Zero();
+        double offset = 0.0;
+    };
+
     std::vector<Box> m_piece_boxes, m_relevant_boxes;
+    std::vector<PiecePlane> m_piece_planes;
 };
 
 }  // namespace
 
 double squared_distance_to_triangle(const Vec3& p, const Triangle3& t) {
-    const Kernel::Triangle_3 tri(P(t[0]), P(t[1]), P(t[2]));
-    if (tri.is_degenerate()) {
-        // CGAL's point-triangle distance expects a proper triangle; a
-        // degenerate one is the union of its edges.
+    // CGAL's point-triangle distance expects a proper triangle; a degenerate
+    // one — or one so thin (width below 1e-15 of its longest edge) that the
+    // double kernel's projection onto its plane is unreliable — is taken as
+    // the union of its edges, which is at most that width farther.
+    const Vec3 e1 = t[1] - t[0], e2 = t[2] - t[0];
+    const double longest2 = std::max({e1.squaredNorm(), e2.squaredNorm(), (t[2] - t[1]).squaredNorm()});
+    if (!(e1.cross(e2).squaredNorm() > 1e-30 * longest2 * longest2)) {
         double d2 = std::numeric_limits<double>::infinity();
-        for (int k = 0; k < 3; ++k) {
-            const Vec3 &a = t[k], &b = t[(k + 1) % 3];
-            d2 = std::min(d2, a == b ? (p - a).squaredNorm()
-                                     : CGAL::to_double(CGAL::squared_distance(P(p), Kernel::Segment_3(P(a), P(b)))));
-        }
+        for (int k = 0; k < 3; ++k) d2 = std::min(d2, squared_point_segment_distance(p, t[k], t[(k + 1) % 3]));
         return d2;
     }
-    return CGAL::to_double(CGAL::squared_distance(P(p), tri));
+    return CGAL::squared_distance(D(p), DistanceKernel::Triangle_3(D(t[0]), D(t[1]), D(t[2])));
 }
 
 bool triangle_within(const Triangle3& t, const std::vector<Triangle3>& pieces, const CoverOptions& opt) {

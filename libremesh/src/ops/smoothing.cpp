@@ -349,9 +349,11 @@ bool setup_vertex(const TetMesh& mesh, VertexId v, const SmoothingOptions& opt, 
     s = Setup{};
     s.x0 = mesh.point(v);
     // Hausdorff mode (docs/hausdorff.md): a facet vertex of a curved patch
-    // moves freely, a segment vertex along its feature's chord; both keep the
-    // quadric term of §3.2.5, which holds them near their surface, and the
-    // surface bound decides (ops/surface_bound.hpp).
+    // moves freely, a segment vertex along its feature's chord, and the
+    // surface bound alone decides (ops/surface_bound.hpp). No quadric term:
+    // as one more function under the max-min it can outbid the tets, so a
+    // move could lower the worst tet of the mesh to raise the vertex's
+    // quadric quality; the bound already keeps the surface near its input.
     const bool on_line = opt.boundary == BoundaryMode::hausdorff && vd.kind == VertexKind::segment;
     if ((opt.boundary == BoundaryMode::constrained && vd.kind != VertexKind::interior) || on_line) {
         const double len = vd.dir.norm();
@@ -362,8 +364,7 @@ bool setup_vertex(const TetMesh& mesh, VertexId v, const SmoothingOptions& opt, 
     const double l2 = link_length2(ws);
     if (!(l2 > 0.0)) return false;
     s.length = std::sqrt(l2);
-    const bool quadric_term = opt.boundary == BoundaryMode::quadric || opt.boundary == BoundaryMode::hausdorff;
-    if (quadric_term && vd.kind != VertexKind::interior) {
+    if (opt.boundary == BoundaryMode::quadric && vd.kind != VertexKind::interior) {
         const double m = vd.quadric.A.trace();  // number of original boundary faces (unit normals)
         if (m > 0.5) {
             s.quadric = true;
@@ -447,6 +448,7 @@ public:
         if (!(m_f - m_f0 > accepted_gain()) || m_x == m_s.x0) return false;
         if (!star_valid(m_x, m_ws)) return false;  // exact check: nothing inverts or degenerates
         if (m_ctx.size_limits && !within_size_limits()) return false;
+        if (m_ctx.surface_bound && m_mesh.vertex_data(m_v).kind != VertexKind::interior) return move_within_bound();
         return move();
     }
 
@@ -592,6 +594,48 @@ private:
         limits.count_rejection();
         return false;
     }
+
+    // Hausdorff mode: the search knows nothing of the bound, so its optimum
+    // may leave the surface farther than ε behind. Back off toward the start
+    // (halving the step) while the objective still gains: first until the
+    // vertex itself is within ε of the reference (one distance query, a
+    // necessary condition), then while the whole proof of the bound fails.
+    bool move_within_bound() {
+        const SurfaceBound& bound = *m_ctx.surface_bound;
+        const double floor = m_f0 + accepted_gain();
+        int proofs = 0;
+        for (int k = 0; k < kBoundBackoffSteps; ++k) {
+            if (k > 0 && !back_off(floor)) return false;
+            if (bound.reference->distance(m_x) > bound.eps) continue;
+            if (move()) return true;
+            if (++proofs == kBoundProofs) return false;
+        }
+        return false;
+    }
+
+    // Halves the step from x0; false once the objective no longer gains.
+    bool back_off(double floor) {
+        for (;;) {
+            const Vec3 xk = project_point(m_s, m_s.x0 + 0.5 * (m_x - m_s.x0));
+            if (xk == m_s.x0 || xk == m_x) return false;
+            const double fk = evaluate_objective(m_qo, m_s, xk, m_ws, floor, m_hint);
+            if (!(fk > floor)) return false;
+            m_x = xk;
+            m_f = fk;
+            m_worst_tet_at_x = false;
+            if (!star_valid(m_x, m_ws)) continue;
+            // Edge lengths are convex in x: a maximum holds between two
+            // points that keep it, a minimum need not.
+            if (m_ctx.size_limits) {
+                m_mesh.vertex_neighbors(m_v, m_ws.neighbors);
+                if (!move_within_limits(m_mesh, *m_ctx.size_limits, m_v, m_x, m_ws.neighbors)) continue;
+            }
+            return true;
+        }
+    }
+
+    static constexpr int kBoundBackoffSteps = 8;
+    static constexpr int kBoundProofs = 3;
 
     // The move as a transaction: the spire guard and the caller's test see
     // the moved star; either fails → rolled back.

@@ -93,15 +93,19 @@ bool reference_near_new_faces(const TetMesh& mesh, const std::vector<PatchFace>&
                               const std::vector<PatchFace>& added, const SurfaceBound& bound, CoverOptions cover) {
     if (removed.empty()) return true;  // no point of the reference lost its cover
     std::vector<Triangle3> old_faces, pieces = ring_faces(mesh, removed, added);
-    BoxRange box;
+    // The reference triangles near each removed face (a triangle outside
+    // every face's box grown by eps has no point within eps of F_old).
+    std::vector<int> ids;
     for (const PatchFace& f : removed) {
         old_faces.push_back(f.corners);
+        BoxRange box;
         box.add(f.corners);
+        bound.reference->triangles_in_box(box.lo - Vec3::Constant(cover.eps), box.hi + Vec3::Constant(cover.eps), ids);
     }
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
     for (const PatchFace& f : added) pieces.push_back(f.corners);
     cover.relevant = &old_faces;
-    std::vector<int> ids;
-    bound.reference->triangles_in_box(box.lo - Vec3::Constant(cover.eps), box.hi + Vec3::Constant(cover.eps), ids);
     for (int i : ids)
         if (!triangle_within(bound.reference->triangle(i), pieces, cover)) return false;
     return true;
