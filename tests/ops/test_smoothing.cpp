@@ -681,6 +681,45 @@ TEST_CASE("hausdorff smoothing backs off to the bound instead of giving the move
     }
 }
 
+TEST_CASE("hausdorff smoothing keeps the domain's volume where it moves in the volume plane", "[smoothing][hausdorff]") {
+    // A curved domain classified by features: most boundary vertices are
+    // free. One smoothing pass over the whole mesh, within the bound.
+    auto run = [](double free_below, double& volume_change, long& moved) {
+        TetMesh m = load_mesh(test::data_path("ball2k"));
+        ClassificationOptions co;
+        co.feature_angle = 45.0;
+        classify_boundary(m, co);
+        const std::vector<test::Tri> input = test::surface_triangles(m);
+        const SurfaceDistance reference({input.begin(), input.end()});
+        SurfaceBound bound;
+        bound.reference = &reference;
+        bound.eps = 1e-3 * reference.bounding_box_diagonal();
+        bound.free_below = free_below;
+        OpContext ctx = context(Measure::biased_min_sine);
+        ctx.surface_bound = &bound;
+        SmoothingOptions opt;
+        opt.boundary = BoundaryMode::hausdorff;
+        const double v0 = mesh_volume(m);
+        moved = 0;
+        SmoothingWorkspace ws;
+        for (VertexId v = 0; v < m.vertex_capacity(); ++v)
+            if (m.vertex_alive(v) && m.vertex_data(v).kind == VertexKind::facet && smooth_vertex(m, v, opt, ctx, ws)) ++moved;
+        volume_change = mesh_volume(m) / v0 - 1.0;
+        REQUIRE(check_mesh(m).ok());
+        const std::vector<test::Tri> now = test::surface_triangles(m);
+        CHECK(test::sampled_one_sided(now, input, 4) <= bound.eps);
+    };
+    double in_plane = 0, free = 0;
+    long moved_in_plane = 0, moved_free = 0;
+    run(-INFINITY, in_plane, moved_in_plane);  // every free vertex in its volume plane
+    run(INFINITY, free, moved_free);           // every one free
+    CHECK(moved_in_plane > 50);
+    CHECK(std::abs(in_plane) < 1e-12);
+    // Free, the tets pull the surface one way: the volume changes.
+    CHECK(moved_free > 50);
+    CHECK(std::abs(free) > 1e-5);
+}
+
 TEST_CASE("Laplacian smoothing (comparison option) never worsens or inverts", "[smoothing]") {
     TetMesh m = load_mesh(test::data_path("rand1"));
     const OpContext ctx = context(Measure::biased_min_sine);

@@ -344,7 +344,26 @@ void gather_star(const TetMesh& mesh, VertexId v, SmoothingWorkspace& ws) {
     }
 }
 
-bool setup_vertex(const TetMesh& mesh, VertexId v, const SmoothingOptions& opt, SmoothingWorkspace& ws, Setup& s) {
+// Hausdorff mode: a free boundary vertex moves in the plane that keeps the
+// domain's volume. The star's volume is linear in the vertex's position x,
+// Σ_t (b − a)×(c − a)·(x − a) / 6 over its tets (a, b, c, x), and the rest
+// of the mesh does not change, so the enclosed volume is constant exactly
+// on the plane through x0 normal to Σ_t n3. Without it the moves drift
+// outward or inward as the tets like, each within the bound but adding up
+// to a volume change of ε times the area. (An interior vertex's Σ n3 is 0; a
+// boundary vertex whose umbrella's net area vanishes keeps the volume
+// whatever it does, and stays free.)
+void volume_preserving_plane(const SmoothingWorkspace& ws, double l2, Setup& s) {
+    Vec3 g = Vec3::Zero();
+    for (const OppositeFace& o : ws.opposite) g += o.n3;
+    const double len = g.norm();
+    if (!(len > 1e-9 * l2)) return;
+    s.dir = g / len;
+    s.constraint = Constraint::plane;
+}
+
+bool setup_vertex(const TetMesh& mesh, VertexId v, const SmoothingOptions& opt, SmoothingWorkspace& ws, Setup& s,
+                  const QualityOptions* quality = nullptr, const SurfaceBound* bound = nullptr) {
     const VertexData& vd = mesh.vertex_data(v);
     s = Setup{};
     s.x0 = mesh.point(v);
@@ -364,6 +383,11 @@ bool setup_vertex(const TetMesh& mesh, VertexId v, const SmoothingOptions& opt, 
     const double l2 = link_length2(ws);
     if (!(l2 > 0.0)) return false;
     s.length = std::sqrt(l2);
+    if (opt.boundary == BoundaryMode::hausdorff && vd.kind == VertexKind::facet && bound && quality) {
+        double worst = INFINITY;
+        for (const OppositeFace& o : ws.opposite) worst = std::min(worst, tet_quality(*quality, o, s.x0));
+        if (worst >= bound->free_below) volume_preserving_plane(ws, l2, s);
+    }
     if (opt.boundary == BoundaryMode::quadric && vd.kind != VertexKind::interior) {
         const double m = vd.quadric.A.trace();  // number of original boundary faces (unit normals)
         if (m > 0.5) {
@@ -703,7 +727,7 @@ bool smooth_vertex(TetMesh& mesh, VertexId v, const SmoothingOptions& opt, const
     gather_star(mesh, v, ws);
     if (star_kernel_applies(ctx.quality)) ws.faces.assign(ws.opposite);
     Setup s;
-    if (!setup_vertex(mesh, v, opt, ws, s)) return finish(false);
+    if (!setup_vertex(mesh, v, opt, ws, s, &ctx.quality, ctx.surface_bound)) return finish(false);
     size_function_arrays(ws);
     return finish(VertexSmoother(mesh, v, opt, ctx, ws, s).run());
 }

@@ -20,6 +20,7 @@
 #include "ops/operation.hpp"
 
 #include <array>
+#include <limits>
 #include <vector>
 
 namespace remesh {
@@ -32,6 +33,11 @@ struct SurfaceBound {
     double eps = 0.0;
     /// Levels of subdivision of triangle_within (geometry/triangle_cover.hpp).
     int max_depth = 3;
+    /// Smoothing moves a free boundary vertex in the plane that keeps the
+    /// domain's volume unless its worst tet's quality is below this
+    /// (ops/smoothing.cpp). The static schedule sets it a margin above the
+    /// mesh's worst quality before each pass; +inf leaves every vertex free.
+    double free_below = std::numeric_limits<double>::infinity();
 };
 
 /// One boundary face: sorted vertex ids and the corners' positions.

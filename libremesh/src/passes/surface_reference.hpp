@@ -35,6 +35,8 @@ public:
 
     /// For OpContext::surface_bound.
     const SurfaceBound* bound() const { return &m_bound; }
+    /// SurfaceBound::free_below (between passes only: the passes read it).
+    void set_free_below(double quality) { m_bound.free_below = quality; }
     /// The bound, the input's volume and the features found (no distances).
     const SurfaceReport& start() const { return m_start; }
     /// The report for the mesh now (measures both one-sided distances).

@@ -77,6 +77,14 @@ constexpr long kFastScheduleMinTets = 2000;
 // deviations").
 constexpr long kLargeMeshTets = 20000;
 constexpr int kLargeMeshCavityAttempts = 4;
+// Hausdorff mode: smoothing may move a free boundary vertex off the
+// volume-preserving plane only if its star has a tet within this margin (in
+// quality units; 0.05 is about 3° of min sine) of the mesh's worst. Free
+// moves everywhere drift the surface outward, where the tets are taller, and
+// changed the volume by 0.2-0.5 % at ε = 1e-3; in the plane everywhere, the
+// tets that need a vertex moved off it to be repaired stayed stuck (octopus
+// ended at 5.7° against 11.4° exact). docs/performance.md has the figures.
+constexpr double kFreeBoundaryMargin = 0.05;
 
 // The indicators a pass is judged by (§4.3): the thresholded means and the
 // worst quality.
@@ -672,6 +680,10 @@ private:
         const std::vector<TetId> K = targets ? std::move(*targets) : improvable_tets();
         if (K.empty()) return false;
         m_running_pass = pass_name(pass);
+        // Hausdorff mode: only the vertices of tets near the mesh's worst may
+        // leave the volume-preserving plane (ops/smoothing.cpp); the rest of
+        // the surface keeps the volume while it smooths.
+        if (m_surface) m_surface->set_free_below(worst_of(m_current, m_opt.quality.measure) + kFreeBoundaryMargin);
         switch (pass) {
             case Pass::smoothing: m_smoother.run(m_mesh, K, m_ctx, spec()); break;
             case Pass::topological: topological_pass(m_mesh, K, m_ctx, m_passes.topo, spec()); break;
