@@ -368,7 +368,8 @@ bool setup_vertex(const TetMesh& mesh, VertexId v, const SmoothingOptions& opt, 
     s = Setup{};
     s.x0 = mesh.point(v);
     // Hausdorff mode (docs/hausdorff.md): a facet vertex of a curved patch
-    // moves freely, a segment vertex along its feature's chord, and the
+    // moves freely or in its volume-preserving plane (below), a segment
+    // vertex along its feature's chord, and the
     // surface bound alone decides (ops/surface_bound.hpp). No quadric term:
     // as one more function under the max-min it can outbid the tets, so a
     // move could lower the worst tet of the mesh to raise the vertex's
