@@ -18,6 +18,7 @@
 #include <remesh/quality.hpp>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -233,6 +234,31 @@ TEST_CASE("smoothing returns a displaced centre vertex to the optimum of a symme
             }
         }
     }
+}
+
+TEST_CASE("smoothing stops once the star reaches the sufficient objective", "[smoothing]") {
+    // The icosahedron star's centre, displaced: to the optimum without a
+    // sufficient objective; with one between the start and the optimum, it
+    // stops at or above it in fewer iterations.
+    const MeshData star = icosahedron_star();
+    const OpContext ctx = context(Measure::biased_min_sine);
+    auto smoothed = [&](double sufficient, SmoothingWorkspace& ws) {
+        TetMesh m = TetMesh::from_data(star);
+        m.move_vertex(0, Vec3(0.1, -0.07, 0.05));
+        SmoothingOptions opt;
+        opt.sufficient_objective = sufficient;
+        REQUIRE(smooth_vertex(m, 0, opt, ctx, ws));
+        return star_worst(m, 0, ctx.quality);
+    };
+    SmoothingWorkspace full, enough;
+    const double optimum = smoothed(std::numeric_limits<double>::infinity(), full);
+    const double before = full.worst_tet_before;
+    const double target = before + 0.5 * (optimum - before);
+    const double reached = smoothed(target, enough);
+    INFO("before " << before << " target " << target << " reached " << reached << " optimum " << optimum);
+    CHECK(reached >= target);
+    CHECK(reached < optimum - 1e-6);
+    CHECK(enough.iterations < full.iterations);
 }
 
 TEST_CASE("smoothing converges to a nonsmooth optimum where several functions tie", "[smoothing]") {

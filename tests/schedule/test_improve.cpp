@@ -142,10 +142,10 @@ TEST_CASE("goal-driven runs work on the tets that miss the goal (ImproveTuning::
     CHECK(focused.after.min_dihedral_deg >= 15);
     CHECK(focused.after.max_dihedral_deg <= 150);
     CHECK(5 * attempts(focused) < attempts(whole));
-    // 30°/130°: 167 tets (12 %) miss it, beyond the focus's tenth: the
+    // 40°/120°: 474 tets (35 %) miss it, beyond the focus's quarter: the
     // whole-mesh schedule from the start, bit for bit.
-    const auto [ambitious, am] = run(30, 130, true);
-    const auto [ambitious_whole, awm] = run(30, 130, false);
+    const auto [ambitious, am] = run(40, 120, true);
+    const auto [ambitious_whole, awm] = run(40, 120, false);
     CHECK(attempts(ambitious) == attempts(ambitious_whole));
     CHECK(am.bit_identical(awm));
 }

@@ -50,8 +50,10 @@ struct ImproveTuning {
     /// so that the run costs in proportion to what misses the goal; when
     /// max_failed_rounds rounds of these fail, the focus widens to one, then
     /// two vertex rings around those tets; once the widest fails too, or a
-    /// tenth of the mesh misses the goal, the whole-mesh schedule takes
-    /// over. Off: the whole-mesh schedule from the start.
+    /// quarter of the mesh misses the goal, the whole-mesh schedule takes
+    /// over. Off: the whole-mesh schedule from the start. (With a goal,
+    /// smoothing also stops a vertex's optimization once its star meets the
+    /// goal, focused or not.)
     bool goal_focus = true;
     /// The escape costs about a second run; meshes with more tets at the
     /// plateau keep it. >= 0.

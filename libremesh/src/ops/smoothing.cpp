@@ -510,6 +510,7 @@ private:
         m_trust = 0.25 * m_s.length;
         int small_gains = 0;
         for (int iter = 0; iter < m_opt.max_iterations; ++iter) {
+            if (m_f >= m_opt.sufficient_objective) break;
             const int num_candidates = search_directions();
             if (num_candidates == 0) break;  // every active hull contains the origin: optimal
             Vec3 xn;

@@ -47,6 +47,7 @@
 #include <remesh/tet_mesh.hpp>
 
 #include <array>
+#include <limits>
 #include <vector>
 
 namespace remesh {
@@ -73,6 +74,11 @@ struct SmoothingOptions {
     double min_accepted_gain = 1e-12;
     /// Maximum number of step halvings in one line search (§3.2.2).
     int max_halvings = 30;
+    /// The optimization ends once the objective (the star's worst function)
+    /// reaches this value: a run with angle goals needs no more once every
+    /// tet of the star meets them (the static schedule sets it from
+    /// ImproveOptions' goals, goal_sufficient_quality). +inf: to the optimum.
+    double sufficient_objective = std::numeric_limits<double>::infinity();
     /// Quadric offset α of eq. 3.5 (reference default 0.8, Table 3.1).
     double quadric_offset = 0.8;
     /// Quadric scale β of eq. 3.5 (reference default 500, Table 3.1).

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 namespace remesh {
 
@@ -29,6 +30,15 @@ std::vector<TetId> tets_missing_angle_goal(const TetMesh& mesh, const QualityOpt
     for (long t = 0; t < n; ++t)
         if (missing[static_cast<std::size_t>(t)]) out.push_back(static_cast<TetId>(t));
     return out;
+}
+
+double goal_sufficient_quality(const QualityOptions& quality, double min_deg, double max_deg) {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    if (quality.tensor || max_deg < 90.0) return inf;
+    if (quality.measure != Measure::min_sine && quality.measure != Measure::biased_min_sine) return inf;
+    const double bias = quality.measure == Measure::biased_min_sine ? quality.obtuse_bias : 1.0;
+    const double deg = M_PI / 180.0;
+    return std::max(std::sin(min_deg * deg), bias * std::sin(max_deg * deg));
 }
 
 }  // namespace remesh

@@ -17,4 +17,12 @@ namespace remesh {
 std::vector<TetId> tets_missing_angle_goal(const TetMesh& mesh, const QualityOptions& quality, double min_deg,
                                            double max_deg, int threads);
 
+/// The tet quality (quality.measure) from which a tet surely meets the
+/// angle goals [min_deg, max_deg]: for the (biased) minimum sine,
+/// max(sin(min_deg), bias·sin(max_deg)) — an acute angle θ has sine
+/// sin θ ≥ sin(min_deg), an obtuse one bias·sin θ ≥ bias·sin(max_deg). +inf
+/// (no such value) for the other measures, for max_deg below 90° (an acute
+/// angle above it has a large sine) and, conservatively, under a tensor.
+double goal_sufficient_quality(const QualityOptions& quality, double min_deg, double max_deg);
+
 }  // namespace remesh

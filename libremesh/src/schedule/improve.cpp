@@ -160,6 +160,8 @@ public:
         }
         m_passes = pass_settings(boundary, o.operations);
         m_passes.smooth.min_accepted_gain = 1e-7;  // far below the §4.3 success thresholds
+        if (goal_requested(o))  // a star that meets the goals is smooth enough for a goal-driven run
+            m_passes.smooth.sufficient_objective = goal_sufficient_quality(o.quality, o.min_angle_goal, o.max_angle_goal);
         m_passes.contract.smoothing = m_passes.insert.smoothing = m_passes.smooth;
         m_smoother = SmoothingPass(m_passes.smooth);
         m_smoother.remember_converged(true);
@@ -511,13 +513,14 @@ private:
     }
 
     // Focusing pays while few tets miss the goal (TetGen's and Gmsh's results
-    // as goals on cube10k, bar_delaunay: 2-3 %); once a tenth of the mesh
-    // misses it (an ambitious goal: cube1k to 50°/110°, 72 %), the focused
-    // passes cover much of the mesh and, run first, only add to the
-    // whole-mesh ones (23 s instead of 4.3 s, measured with their vertex
-    // neighbours included).
+    // as goals on cube10k, bar_delaunay: 2-3 %) and still with a fifth of
+    // them (TetGen's result on fandisk_delaunay, 22 %: 3.1 s instead of
+    // 5.4 s); once more than a quarter of the mesh misses it (an ambitious
+    // goal: cube1k to 50°/110°, 72 %), the focused passes cover much of the
+    // mesh and, run first, only add to the whole-mesh ones (23 s instead of
+    // 4.3 s, measured with their vertex neighbours included).
     void refresh_goal_focus() {
-        if (m_goal_focus && 10 * static_cast<long>(goal_missing().size()) > m_mesh.num_tets()) m_goal_focus = false;
+        if (m_goal_focus && 4 * static_cast<long>(goal_missing().size()) > m_mesh.num_tets()) m_goal_focus = false;
     }
 
     // The goal-focused passes' tets: those that miss the goal (exempt ones
