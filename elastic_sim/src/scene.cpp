@@ -450,6 +450,7 @@ remesh::MeshData build_scene_mesh(const Scene& scene) {
             io.min_angle_goal = scene.mesh.improve_min_dihedral;
             io.max_angle_goal = scene.mesh.improve_max_dihedral;
             io.time_limit = scene.mesh.improve_time_limit;
+            io.advanced.smooth_past_goal = true;  // the body deforms: keep a margin beyond the goal
             remesh::improve_mesh(tm, io);
             d = tm.to_data();
         } catch (const remesh::Error& e) {

@@ -150,6 +150,31 @@ TEST_CASE("goal-driven runs work on the tets that miss the goal (ImproveTuning::
     CHECK(am.bit_identical(awm));
 }
 
+TEST_CASE("goal-driven smoothing stops at the goal unless told to smooth past it", "[schedule][improve]") {
+    auto run = [](bool past) {
+        TetMesh m = load_mesh(test::data_path("cube1k.node"));
+        ImproveOptions o;
+        o.min_angle_goal = 15;
+        o.max_angle_goal = 150;
+        o.advanced.smooth_past_goal = past;
+        const ImproveResult r = improve_mesh(m, o);
+        REQUIRE(check_mesh(m).ok());
+        CHECK(r.status == ImproveStatus::goal_met);
+        CHECK(r.after.min_dihedral_deg >= 15);
+        CHECK(r.after.max_dihedral_deg <= 150);
+        return std::make_pair(r, m);
+    };
+    const auto [at_goal, am] = run(false);
+    const auto [past_goal, pm] = run(true);
+    // The two differ from the first smoothing pass on (the whole paths are
+    // too chaotic to compare their quality; tests/ops/test_smoothing.cpp
+    // tests the stop itself).
+    CHECK_FALSE(am.bit_identical(pm));
+    REQUIRE(!at_goal.passes.empty());
+    REQUIRE(!past_goal.passes.empty());
+    CHECK(at_goal.passes[0].thresholded_means != past_goal.passes[0].thresholded_means);
+}
+
 TEST_CASE("improvement is deterministic", "[schedule][improve]") {
     TetMesh a = load_mesh(test::data_path("rand1.node"));
     TetMesh b = load_mesh(test::data_path("rand1.node"));

@@ -83,6 +83,9 @@ void add_improve_flags(CLI::App* sub, ImproveArgs& a_) {
     sub->add_flag("--no-goal-focus", a->no_goal_focus,
                   "With --min-angle/--max-angle, run the whole-mesh schedule from the start instead of working first "
                   "on the tets that miss the goal");
+    sub->add_flag("--smooth-past-goal", a->smooth_past_goal,
+                  "With --min-angle/--max-angle, smooth every vertex to its optimum instead of stopping once its tets "
+                  "meet the goal (slower; leaves a margin beyond the goal for meshes that will deform)");
     sub->add_option("--size", a->size,
                     "Size control: ideal edge length L everywhere, or Fx = F times the median input edge length");
     sub->add_option("--size-field", a->size_field,
@@ -158,6 +161,7 @@ ImproveOptions improve_options(const ImproveArgs& a_) {
     o.operations.boundary_insertion = !a->no_boundary_insertion;
     o.advanced.resize_escape = !a->no_resize_escape;
     o.advanced.goal_focus = !a->no_goal_focus;
+    o.advanced.smooth_past_goal = a->smooth_past_goal;
     check_size_options(*a);
     if (!a->size_range.empty()) {
         o.sizes.shortest = a->size_range[0];

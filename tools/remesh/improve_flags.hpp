@@ -24,7 +24,7 @@ struct ImproveArgs {
     bool no_smoothing = false, no_edge_removal = false, no_face_removal = false, no_multiface = false;
     bool no_flip22 = false, no_boundary_edge_removal = false, quiet = false, check = false;
     bool no_contraction = false, no_insertion = false, no_boundary_insertion = false, no_resize_escape = false,
-         no_goal_focus = false;
+         no_goal_focus = false, smooth_past_goal = false;
     // size control
     std::string size, size_field, size_array, size_ramp, size_point;
     std::vector<double> size_range;  // s,l

@@ -28,6 +28,7 @@ ImproveOptions read_improve_options(Keywords& k, const TetMesh& mesh, const Mesh
     k.get("min_relative_gain", a.min_relative_gain);
     k.get("resize_escape", a.resize_escape);
     k.get("goal_focus", a.goal_focus);
+    k.get("smooth_past_goal", a.smooth_past_goal);
     k.get("size_phase", a.size_control_phase);
     k.get("size_relax", a.size_relaxation);
     k.get("tensor_sizes", a.tensor_size_control);

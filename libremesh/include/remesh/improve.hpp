@@ -45,16 +45,20 @@ struct ImproveTuning {
     /// (ImproveOptions::sizes). Off: Listing 4.5 alone.
     bool resize_escape = true;
     /// Goal-driven runs: with an angle goal (ImproveOptions::min_angle_goal,
-    /// max_angle_goal) that at most a tenth of the tets miss, the passes
+    /// max_angle_goal) that at most a quarter of the tets miss, the passes
     /// first work only on those tets (contraction and insertion worst first),
     /// so that the run costs in proportion to what misses the goal; when
     /// max_failed_rounds rounds of these fail, the focus widens to one, then
     /// two vertex rings around those tets; once the widest fails too, or a
     /// quarter of the mesh misses the goal, the whole-mesh schedule takes
-    /// over. Off: the whole-mesh schedule from the start. (With a goal,
-    /// smoothing also stops a vertex's optimization once its star meets the
-    /// goal, focused or not.)
+    /// over. Off: the whole-mesh schedule from the start.
     bool goal_focus = true;
+    /// With an angle goal, smoothing stops optimizing a vertex once its star
+    /// surely meets the goal (the run then costs what the goal needs). On:
+    /// every vertex to its optimum, as without a goal — slower, but the tets
+    /// keep a margin beyond the goal, which a mesh about to deform needs (a
+    /// simulation's prepared mesh; repairs after each step).
+    bool smooth_past_goal = false;
     /// The escape costs about a second run; meshes with more tets at the
     /// plateau keep it. >= 0.
     long resize_escape_max_tets = 10000;

@@ -313,6 +313,9 @@ struct __attribute__((visibility("hidden"))) DynamicMesher::Impl {
                 io.min_angle_goal = opt.min_dihedral;
                 io.max_angle_goal = opt.max_dihedral;
             }
+            // The mesh moves on: repaired tets keep a margin beyond the
+            // bounds, or the next steps take them out again.
+            io.advanced.smooth_past_goal = true;
             const ImproveResult r = improve_mesh(mesh, io, log);
             long ops = 0;
             for (const auto& c : r.operations) ops += c.successes;

@@ -160,7 +160,7 @@ public:
         }
         m_passes = pass_settings(boundary, o.operations);
         m_passes.smooth.min_accepted_gain = 1e-7;  // far below the §4.3 success thresholds
-        if (goal_requested(o))  // a star that meets the goals is smooth enough for a goal-driven run
+        if (goal_requested(o) && !o.advanced.smooth_past_goal)  // a star that meets the goals is smooth enough
             m_passes.smooth.sufficient_objective = goal_sufficient_quality(o.quality, o.min_angle_goal, o.max_angle_goal);
         m_passes.contract.smoothing = m_passes.insert.smoothing = m_passes.smooth;
         m_smoother = SmoothingPass(m_passes.smooth);

@@ -20,7 +20,7 @@ def improve(points, tets, *,
             smoothing: bool = True, edge_removal: bool = True, face_removal: bool = True,
             multi_face_removal: bool = True, flip22: bool = True, boundary_edge_removal: bool = True,
             contraction: bool = True, insertion: bool = True, boundary_insertion: bool = True,
-            resize_escape: bool = True, goal_focus: bool = True,
+            resize_escape: bool = True, goal_focus: bool = True, smooth_past_goal: bool = False,
             size=None, size_field: Optional[str] = None, size_array: Optional[str] = None,
             size_ramp: Optional[str] = None, size_point: Optional[str] = None,
             size_range: Optional[Tuple[float, float]] = None, size_relax: Optional[float] = None,
@@ -58,7 +58,10 @@ def improve(points, tets, *,
     smoothing ... boundary_insertion: switch single operations off;
     resize_escape: at a plateau outside 40-140 degrees retry from a
     size-regularized mesh. goal_focus: with min_angle/max_angle, work first
-    on the tets that miss the goal (ImproveTuning::goal_focus).
+    on the tets that miss the goal (ImproveTuning::goal_focus);
+    smooth_past_goal: with min_angle/max_angle, smooth every vertex to its
+    optimum instead of stopping once its tets meet the goal (slower; a
+    margin beyond the goal for meshes that will deform).
     size: size control, the ideal edge length: a number, a spec string as
     ``--size`` ("2x" = twice the median edge, "ramp:x:0.1:0.3",
     "point:X,Y,Z:NEAR:FAR:R"), one value per vertex, or a callable point -> length;
@@ -100,7 +103,8 @@ def improve(points, tets, *,
         min_relative_gain=min_relative_gain, smoothing=smoothing, edge_removal=edge_removal,
         face_removal=face_removal, multi_face_removal=multi_face_removal, flip22=flip22,
         boundary_edge_removal=boundary_edge_removal, contraction=contraction, insertion=insertion,
-        boundary_insertion=boundary_insertion, resize_escape=resize_escape, goal_focus=goal_focus, size=size,
+        boundary_insertion=boundary_insertion, resize_escape=resize_escape, goal_focus=goal_focus,
+        smooth_past_goal=smooth_past_goal, size=size,
         size_field=None if size_field is None else str(size_field), size_array=size_array,
         size_ramp=size_ramp, size_point=size_point,
         size_range=None if size_range is None else tuple(float(x) for x in size_range),
