@@ -176,9 +176,7 @@ TEST_CASE("hausdorff mode keeps features, corners and marker borders", "[schedul
     const double eps = 2e-3, bound = eps * diagonal(input);
     const std::vector<Segment> features_in = feature_edges(m, angle);
     REQUIRE(features_in.size() > 20);
-    // Corners: vertices on one or three and more feature edges (or a bend:
-    // vertices on two that are not collinear stay too, which is checked
-    // through the feature lines below).
+    // Corners: vertices on one or three and more feature edges.
     std::map<std::array<double, 3>, int> degree;
     for (const Segment& s : features_in)
         for (const Vec3& x : s) ++degree[{x.x(), x.y(), x.z()}];
@@ -198,16 +196,29 @@ TEST_CASE("hausdorff mode keeps features, corners and marker borders", "[schedul
         if (m.vertex_alive(v)) points.insert({m.point(v).x(), m.point(v).y(), m.point(v).z()});
     for (const auto& x : corners_in) CHECK(points.count(x) == 1);
     // The feature lines (sharp edges and the marker border) are still there,
-    // exactly, as chains of boundary edges (their vertices move only along
-    // them); and every edge that folds sharply or changes marker in the
-    // output lies on them (no new feature), within the bound. (An input
-    // feature folding by just over the angle may fold by just under it after
-    // its neighbours moved, so the fold is not compared.)
-    const std::vector<Segment> edges_out = feature_edges(m, angle, true);
-    CHECK(feature_distance(features_in, edges_out) <= 1e-12);
+    // as chains of boundary edges within the bound of the input's both ways:
+    // every point of an input feature line is within the bound of the
+    // output's and every point of an output feature edge within the bound of
+    // the input's feature lines.
     const std::vector<Segment> features_out = feature_edges(m, angle);
     REQUIRE(!features_out.empty());
     CHECK(feature_distance(features_out, features_in) <= bound);
+    CHECK(feature_distance(features_in, features_out) <= bound);
+    // The straight ones (the box's edges) are kept exactly: their vertices
+    // move only along them. The curved marker border on the dome moved
+    // (its vertices slide along it, within the bound).
+    auto on_box_edge = [](const Vec3& x) {
+        const int k = (x.x() == 0 || x.x() == 1) + (x.y() == 0 || x.y() == 1) + (x.z() == 0 || x.z() == 1);
+        return k >= 2;
+    };
+    std::vector<Segment> straight_in, curved_in;
+    for (const Segment& s : features_in)
+        (on_box_edge(s[0]) && on_box_edge(s[1]) ? straight_in : curved_in).push_back(s);
+    REQUIRE(straight_in.size() >= 40);
+    REQUIRE(curved_in.size() >= 4);
+    const std::vector<Segment> edges_out = feature_edges(m, angle, true);
+    CHECK(feature_distance(straight_in, edges_out) <= 1e-12);
+    CHECK(feature_distance(curved_in, edges_out) > 0.1 * bound);
 }
 
 TEST_CASE("hausdorff mode with eps 0 reproduces the exact-boundary (constrained) run bit for bit",

@@ -47,10 +47,10 @@ struct ClassificationOptions {
     /// when the normals of its two faces differ by more than this angle or
     /// their markers differ (with respect_markers). A vertex on no feature
     /// edge is a facet vertex (a free point of a possibly curved surface,
-    /// `dir` its mean normal), on two collinear ones a segment vertex (`dir`
-    /// their direction), otherwise (one, three and more, or a bent feature
-    /// line) a corner. Used by the hausdorff boundary mode (Mmg's default
-    /// angle is 45°).
+    /// `dir` its mean normal), on two a segment vertex (`dir` their
+    /// direction if they are collinear, zero where the feature line bends),
+    /// otherwise (one, three and more) a corner. Used by the hausdorff
+    /// boundary mode (Mmg's default angle is 45°).
     double feature_angle = 0.0;
     /// Threads of classify_boundary (parallel.hpp: 0 = OpenMP's default); the
     /// classification does not depend on it.

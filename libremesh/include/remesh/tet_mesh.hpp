@@ -38,7 +38,7 @@ struct Quadric {
 struct VertexData {
     VertexKind kind = VertexKind::interior;
     bool fixed = false;          ///< never moved or removed (prescribed vertices)
-    Vec3 dir = Vec3::Zero();     ///< facet: unit plane normal; segment: unit line direction
+    Vec3 dir = Vec3::Zero();     ///< facet: unit plane normal; segment: unit line direction (zero on a bent feature line)
     Quadric quadric;             ///< quadric of the original incident boundary faces
     Vec3 home = Vec3::Zero();    ///< original position of a boundary vertex
     int marker = 0;              ///< point marker from the input file

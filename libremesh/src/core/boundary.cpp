@@ -5,6 +5,7 @@
 #include <remesh/predicates.hpp>
 
 #include "core/parallel_util.hpp"
+#include "core/feature_edges.hpp"
 #include "core/spec_text.hpp"
 
 #include <algorithm>
@@ -95,6 +96,15 @@ VertexKind kind_from_faces(const TetMesh& mesh, VertexId v, const std::vector<co
     return VertexKind::corner;
 }
 
+// Do the boundary faces x and y (sharing an edge) meet at a feature edge:
+// folding by more than the feature angle, or a marker border?
+bool feature_between(const TetMesh& mesh, const BFace& x, const BFace& y, const ClassificationOptions& opt,
+                     double cos_feature) {
+    const bool marker_border = opt.respect_markers && x.marker != y.marker;
+    const bool smooth = coplanar_faces(mesh, x, y, opt.coplanar_tolerance) || x.normal.dot(y.normal) >= cos_feature;
+    return marker_border || !smooth;
+}
+
 // Feature classification (ClassificationOptions::feature_angle): each
 // boundary edge (v, w) at v has exactly two boundary faces at v (the boundary
 // is manifold, TetMesh::from_data); it is a feature edge when they fold by
@@ -114,11 +124,7 @@ VertexKind kind_from_features(const TetMesh& mesh, VertexId v, const std::vector
             for (size_t k = i + 1; k < at_v.size(); ++k) {
                 const auto& fv = at_v[k]->v;
                 if (std::find(fv.begin(), fv.end(), w) == fv.end()) continue;
-                const BFace& x = *at_v[i];
-                const BFace& y = *at_v[k];
-                const bool marker_border = opt.respect_markers && x.marker != y.marker;
-                const bool smooth = coplanar_faces(mesh, x, y, opt.coplanar_tolerance) || x.normal.dot(y.normal) >= cos_feature;
-                if (marker_border || !smooth) feature_ends.push_back(w);
+                if (feature_between(mesh, *at_v[i], *at_v[k], opt, cos_feature)) feature_ends.push_back(w);
             }
         }
     }
@@ -129,15 +135,17 @@ VertexKind kind_from_features(const TetMesh& mesh, VertexId v, const std::vector
         return VertexKind::facet;
     }
     // A vertex inside a straight feature line slides along it (the line is
-    // kept exactly); one on a bent feature line stays, since moving it would
-    // move the feature, which the surface alone does not show (a marker
-    // border on a flat face).
-    if (features == 2 &&
-        nearly_collinear(mesh.point(feature_ends[0]), mesh.point(v), mesh.point(feature_ends[1]), opt.coplanar_tolerance)) {
+    // kept exactly). One inside a bent feature line is a segment vertex too,
+    // with no direction: it may slide along the feature line of the
+    // reference, which the hausdorff mode's feature test bounds
+    // (ops/surface_bound.hpp), since the surface alone does not show where a
+    // feature is (a marker border on a flat face).
+    if (features != 2) return VertexKind::corner;
+    if (nearly_collinear(mesh.point(feature_ends[0]), mesh.point(v), mesh.point(feature_ends[1]), opt.coplanar_tolerance))
         dir = (mesh.point(feature_ends[1]) - mesh.point(feature_ends[0])).normalized();
-        return VertexKind::segment;
-    }
-    return VertexKind::corner;
+    else
+        dir = Vec3::Zero();
+    return VertexKind::segment;
 }
 
 VertexKind classify_faces(const TetMesh& mesh, VertexId v, const std::vector<const BFace*>& at_v,
@@ -264,6 +272,40 @@ VertexKind classify_vertex(const TetMesh& mesh, VertexId v, Vec3& dir, const Cla
     dir = Vec3::Zero();
     int features = 0;
     return classify_faces(mesh, v, at_v, opt, dir, features);
+}
+
+}  // namespace remesh
+
+namespace remesh {
+
+std::vector<std::array<VertexId, 2>> feature_edges(const TetMesh& mesh, const ClassificationOptions& opt) {
+    std::vector<std::array<VertexId, 2>> out;
+    if (!(opt.feature_angle > 0)) return out;
+    const double cos_feature = std::cos(opt.feature_angle * M_PI / 180.0);
+    // Each boundary edge with its faces, sorted by edge: the boundary is
+    // manifold (TetMesh::from_data), so an edge has exactly two.
+    struct EdgeFace {
+        std::array<VertexId, 2> edge;
+        BFace face;
+    };
+    std::vector<EdgeFace> edges;
+    for (TetId t = 0; t < mesh.tet_capacity(); ++t) {
+        if (!mesh.tet_alive(t)) continue;
+        for (int f = 0; f < 4; ++f) {
+            if (!mesh.is_boundary_face(t, f)) continue;
+            const auto v = mesh.face_vertices(t, f);
+            const BFace face{t, f, v, unit_normal(mesh.point(v[0]), mesh.point(v[1]), mesh.point(v[2])), mesh.face_marker(t, f)};
+            for (int k = 0; k < 3; ++k)
+                edges.push_back({{std::min(v[k], v[(k + 1) % 3]), std::max(v[k], v[(k + 1) % 3])}, face});
+        }
+    }
+    std::sort(edges.begin(), edges.end(), [](const EdgeFace& a, const EdgeFace& b) { return a.edge < b.edge; });
+    for (size_t i = 0; i + 1 < edges.size(); ++i)
+        if (edges[i].edge == edges[i + 1].edge) {
+            if (feature_between(mesh, edges[i].face, edges[i + 1].face, opt, cos_feature)) out.push_back(edges[i].edge);
+            ++i;
+        }
+    return out;
 }
 
 }  // namespace remesh

@@ -39,7 +39,7 @@ bool on_one_patch(const TetMesh& m, VertexId r) {
 // (quadric_merge_acceptable): a thin tip whose faces fold by nearly 180°
 // can be neither smoothed (every direction leaves a face plane) nor
 // flipped, and its tets stay out of bounds for ever otherwise.
-bool boundary_rules_allow(const TetMesh& m, VertexId s, VertexId r, BoundaryMode mode) {
+bool boundary_rules_allow(const TetMesh& m, VertexId s, VertexId r, BoundaryMode mode, const SurfaceBound* bound) {
     const VertexData& dr = m.vertex_data(r);
     const VertexData& ds = m.vertex_data(s);
     if (dr.fixed) return false;
@@ -53,6 +53,20 @@ bool boundary_rules_allow(const TetMesh& m, VertexId s, VertexId r, BoundaryMode
     const Vec3 e = m.point(s) - m.point(r);
     const double len = e.norm();
     if (dr.kind == VertexKind::facet) return std::abs(dr.dir.dot(e)) <= 1e-12 * len;
+    // Hausdorff mode, a segment vertex: into either end of its two feature
+    // edges, and the feature lines' test decides (try_contract). Where the
+    // line bends, the new edge (a, s) turns the edges at both ends, which
+    // at a corner must keep their directions (setup_vertex in smoothing.cpp
+    // says why).
+    if (mode == BoundaryMode::hausdorff) {
+        std::vector<TetId> star;
+        m.vertex_star(r, star);
+        VertexId a = kNone, b = kNone;
+        if (!feature_neighbors(m, r, star, bound, a, b) || (s != a && s != b)) return false;
+        const VertexId other = s == a ? b : a;
+        const bool bent = !(dr.dir.norm() > 0.5);
+        return !bent || (ds.kind != VertexKind::corner && m.vertex_data(other).kind != VertexKind::corner);
+    }
     // Segment: slide along the ridge line only.
     return (ds.kind == VertexKind::segment || ds.kind == VertexKind::corner) && dr.dir.cross(e).norm() <= 1e-12 * len;
 }
@@ -99,6 +113,18 @@ OpOutcome try_contract(TetMesh& m, VertexId s, VertexId r, const ContractionOpti
 
     const double spire_ref = spire_reference(m, before, ctx);
     const SurfaceSnapshot surface = surface_snapshot(m, before, ctx);
+    // A segment vertex contracted into its feature neighbour s: the feature
+    // line (a, r), (r, s) becomes (a, s).
+    std::vector<Segment3> line_before, line_after, line_ring;
+    if (ctx.surface_bound && m.vertex_data(r).kind == VertexKind::segment) {
+        VertexId a = kNone, b = kNone;
+        if (!feature_neighbors(m, r, star_r, ctx.surface_bound, a, b) || (s != a && s != b)) return out;
+        const VertexId other = s == a ? b : a;
+        line_before = {{m.point(other), m.point(r)}, {m.point(r), m.point(s)}};
+        line_after = {{m.point(other), m.point(s)}};
+        feature_ring(m, other, r, ctx.surface_bound, line_ring);
+        feature_ring(m, s, r, ctx.surface_bound, line_ring);
+    }
     Checkpoint cp = m.checkpoint();
     std::vector<TetId> created;
     if (!try_replace_tets(m, star_r, fresh, created, ctx)) {
@@ -125,7 +151,7 @@ OpOutcome try_contract(TetMesh& m, VertexId s, VertexId r, const ContractionOpti
         // checks its move itself.
         std::vector<TetId> merged;
         m.vertex_star(s, merged);
-        if (!surface_bound_holds(m, merged, surface, ctx)) {
+        if (!surface_bound_holds(m, merged, surface, ctx) || !feature_lines_hold(line_before, line_after, line_ring, ctx)) {
             m.rollback(cp);
             return out;
         }
@@ -172,7 +198,7 @@ OpOutcome contract_edge(TetMesh& mesh, VertexId a, VertexId b, const Contraction
         const BoundaryMode mode = opt.smoothing.boundary;
         // Try keeping a (removing b), then keeping b.
         for (auto [s, r] : {std::pair{a, b}, std::pair{b, a}}) {
-            if (!boundary_rules_allow(mesh, s, r, mode)) continue;
+            if (!boundary_rules_allow(mesh, s, r, mode, ctx.surface_bound)) continue;
             out = try_contract(mesh, s, r, opt, ctx);
             if (out.changed) break;
         }
@@ -191,7 +217,7 @@ OpOutcome contract_edge_onto(TetMesh& mesh, VertexId keep, VertexId remove, cons
     const auto t0 = std::chrono::steady_clock::now();
     OpOutcome out;
     if (keep != remove && mesh.vertex_alive(keep) && mesh.vertex_alive(remove) &&
-        mesh.find_edge_tet(keep, remove) != kNone && boundary_rules_allow(mesh, keep, remove, opt.smoothing.boundary))
+        mesh.find_edge_tet(keep, remove) != kNone && boundary_rules_allow(mesh, keep, remove, opt.smoothing.boundary, ctx.surface_bound))
         out = try_contract(mesh, keep, remove, opt, ctx);
     if (ctx.stats) {
         auto& c = (*ctx.stats)[OpKind::contraction];

@@ -41,6 +41,9 @@ struct Setup {
     double q_scale = 0.0;     // β / L²
     double q_offset = 0.0;    // α
     double length = 0.0;      // local length scale L
+    // Hausdorff mode, a segment vertex: the other ends of its two feature
+    // edges (kNone if they are not known), for the feature lines' test.
+    VertexId feature_a = kNone, feature_b = kNone;
 };
 
 /// Projection of a vector onto the constraint subspace (§3.2.4, Figure 3.8b).
@@ -375,7 +378,30 @@ bool setup_vertex(const TetMesh& mesh, VertexId v, const SmoothingOptions& opt, 
     // move could lower the worst tet of the mesh to raise the vertex's
     // quadric quality; the bound already keeps the surface near its input.
     const bool on_line = opt.boundary == BoundaryMode::hausdorff && vd.kind == VertexKind::segment;
-    if ((opt.boundary == BoundaryMode::constrained && vd.kind != VertexKind::interior) || on_line) {
+    if (on_line && bound && bound->features && feature_neighbors(mesh, v, ws.star, bound, s.feature_a, s.feature_b) &&
+        !(vd.dir.norm() > 0.5)) {
+        // A bent feature line: along the chord of the two neighbours, which
+        // is the line's tangent up to its curvature. The feature lines' test
+        // bounds how far that takes it from the reference's line, as the
+        // surface's bounds how far a facet vertex leaves the surface; put
+        // back on the reference's line instead, the vertex lost more than it
+        // gained (bunny_q at 1e-3 ended at 26.0° against 28.1°). Next to a
+        // corner it moves along the corner's edge instead, so that the
+        // feature edges at a corner keep their directions: turned, a short
+        // one (a few ε long) narrows the angles between the feature lines
+        // there, which cap the tets at the corner for the rest of the run
+        // (octopus at 1e-3 ended at 7.4-7.9° over three seeds with the
+        // chord, at 12.6-13.5° with this rule). Between two corners it stays.
+        const bool corner_a = mesh.vertex_data(s.feature_a).kind == VertexKind::corner;
+        const bool corner_b = mesh.vertex_data(s.feature_b).kind == VertexKind::corner;
+        if (corner_a && corner_b) return false;
+        Vec3 chord = mesh.point(s.feature_b) - mesh.point(s.feature_a);
+        if (corner_a) chord = s.x0 - mesh.point(s.feature_a);
+        if (corner_b) chord = mesh.point(s.feature_b) - s.x0;
+        if (!(chord.norm() > 0)) return false;
+        s.dir = chord.normalized();
+        s.constraint = Constraint::line;
+    } else if ((opt.boundary == BoundaryMode::constrained && vd.kind != VertexKind::interior) || on_line) {
         const double len = vd.dir.norm();
         if (!(len > 0.5)) return false;  // no usable plane/line
         s.dir = vd.dir / len;
@@ -633,6 +659,7 @@ private:
         for (int k = 0; k < kBoundBackoffSteps; ++k) {
             if (k > 0 && !back_off(floor)) return false;
             if (bound.reference->distance(m_x) > bound.eps) continue;
+            if (m_s.feature_a != kNone && bound.features && bound.features->distance(m_x) > bound.eps) continue;
             if (move()) return true;
             if (++proofs == kBoundProofs) return false;
         }
@@ -671,7 +698,9 @@ private:
         const Checkpoint cp = m_mesh.checkpoint();
         m_mesh.move_vertex(m_v, m_x);
         if (!spire_guard_holds(m_mesh, m_ws.star, spire_ref, m_ctx) ||
-            !surface_bound_holds(m_mesh, m_ws.star, surface, m_ctx) || (m_ctx.accept && !m_ctx.accept(m_mesh, m_ws.star))) {
+            !surface_bound_holds(m_mesh, m_ws.star, surface, m_ctx) ||
+            (m_s.feature_a != kNone && !feature_line_moved_within_bound()) ||
+            (m_ctx.accept && !m_ctx.accept(m_mesh, m_ws.star))) {
             m_mesh.rollback(cp);
             return false;
         }
@@ -680,6 +709,14 @@ private:
         // evaluate_functions found the same minimum at x as tet_quality would.
         m_ws.worst_tet_after = m_worst_tet_at_x ? m_worst_tet : worst_tet_quality(m_qo, m_x, m_ws);
         return true;
+    }
+
+    bool feature_line_moved_within_bound() const {
+        const Vec3 &a = m_mesh.point(m_s.feature_a), &b = m_mesh.point(m_s.feature_b), &x = m_mesh.point(m_v);
+        std::vector<Segment3> ring;
+        feature_ring(m_mesh, m_s.feature_a, m_v, m_ctx.surface_bound, ring);
+        feature_ring(m_mesh, m_s.feature_b, m_v, m_ctx.surface_bound, ring);
+        return feature_lines_hold({{a, m_s.x0}, {m_s.x0, b}}, {{a, x}, {x, b}}, ring, m_ctx);
     }
 
     TetMesh& m_mesh;

@@ -1,6 +1,7 @@
 // The two-sided distance test of a boundary change (surface_bound.hpp).
 #include "ops/surface_bound.hpp"
 
+#include "geometry/segment_cover.hpp"
 #include "geometry/triangle_cover.hpp"
 
 #include <algorithm>
@@ -135,6 +136,109 @@ bool surface_bound_holds(const TetMesh& mesh, const std::vector<TetId>& after, c
     cover.eps = bound.eps * (1.0 - 1e-6);
     cover.max_depth = bound.max_depth;
     return new_faces_near_reference(added, bound, cover) && reference_near_new_faces(mesh, removed, added, bound, cover);
+}
+
+namespace {
+
+SegmentCoverOptions line_cover(const SurfaceBound& bound) {
+    SegmentCoverOptions cover;
+    cover.eps = bound.eps * (1.0 - 1e-6);
+    return cover;
+}
+
+// The reference's feature segments that meet the box of `chain` grown by eps.
+std::vector<Segment3> reference_lines_near(const std::vector<Segment3>& chain, const CurveDistance& lines, double eps) {
+    BoxRange box;
+    for (const Segment3& s : chain) box.add({s[0], s[1], s[1]});
+    std::vector<int> ids;
+    lines.segments_in_box(box.lo - Vec3::Constant(eps), box.hi + Vec3::Constant(eps), ids);
+    std::vector<Segment3> out;
+    out.reserve(ids.size());
+    for (int i : ids) out.push_back(lines.segment(i));
+    return out;
+}
+
+// Within ε of the reference's feature lines (feature_lines_hold's test 1).
+bool near_feature_lines(const Segment3& e, const SurfaceBound& bound) {
+    const SegmentCoverOptions cover = line_cover(bound);
+    return segment_within(e, reference_lines_near({e}, *bound.features, cover.eps), cover);
+}
+
+// v's boundary neighbours on a feature (segment or corner vertices) other
+// than `exclude`, in increasing order (so that nothing depends on the
+// star's order).
+std::vector<VertexId> feature_vertices_around(const TetMesh& mesh, VertexId v, const std::vector<TetId>& star,
+                                              VertexId exclude) {
+    std::vector<VertexId> found;
+    for (TetId t : star) {
+        const TetVertices& tv = mesh.tet(t);
+        for (int f = 0; f < 4; ++f) {
+            if (tv[f] == v || !mesh.is_boundary_face(t, f)) continue;
+            for (VertexId w : mesh.face_vertices(t, f)) {
+                if (w == v || w == exclude) continue;
+                const VertexKind k = mesh.vertex_data(w).kind;
+                if (k == VertexKind::segment || k == VertexKind::corner) found.push_back(w);
+            }
+        }
+    }
+    std::sort(found.begin(), found.end());
+    found.erase(std::unique(found.begin(), found.end()), found.end());
+    return found;
+}
+
+}  // namespace
+
+bool feature_lines_hold(const std::vector<Segment3>& before, const std::vector<Segment3>& after,
+                        const std::vector<Segment3>& ring, const OpContext& ctx) {
+    if (!ctx.surface_bound || !ctx.surface_bound->features) return true;
+    const SurfaceBound& bound = *ctx.surface_bound;
+    SegmentCoverOptions cover = line_cover(bound);
+    // (1)
+    const std::vector<Segment3> near_after = reference_lines_near(after, *bound.features, cover.eps);
+    for (const Segment3& s : after)
+        if (!segment_within(s, near_after, cover)) return false;
+    // (2)
+    std::vector<Segment3> pieces = after;
+    pieces.insert(pieces.end(), ring.begin(), ring.end());
+    cover.relevant = &before;
+    for (const Segment3& s : reference_lines_near(before, *bound.features, cover.eps))
+        if (!segment_within(s, pieces, cover)) return false;
+    return true;
+}
+
+bool feature_neighbors(const TetMesh& mesh, VertexId v, const std::vector<TetId>& star, const SurfaceBound* bound,
+                       VertexId& a, VertexId& b) {
+    std::vector<VertexId> found = feature_vertices_around(mesh, v, star, kNone);
+    if (found.size() > 2 && bound && bound->features) {
+        std::vector<VertexId> kept;
+        for (VertexId w : found)
+            if (near_feature_lines({mesh.point(v), mesh.point(w)}, *bound)) kept.push_back(w);
+        found.swap(kept);
+    }
+    if (found.size() != 2) return false;
+    a = found[0];
+    b = found[1];
+    return true;
+}
+
+void feature_ring(const TetMesh& mesh, VertexId e, VertexId exclude, const SurfaceBound* bound,
+                  std::vector<Segment3>& out) {
+    if (!bound || !bound->features) return;
+    std::vector<TetId> star;
+    mesh.vertex_star(e, star);
+    const VertexKind kind = mesh.vertex_data(e).kind;
+    if (kind == VertexKind::segment) {
+        VertexId a = kNone, b = kNone;
+        if (!feature_neighbors(mesh, e, star, bound, a, b)) return;
+        for (VertexId w : {a, b})
+            if (w != exclude) out.push_back({mesh.point(e), mesh.point(w)});
+        return;
+    }
+    if (kind != VertexKind::corner) return;
+    for (VertexId w : feature_vertices_around(mesh, e, star, exclude)) {
+        const Segment3 edge{mesh.point(e), mesh.point(w)};
+        if (near_feature_lines(edge, *bound)) out.push_back(edge);
+    }
 }
 
 }  // namespace remesh

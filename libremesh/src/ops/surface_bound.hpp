@@ -16,6 +16,7 @@
 //      ε from F_old was within ε of a face outside F_old, which is still there.
 // So the invariant holds after it, and at the end of the run the two-sided
 // (Hausdorff) distance between input and output surfaces is at most ε.
+#include "geometry/curve_distance.hpp"
 #include "geometry/surface_distance.hpp"
 #include "ops/operation.hpp"
 
@@ -28,6 +29,10 @@ namespace remesh {
 /// The reference surface and the bound. Not owned by OpContext.
 struct SurfaceBound {
     const SurfaceDistance* reference = nullptr;
+    /// The reference's feature lines (feature_edges of core/feature_edges.hpp),
+    /// or null: a segment vertex's feature edges stay within ε of them both
+    /// ways (feature_bound_holds).
+    const CurveDistance* features = nullptr;
     /// ε, absolute. The tests use ε·(1 − 1e-6): a margin for the rounding of
     /// the distances, far above it for any ε above 1e-9 of the mesh's size.
     double eps = 0.0;
@@ -58,5 +63,40 @@ SurfaceSnapshot surface_snapshot(const TetMesh& mesh, const std::vector<TetId>& 
 /// (alive tets) keeps the invariant above, or if ctx.surface_bound is null.
 bool surface_bound_holds(const TetMesh& mesh, const std::vector<TetId>& after, const SurfaceSnapshot& before,
                          const OpContext& ctx);
+
+/// A change of the mesh's feature edges, from the segments `before` to
+/// `after` (a segment vertex moved: (a, v), (v, b) before and after; one
+/// contracted into its feature neighbour b: (a, v), (v, b) before, (a, b)
+/// after). The feature lines' invariant is that of the surface, one
+/// dimension down: every point of the mesh's feature edges is within ε of
+/// the reference's feature lines, and every point of those within ε of the
+/// mesh's feature edges. The change keeps it if
+///  (1) every segment of `after` is within ε of the reference lines, and
+///  (2) every point of the reference lines within ε of `before` is within ε
+///      of `after` ∪ `ring`, the unchanged feature edges at the chain's ends
+///      (feature_ring); the other points kept their cover, which did not move.
+/// True when ctx.surface_bound or its feature lines are null.
+bool feature_lines_hold(const std::vector<Segment3>& before, const std::vector<Segment3>& after,
+                        const std::vector<Segment3>& ring, const OpContext& ctx);
+
+/// The other ends of a segment vertex's two feature edges, `star` its tets.
+/// They are among its boundary neighbours on a feature (segment or corner
+/// vertices). If there are more than two (a flip, or a feature line that
+/// zigzags over a triangulation, joined it to another feature vertex by an
+/// edge that is no feature), they are the ones whose edge is within ε of the
+/// reference's feature lines, which every feature edge is (the invariant of
+/// feature_lines_hold; `bound` may be null). False if that leaves other
+/// than two.
+bool feature_neighbors(const TetMesh& mesh, VertexId v, const std::vector<TetId>& star, const SurfaceBound* bound,
+                       VertexId& a, VertexId& b);
+
+/// Appends the feature edges at e other than (e, exclude): a segment
+/// vertex's two (feature_neighbors), or those of a corner's boundary edges to
+/// feature vertices that are within ε of the reference's feature lines.
+/// Nothing without a bound. Test (2) of feature_lines_hold needs them: the
+/// reference line past a chain's end is covered by them, and near the end
+/// by both them and the chain.
+void feature_ring(const TetMesh& mesh, VertexId e, VertexId exclude, const SurfaceBound* bound,
+                  std::vector<Segment3>& out);
 
 }  // namespace remesh

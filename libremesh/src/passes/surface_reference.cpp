@@ -1,6 +1,8 @@
 // Set-up and report of the hausdorff boundary mode (surface_reference.hpp).
 #include "passes/surface_reference.hpp"
 
+#include "core/feature_edges.hpp"
+
 #include <algorithm>
 
 namespace remesh {
@@ -49,10 +51,17 @@ ClassificationOptions feature_classification(const BoundaryOptions& options, int
     return c;
 }
 
+std::vector<Segment3> feature_lines(const TetMesh& mesh, const ClassificationOptions& classification) {
+    std::vector<Segment3> out;
+    for (const auto& e : feature_edges(mesh, classification)) out.push_back({mesh.point(e[0]), mesh.point(e[1])});
+    return out;
+}
+
 }  // namespace
 
 SurfaceReference::SurfaceReference(TetMesh& mesh, const BoundaryOptions& options, int threads)
-    : m_reference(boundary_triangles(mesh)) {
+    : m_reference(boundary_triangles(mesh)),
+      m_features(feature_lines(mesh, feature_classification(options, threads))) {
     const BoundaryClassification c = classify_boundary(mesh, feature_classification(options, threads));
     m_start.active = true;
     m_start.diagonal = m_reference.bounding_box_diagonal();
@@ -62,6 +71,7 @@ SurfaceReference::SurfaceReference(TetMesh& mesh, const BoundaryOptions& options
     m_start.segment_vertices = c.segment_vertices;
     m_start.corner_vertices = c.corner_vertices;
     m_bound.reference = &m_reference;
+    m_bound.features = &m_features;
     m_bound.eps = m_start.bound;
 }
 

@@ -27,10 +27,10 @@ double sampled_distance(const std::vector<Triangle3>& surface, const SurfaceDist
 class SurfaceReference {
 public:
     /// For options.mode == hausdorff with ε > 0: re-classifies the boundary by
-    /// features (options.feature_angle) and builds the reference surface from
-    /// the current boundary.
+    /// features (options.feature_angle) and builds the reference surface and
+    /// its feature lines from the current boundary.
     SurfaceReference(TetMesh& mesh, const BoundaryOptions& options, int threads);
-    SurfaceReference(const SurfaceReference&) = delete;  // m_bound points at m_reference
+    SurfaceReference(const SurfaceReference&) = delete;  // m_bound points at m_reference and m_features
     SurfaceReference& operator=(const SurfaceReference&) = delete;
 
     /// For OpContext::surface_bound.
@@ -44,6 +44,7 @@ public:
 
 private:
     SurfaceDistance m_reference;
+    CurveDistance m_features;  // the reference's feature lines
     SurfaceBound m_bound;
     SurfaceReport m_start;
 };
