@@ -76,7 +76,7 @@ TEST_CASE("vertices of bent feature lines slide and contract within the bound of
     for (VertexId v = 0; v < m.vertex_capacity(); ++v)
         if (m.vertex_alive(v) && m.vertex_data(v).kind == VertexKind::segment && !(m.vertex_data(v).dir.norm() > 0.5))
             bent.push_back(v);
-    REQUIRE(bent.size() > 100);
+    REQUIRE(bent.size() > 60);
 
     SmoothingOptions opt;
     opt.boundary = BoundaryMode::hausdorff;

@@ -48,8 +48,9 @@ struct ClassificationOptions {
     /// their markers differ (with respect_markers). A vertex on no feature
     /// edge is a facet vertex (a free point of a possibly curved surface,
     /// `dir` its mean normal), on two a segment vertex (`dir` their
-    /// direction if they are collinear, zero where the feature line bends),
-    /// otherwise (one, three and more) a corner. Used by the hausdorff
+    /// direction if they are collinear, zero where the feature line bends by
+    /// less than the feature angle), otherwise (one, three and more, or two
+    /// turning by more than the angle) a corner. Used by the hausdorff
     /// boundary mode (Mmg's default angle is 45°).
     double feature_angle = 0.0;
     /// Threads of classify_boundary (parallel.hpp: 0 = OpenMP's default); the

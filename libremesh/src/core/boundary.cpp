@@ -135,16 +135,23 @@ VertexKind kind_from_features(const TetMesh& mesh, VertexId v, const std::vector
         return VertexKind::facet;
     }
     // A vertex inside a straight feature line slides along it (the line is
-    // kept exactly). One inside a bent feature line is a segment vertex too,
-    // with no direction: it may slide along the feature line of the
-    // reference, which the hausdorff mode's feature test bounds
-    // (ops/surface_bound.hpp), since the surface alone does not show where a
-    // feature is (a marker border on a flat face).
+    // kept exactly). One where the line bends by less than the feature angle
+    // is a segment vertex too, with no direction: it may slide along the
+    // feature line of the reference, which the hausdorff mode's feature test
+    // bounds (ops/surface_bound.hpp), since the surface alone does not show
+    // where a feature is (a marker border on a flat face). Where the line
+    // turns by more, the vertex is a corner of it (as Mmg's ridge points
+    // whose ridge turns sharply): two creases meeting at a sharp angle there.
     if (features != 2) return VertexKind::corner;
-    if (nearly_collinear(mesh.point(feature_ends[0]), mesh.point(v), mesh.point(feature_ends[1]), opt.coplanar_tolerance))
-        dir = (mesh.point(feature_ends[1]) - mesh.point(feature_ends[0])).normalized();
-    else
-        dir = Vec3::Zero();
+    const Vec3& a = mesh.point(feature_ends[0]);
+    const Vec3& b = mesh.point(feature_ends[1]);
+    const Vec3& x = mesh.point(v);
+    if (nearly_collinear(a, x, b, opt.coplanar_tolerance)) {
+        dir = (b - a).normalized();
+        return VertexKind::segment;
+    }
+    if ((x - a).normalized().dot((b - x).normalized()) < cos_feature) return VertexKind::corner;
+    dir = Vec3::Zero();
     return VertexKind::segment;
 }
 
